@@ -1,0 +1,5 @@
+file(GLOB ORCHARD_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
+if(ORCHARD_CLI_SOURCES)
+  add_executable(orchardlab-cli ${ORCHARD_CLI_SOURCES})
+  target_link_libraries(orchardlab-cli PRIVATE orchard_core CLI11::CLI11 orchard_warnings)
+endif()

@@ -1,0 +1,33 @@
+# Every dependency comes from Debian 12 packages (see .ci/deps).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+
+# PCL pulls in VTK; Debian's VTK Qt module is built against Qt5, so MPI must be
+# found first (VTK's config asks for it) and the Qt module must be cut out of
+# PCL's imported targets, or CMake mixes Qt5 into our Qt6 binaries.
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io sample_consensus segmentation search kdtree filters)
+foreach(_pcl_target IN ITEMS pcl_common pcl_io pcl_io_ply pcl_2d pcl_features pcl_filters
+                            pcl_search pcl_kdtree pcl_octree pcl_sample_consensus pcl_segmentation
+                            pcl_surface pcl_visualization pcl_ml)
+  if(TARGET ${_pcl_target})
+    get_target_property(_links ${_pcl_target} INTERFACE_LINK_LIBRARIES)
+    if(_links)
+      list(REMOVE_ITEM _links VTK::GUISupportQt)
+      set_target_properties(${_pcl_target} PROPERTIES INTERFACE_LINK_LIBRARIES "${_links}")
+    endif()
+  endif()
+endforeach()
+
+# orchard_core must stay free of Qt and VTK: fail the configure step if a
+# direct dependency on either is added (PCL's own I/O module uses VTK inside).
+function(orchard_forbid_gui_links target)
+  get_target_property(_links ${target} LINK_LIBRARIES)
+  foreach(_lib IN LISTS _links)
+    if(_lib MATCHES "^(Qt[0-9]?::|VTK::|vtk)")
+      message(FATAL_ERROR "${target} must not link Qt or VTK, but links ${_lib}")
+    endif()
+  endforeach()
+endfunction()

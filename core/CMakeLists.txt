@@ -1,0 +1,14 @@
+# orchard_core: every algorithm, file format and evaluation. PCL, OpenCV and
+# Eigen only -- never Qt or VTK (checked below and by the before-stop hook).
+file(GLOB_RECURSE ORCHARD_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_library(orchard_core STATIC ${ORCHARD_CORE_SOURCES})
+target_include_directories(orchard_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(orchard_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+  PRIVATE pcl_common pcl_io pcl_sample_consensus pcl_segmentation pcl_filters pcl_search pcl_kdtree
+          orchard_warnings)
+target_include_directories(orchard_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(orchard_core PRIVATE ${PCL_DEFINITIONS}
+  ORCHARD_VERSION="${PROJECT_VERSION}" ORCHARD_GIT_COMMIT="${ORCHARD_GIT_COMMIT}")
+set_target_properties(orchard_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+orchard_forbid_gui_links(orchard_core)

@@ -1,0 +1,63 @@
+#pragma once
+// Scoring trunk detections against ground truth, laid out like Table II of
+// Durand-Petiteville et al. (RA-L 2018): precision and recall per range band
+// (0-5, 5-10, 10+ m by default) and in total, plus position error.
+//
+// Matching is one-to-one: candidate pairs within matchRadius are taken in order
+// of increasing distance (greedy assignment). A detection's band is given by its
+// own range, a truth's band by the truth's range: precision in a band counts the
+// detections in it, recall the truths in it.
+#include <string>
+#include <vector>
+
+#include "eval/trunk_truth.h"
+
+namespace orchard {
+
+struct DetectedTrunk {
+  double x = 0;
+  double y = 0;
+};
+
+struct TrunkEvalOptions {
+  double matchRadius = 0.5;                // m
+  std::vector<double> bandEdges{5.0, 10.0};  // m; bands [0,5), [5,10), [10,inf)
+};
+
+struct BandCounts {
+  std::string name;       // "0-5 m", "5-10 m", "10+ m", "Total"
+  int truths = 0;         // visible truths in the band
+  int matchedTruths = 0;  // of which matched
+  int detections = 0;     // detections in the band (excluding those matching invisible truths)
+  int truePositives = 0;  // of which matched
+  double precision() const;  // NaN when there are no detections
+  double recall() const;     // NaN when there are no truths
+};
+
+struct TrunkMatch {
+  int detection = -1;
+  int truth = -1;
+  double distance = 0;
+};
+
+struct TrunkEvaluation {
+  std::vector<BandCounts> bands;  // one per band, then "Total"
+  std::vector<TrunkMatch> matches;
+  std::vector<int> falsePositives;  // detection indices
+  std::vector<int> missed;          // visible truth indices
+  std::vector<double> errors;       // matched distances, m
+  double errorMean() const;
+  double errorStd() const;  // corrected (n-1) standard deviation
+  // Adds another frame's counts and errors (indices are not kept).
+  void accumulate(const TrunkEvaluation& other);
+};
+
+TrunkEvaluation evaluateTrunks(const std::vector<DetectedTrunk>& detections,
+                               const TrunkGroundTruth& truth, const TrunkEvalOptions& options = {});
+
+// Table II layout: rows "Number of tree", "Precision", "Recall"; columns bands.
+std::string evaluationMarkdown(const TrunkEvaluation& eval, const std::string& title);
+std::string evaluationCsv(const TrunkEvaluation& eval);
+std::string evaluationJson(const TrunkEvaluation& eval);  // pretty JSON text
+
+}  // namespace orchard

@@ -1,0 +1,33 @@
+#include "framework/pipeline.h"
+
+#include <cstring>
+
+#include "framework/errors.h"
+
+namespace orchard {
+
+int StageParams::check(const std::string& key) const {
+  const int i = all_.indexOf(key);
+  if (i < 0) throw ParamError("unknown parameter '" + key + "'");
+  if (i >= visible_)
+    throw ParamError("parameter '" + key +
+                     "' belongs to a later stage; a stage may read only its own and upstream parameters");
+  return i;
+}
+
+std::uint64_t hashCombine(std::uint64_t seed, std::uint64_t value) {
+  // 64-bit variant of boost::hash_combine with a splitmix finaliser.
+  std::uint64_t x = seed ^ (value + 0x9E3779B97F4A7C15ull + (seed << 6) + (seed >> 2));
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t hashDouble(double v) {
+  if (v == 0) v = 0;  // +0 and -0 are the same value
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  return bits;
+}
+
+}  // namespace orchard

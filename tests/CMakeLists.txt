@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit and end-to-end tests of the core on synthetic data.
+file(GLOB ORCHARD_CORE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp")
+add_executable(orchard_core_tests ${ORCHARD_CORE_TESTS})
+target_link_libraries(orchard_core_tests PRIVATE orchard_core GTest::gtest_main orchard_warnings)
+target_compile_definitions(orchard_core_tests PRIVATE ORCHARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET orchardlab-cli)
+  # End-to-end tests drive the real CLI binary.
+  target_compile_definitions(orchard_core_tests PRIVATE ORCHARD_CLI="$<TARGET_FILE:orchardlab-cli>")
+  add_dependencies(orchard_core_tests orchardlab-cli)
+endif()
+gtest_discover_tests(orchard_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core")
+
+# Tests on the real recordings in ../shared/data (label: realdata). Under CI=true
+# a missing data folder fails instead of skipping.
+file(GLOB ORCHARD_REALDATA_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/realdata/*.cpp")
+if(ORCHARD_REALDATA_TESTS)
+  add_executable(orchard_realdata_tests ${ORCHARD_REALDATA_TESTS})
+  target_link_libraries(orchard_realdata_tests PRIVATE orchard_core GTest::gtest_main orchard_warnings)
+  target_compile_definitions(orchard_realdata_tests PRIVATE
+    ORCHARD_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  gtest_discover_tests(orchard_realdata_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "realdata")
+endif()
+
+if(ORCHARD_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
