@@ -1,7 +1,14 @@
 # orchard_core: every algorithm, file format and evaluation. PCL, OpenCV and
 # Eigen only -- never Qt or VTK (checked below and by the before-stop hook).
 file(GLOB_RECURSE ORCHARD_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-add_library(orchard_core STATIC ${ORCHARD_CORE_SOURCES})
+set(_presets_cpp "${CMAKE_CURRENT_BINARY_DIR}/builtin_presets.cpp")
+file(GLOB _preset_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/resources/presets/*.json")
+add_custom_command(OUTPUT "${_presets_cpp}"
+  COMMAND ${CMAKE_COMMAND} -DPRESET_DIR=${PROJECT_SOURCE_DIR}/resources/presets -DOUTPUT=${_presets_cpp}
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
+  DEPENDS ${_preset_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
+  COMMENT "Embedding presets")
+add_library(orchard_core STATIC ${ORCHARD_CORE_SOURCES} "${_presets_cpp}")
 target_include_directories(orchard_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(orchard_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS}

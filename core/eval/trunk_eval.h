@@ -42,22 +42,40 @@ struct TrunkMatch {
 
 struct TrunkEvaluation {
   std::vector<BandCounts> bands;  // one per band, then "Total"
-  std::vector<TrunkMatch> matches;
+  std::vector<TrunkMatch> matches;  // detections matched to visible truths (true positives)
+  // Detections matched to invisible truths: "don't care", in neither count.
+  std::vector<TrunkMatch> ignoredMatches;
   std::vector<int> falsePositives;  // detection indices
   std::vector<int> missed;          // visible truth indices
-  std::vector<double> errors;       // matched distances, m
-  double errorMean() const;
-  double errorStd() const;  // corrected (n-1) standard deviation
-  // Adds another frame's counts and errors (indices are not kept).
+  std::vector<double> errors;       // matched distances to visible truths, m
+  int frames = 0;                   // 1 from evaluateTrunks, summed by accumulate
+  double errorMean() const;  // NaN without errors
+  double errorStd() const;   // corrected (n-1) standard deviation; NaN below 2 errors
+  // Adds another frame's counts and errors. Indices are not kept: the index
+  // lists (matches, ignoredMatches, falsePositives, missed) are cleared, since
+  // indices of different frames cannot be told apart. An empty evaluation
+  // (no bands, e.g. default-constructed) adopts the other's band layout;
+  // otherwise the band names must agree, else orchard::Error.
   void accumulate(const TrunkEvaluation& other);
 };
 
+// Throws orchard::Error on a negative or non-finite matchRadius, on band edges
+// that are not positive, finite and strictly increasing, and on non-finite
+// detection or truth coordinates.
 TrunkEvaluation evaluateTrunks(const std::vector<DetectedTrunk>& detections,
                                const TrunkGroundTruth& truth, const TrunkEvalOptions& options = {});
 
-// Table II layout: rows "Number of tree", "Precision", "Recall"; columns bands.
+// Table II layout: rows "Number of tree", "Precision", "Recall"; columns bands;
+// percentages with one decimal, "N/A" where undefined. A non-empty title becomes
+// a "### title" heading above the table; a position error line follows it.
 std::string evaluationMarkdown(const TrunkEvaluation& eval, const std::string& title);
+// Header band,truths,matched_truths,detections,true_positives,precision,recall,
+// error_mean_m,error_std_m; one row per band then Total. Precision and recall
+// are fractions (0..1). The error columns are filled on the Total row only
+// (errors are not split by band); empty cells mean undefined (NaN).
 std::string evaluationCsv(const TrunkEvaluation& eval);
+// {"frames", "bands":[...], "position_error_m":{"mean","std","count"},
+//  "false_positives":[...], "missed":[...]}; null for NaN.
 std::string evaluationJson(const TrunkEvaluation& eval);  // pretty JSON text
 
 }  // namespace orchard

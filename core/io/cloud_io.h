@@ -6,11 +6,18 @@
 //   .xyz .txt .csv  text: delimiter (space, tab, comma, semicolon) and an optional
 //                   header line are detected; columns x y z [r g b] [intensity],
 //                   or named by the header (x,y,z,r,g,b,red,green,blue,intensity,i)
-//   .las            LAS 1.2-1.4, point formats 0-3 and 6-8, scale and offset applied
+//   .las            LAS 1.0-1.4, point formats 0-10 (XYZ, intensity, RGB where the
+//                   format has it), scale and offset applied
 //   .laz            refused: compressed LAS; the message says how to convert it
 // Organized PCD clouds keep width and height. Every failure throws IoError with
 // the file name and the problem; nothing here crashes on bad input.
+//
+// Precision: coordinates are stored as float. LAS (and text) files often carry
+// georeferenced coordinates (UTM: ~10^5..10^7 m); float keeps ~7 significant
+// digits, so such clouds lose centimetres to decimetres. No offset is removed:
+// the cloud keeps the file's coordinates so results stay in the file's frame.
 #include <string>
+#include <vector>
 
 #include "framework/cloud.h"
 
@@ -20,12 +27,30 @@ PointCloud loadCloud(const std::string& path);
 // Writes by extension (.pcd binary, .ply binary, .xyz/.txt/.csv, .las); atomic.
 void saveCloud(const PointCloud& cloud, const std::string& path);
 
+// Extensions loadCloud accepts, lower case with the dot (".pcd", ...), for
+// messages and file dialogs. ".laz" is listed: it is recognised, then refused.
+const std::vector<std::string>& supportedCloudExtensions();
+
+// Throws IoError(path, ...) when the cloud cannot be written: no points, or
+// rgb/intensity arrays whose length differs from the number of points.
+void checkWritable(const PointCloud& cloud, const std::string& path);
+
 // Format-specific entry points (also used by tests).
+PointCloud readPcd(const std::string& path);
+// encoding: "ascii", "binary" or "binary_compressed". Colour is written as a
+// PCL-style "rgba" U field (alpha 255); organized clouds keep width x height.
+void savePcd(const PointCloud& cloud, const std::string& path,
+             const std::string& encoding = "binary");
+PointCloud readPly(const std::string& path);
+// Vertex-only PLY: float x y z, uchar red green blue, float intensity.
+void savePly(const PointCloud& cloud, const std::string& path, bool binary = true);
+
 PointCloud readTextCloud(const std::string& path);
 void writeTextCloud(const PointCloud& cloud, const std::string& path, char delimiter = ' ');
 PointCloud readLas(const std::string& path);
 // LAS 1.2 format 0 (format 2 when the cloud has colour); coordinates stored with
-// the given scale and an offset at the cloud's minimum.
+// the given scale and an offset at the cloud's minimum. Non-finite points are
+// skipped (LAS cannot mark a missing point).
 void writeLas(const PointCloud& cloud, const std::string& path, double scale = 0.0001);
 
 }  // namespace orchard

@@ -5,6 +5,7 @@
 // data: the camera's pixel footprint on the ground grows with range (far ground
 // is sparse), low canopies hide ground, stereo noise grows with the square of
 // range and dropouts are more frequent far away.
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,7 +29,10 @@ struct OrchardLayout {
   double canopyBottom = 1.0;   // m above ground (low canopies hide ground)
 };
 
-// Names: plum-winter, plum-spring, walnut-spring, almond-spring, plum-v-winter.
+// Names: plum-winter, plum-spring, walnut-spring, almond-spring, plum-v-winter,
+// walnut-winter, almond-winter. Any "<plum|walnut|almond>[-v]-<winter|spring>"
+// is accepted (e.g. walnut-v-spring); orchardLayoutNames() lists the seven above.
+// Winter layouts set canopyBottom to the lowest branch (trunkHeight + 0.1 m).
 OrchardLayout orchardLayout(const std::string& name);  // throws Error for unknown names
 std::vector<std::string> orchardLayoutNames();
 
@@ -42,6 +46,11 @@ struct VirtualCamera {
   double dropoutNear = 0.01; // probability a pixel has no point at range 0...
   double dropoutFar = 0.25;  // ...rising linearly to this at maxRange
   bool opticalFrame = false; // output in camera-optical axes (x right, y down, z forward)
+  // Stereo artefacts beyond white noise. Set all of these and the three above to
+  // 0 for an ideal range camera.
+  int dropoutBlobs = 5;          // textureless patches per frame (elliptic holes, 1-3.5 % of width)
+  double flyingPixels = 0.3;     // fraction of pixels at a depth jump given an in-between depth
+  double correlatedNoise = 0.5;  // share of the noise variance that is smooth across the image
 };
 
 struct OrchardSceneOptions {
@@ -52,17 +61,28 @@ struct OrchardSceneOptions {
   double slopeDeg = 2;        // ground slope along x
   double roughness = 0.03;    // m, std of ground height bumps
   int grassPatches = 6;       // patches of tall grass (0.2-0.5 m)
-  int obstacles = 3;          // non-tree obstacles (crates, rocks, a post)
+  int obstacles = 3;          // non-tree obstacles: the first is a bin, then crates and rocks
   double cameraHeight = 1.0;  // m above ground
   double cameraPitchDeg = 10; // downward pitch
   double cameraYawDeg = 0;    // heading relative to the rows
   double cameraLateral = 0;   // m from the centre line between the middle rows
   VirtualCamera camera;
+  // Adds rows on both sides and trees ahead/behind so that trees fill the field
+  // of view out to maxRange whatever the yaw (rows/treesPerRow are then minimums).
+  bool extendRows = true;
+  int minVisiblePixels = 25;  // trunk pixels (below the canopy) for truth "visible"
 };
+
+// What each pixel's ray hit (SyntheticFrame::labels), also for dropped pixels.
+enum class SynthLabel : std::uint8_t { None = 0, Ground, Trunk, Branch, Foliage, Grass, Obstacle };
 
 struct SyntheticFrame {
   PointCloud cloud;        // sensor body frame (x forward, y left, z up) or optical
   TrunkGroundTruth truth;  // ground frame, with visibility from the camera
+  // Maps cloud coordinates (body or optical, as output) into the ground frame.
+  Eigen::Isometry3d sensorToGround = Eigen::Isometry3d::Identity();
+  std::vector<std::uint8_t> labels;  // per pixel, a SynthLabel; same layout as cloud
+  std::vector<int> trunkPixels;      // per truth trunk: pixels hitting it below the canopy
 };
 
 // Deterministic: the same options (including seed) give the same frame.
@@ -76,7 +96,14 @@ struct SensorPose {
   double x = 0, y = 0, z = 0;      // position in the cloud's frame (m)
   double yawDeg = 0, pitchDeg = 0; // heading about z, downward pitch
 };
+// The result is ORGANIZED (camera width x height, NaN where nothing is seen):
+// each pixel keeps the nearest visible world point whose centre projects into it,
+// so far surfaces thin out to camera density; near surfaces sparser than the
+// pixels stay as sparse as the input. rgb/intensity follow the chosen points.
+// Frame: sensor body frame (x forward, y left, z up at the pose), or optical.
 PointCloud reobserveCloud(const PointCloud& world, const SensorPose& pose,
                           const VirtualCamera& camera, std::uint64_t seed);
+// The body (or optical) -> world transform of a pose, for mapping results back.
+Eigen::Isometry3d sensorToWorld(const SensorPose& pose, bool opticalFrame);
 
 }  // namespace orchard

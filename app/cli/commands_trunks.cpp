@@ -1,0 +1,124 @@
+// `trunks run` and `params`.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli_common.h"
+#include "eval/trunk_eval.h"
+#include "framework/errors.h"
+#include "framework/provenance.h"
+#include "io/cloud_io.h"
+#include "trunks/trunk_batch.h"
+
+namespace orchard::cli {
+namespace {
+
+struct TrunkRunOptions {
+  std::vector<std::string> clouds;
+  std::vector<std::string> truths;
+  std::string out;
+  std::string metrics;
+  int repeat = 1;
+  double matchRadius = 0.5;
+  ParamOptions params;
+};
+
+// Ground truth beside a cloud: "scene.pcd" -> "scene.truth.json".
+std::string truthBeside(const std::string& cloud) {
+  std::filesystem::path p(cloud);
+  return (p.parent_path() / (p.stem().string() + ".truth.json")).string();
+}
+
+void runTrunks(const TrunkRunOptions& o) {
+  const ParamSet params = o.params.build(trunks::trunkPipeline().defaultParams(), "trunks");
+  if (!o.truths.empty() && o.truths.size() != o.clouds.size())
+    throw Error("--gt is given " + std::to_string(o.truths.size()) + " times for " +
+                std::to_string(o.clouds.size()) + " clouds; give one per cloud, in order");
+  std::vector<trunks::TrunkBatchInput> inputs;
+  std::vector<std::string> files;
+  for (std::size_t i = 0; i < o.clouds.size(); ++i) {
+    trunks::TrunkBatchInput in;
+    in.name = o.clouds[i];
+    in.cloud = std::make_shared<PointCloud>(loadCloud(o.clouds[i]));
+    files.push_back(o.clouds[i]);
+    const std::string gt = !o.truths.empty() ? o.truths[i] : truthBeside(o.clouds[i]);
+    if (!o.truths.empty() || std::filesystem::exists(gt)) {
+      in.truth = loadTrunkTruth(gt);
+      files.push_back(gt);
+    }
+    inputs.push_back(std::move(in));
+  }
+  TrunkEvalOptions eval;
+  eval.matchRadius = o.matchRadius;
+  const trunks::TrunkBatchResult result = trunks::runTrunkBatch(inputs, params, o.repeat, eval);
+
+  for (const auto& f : result.frames) {
+    int trees = 0;
+    for (const auto& d : f.results["detections"]) trees += d["accepted"].get<bool>();
+    std::cout << f.name << ": " << trees << " trees, " << f.results["detections"].size() << " candidates, "
+              << f.results["timings_ms"]["total"].get<double>() << " ms";
+    std::cout << " (";
+    bool first = true;
+    for (const auto& s : f.results["stages"]) {
+      std::cout << (first ? "" : ", ") << s["id"].get<std::string>() << " " << f.results["timings_ms"][s["id"].get<std::string>()].get<double>();
+      first = false;
+    }
+    std::cout << ")\n";
+  }
+  if (result.total) std::cout << "\n" << evaluationMarkdown(*result.total, "Tree detection performance");
+
+  nlohmann::json j = result.toJson();
+  j["pipeline"] = "trunks";
+  j["params"] = params.toJson("trunks")["params"];
+  j["seed"] = params.integer("seed");
+  j["provenance"] = provenanceJson(files);
+  if (!o.out.empty()) writeOutput(o.out, j.dump(2) + "\n");
+  if (!o.metrics.empty()) {
+    if (!result.total) throw Error("--metrics needs ground truth (--gt, or a .truth.json beside each cloud)");
+    const std::string ext = extensionOf(o.metrics);
+    if (ext == "md") writeOutput(o.metrics, evaluationMarkdown(*result.total, "Tree detection performance"));
+    else if (ext == "csv") writeOutput(o.metrics, evaluationCsv(*result.total));
+    else if (ext == "json") writeOutput(o.metrics, evaluationJson(*result.total));
+    else throw Error(o.metrics + ": --metrics writes .md, .csv or .json");
+  }
+}
+
+}  // namespace
+
+void addTrunkCommands(CLI::App& app) {
+  auto* params = app.add_subcommand("params", "Print a pipeline's parameters (key, default, range, unit)");
+  auto pipelineName = std::make_shared<std::string>("trunks");
+  auto asJson = std::make_shared<bool>(false);
+  params->add_option("pipeline", *pipelineName, "Pipeline")->check(CLI::IsMember({"trunks"}));
+  params->add_flag("--json", *asJson, "Print the defaults as a JSON preset");
+  params->callback([pipelineName, asJson] {
+    const ParamSet p = trunks::trunkPipeline().defaultParams();
+    if (*asJson) std::cout << p.toJson(*pipelineName).dump(2) << "\n";
+    else {
+      std::cout << p.table();
+      std::cout << "\nStages and the parameters each owns (a change re-runs that stage and those after it):\n";
+      for (const auto& s : trunks::trunkPipeline().stages()) {
+        std::cout << "  " << s.label << ":";
+        for (const auto& spec : s.params) std::cout << " " << spec.key;
+        std::cout << "\n";
+      }
+    }
+  });
+
+  auto* trunksCmd = app.add_subcommand("trunks", "Trunk detection from shadows (Durand-Petiteville et al., RA-L 2018)");
+  trunksCmd->require_subcommand(1);
+  auto opts = std::make_shared<TrunkRunOptions>();
+  auto* run = trunksCmd->add_subcommand("run", "Detect trunks in point clouds");
+  run->add_option("clouds", opts->clouds, "Point clouds (.pcd .ply .xyz .txt .csv .las)")->required();
+  run->add_option("--gt", opts->truths, "Ground-truth JSON, one per cloud (default: CLOUD.truth.json if present)");
+  run->add_option("--out", opts->out, "Results JSON (detections, timings_ms per stage, evaluation); - for stdout");
+  run->add_option("--metrics", opts->metrics, "Write the evaluation table (.md, .csv or .json)");
+  run->add_option("--repeat", opts->repeat, "Run the whole pipeline N times per cloud; report median times")
+      ->check(CLI::Range(1, 100000));
+  run->add_option("--match-radius", opts->matchRadius, "Detection-to-truth matching radius, m")
+      ->check(CLI::Range(0.01, 10.0));
+  opts->params.add(*run);
+  run->callback([opts] { runTrunks(*opts); });
+}
+
+}  // namespace orchard::cli

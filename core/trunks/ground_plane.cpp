@@ -1,0 +1,166 @@
+#include "trunks/ground_plane.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "framework/errors.h"
+#include "framework/rng.h"
+
+namespace orchard::trunks {
+
+ParamSpecList GroundPlaneParams::specs() {
+  return {
+      ParamSpec::choice("input_frame", "Input axes", {"body", "optical"}, 0,
+                        "Axes of the input cloud: body (REP-103: x forward, y left, z up) or "
+                        "optical (x right, y down, z forward, as many stereo SDKs write)."),
+      ParamSpec::integer("ransac_iterations", "RANSAC iterations", 200, 1, 100000, "",
+                         "Plane hypotheses drawn from XYZ_S."),
+      ParamSpec::real("ransac_threshold", "RANSAC inlier distance", 0.08, 0.005, 2, 0.005, "m",
+                      "A sample point closer than this to a hypothesis supports it; the refit "
+                      "uses the same distance."),
+      ParamSpec::integer("ransac_score_points", "RANSAC scoring points", 4000, 100, 10000000, "points",
+                         "Hypotheses are scored on this random subset of XYZ_S (the support of a "
+                         "plane is estimated to about 1 %, which is enough to rank them); the "
+                         "winner is refitted on all of XYZ_S."),
+      ParamSpec::real("max_tilt", "Max ground tilt", 40, 0, 90, 1, "deg",
+                      "Hypotheses whose normal is further than this from the sensor's up axis "
+                      "are not ground (walls of canopy, trunks)."),
+      ParamSpec::boolean("ransac_refit", "Least-squares refit", true,
+                         "Refit the RANSAC plane by least squares on its inliers (the paper's "
+                         "'least square regression using a RANSAC algorithm')."),
+  };
+}
+
+Eigen::Vector3f upAxis(InputFrame f) {
+  return f == InputFrame::Body ? Eigen::Vector3f(0, 0, 1) : Eigen::Vector3f(0, -1, 0);
+}
+Eigen::Vector3f headingAxis(InputFrame f) {
+  return f == InputFrame::Body ? Eigen::Vector3f(1, 0, 0) : Eigen::Vector3f(0, 0, 1);
+}
+
+bool fitPlaneLeastSquares(const std::vector<Eigen::Vector3f>& pts, Eigen::Vector3f& normal, float& d) {
+  if (pts.size() < 3) return false;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) mean += p.cast<double>();
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) {
+    const Eigen::Vector3d q = p.cast<double>() - mean;
+    cov.noalias() += q * q.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  if (es.info() != Eigen::Success) return false;
+  if (es.eigenvalues()(1) <= 1e-12 * std::max(1.0, es.eigenvalues()(2))) return false;  // collinear
+  const Eigen::Vector3d n = es.eigenvectors().col(0);
+  normal = n.cast<float>();
+  d = static_cast<float>(-n.dot(mean));
+  return true;
+}
+
+namespace {
+
+// Orients (n, d) so n points to the sensor's side of the plane (d > 0 when the
+// sensor origin is above it) and roughly along the up axis.
+void orient(Eigen::Vector3f& n, float& d, const Eigen::Vector3f& up) {
+  if (n.dot(up) < 0) {
+    n = -n;
+    d = -d;
+  }
+}
+
+}  // namespace
+
+GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const GroundPlaneParams& p,
+                           const CancelToken& cancel) {
+  const std::size_t n = sample.size();
+  if (n < 3) throw Error("ground plane: the cloud has fewer than 3 valid points");
+  Rng rng = Rng::stream(p.seed, 2);
+  const auto pick = [&] { return sample[rng.below(static_cast<std::uint32_t>(n))]; };
+
+  // Scoring subset: a fixed random draw, so all hypotheses are ranked on the same points.
+  std::vector<Eigen::Vector3f> subset;
+  const std::size_t m = std::min<std::size_t>(n, static_cast<std::size_t>(p.scorePoints));
+  subset.reserve(m);
+  if (m == n) subset = sample;
+  else
+    for (std::size_t i = 0; i < m; ++i) subset.push_back(pick());
+
+  const Eigen::Vector3f up = upAxis(p.frame);
+  const float cosTilt = static_cast<float>(std::cos(p.maxTiltDeg * M_PI / 180.0));
+  const float thr = static_cast<float>(p.threshold);
+  Eigen::Vector3f bestN(0, 0, 0);
+  float bestD = 0;
+  int bestScore = -1;
+  for (int it = 0; it < p.iterations; ++it) {
+    if ((it & 31) == 0) cancel.check();
+    const Eigen::Vector3f a = pick(), b = pick(), c = pick();
+    Eigen::Vector3f nn = (b - a).cross(c - a);
+    const float len = nn.norm();
+    if (len < 1e-6f) continue;
+    nn /= len;
+    if (std::fabs(nn.dot(up)) < cosTilt) continue;
+    const float dd = -nn.dot(a);
+    int score = 0;
+    for (const auto& q : subset) score += std::fabs(nn.dot(q) + dd) < thr;
+    if (score > bestScore) {
+      bestScore = score;
+      bestN = nn;
+      bestD = dd;
+    }
+  }
+  if (bestScore < 3)
+    throw Error("ground plane: no plane within " + std::to_string(static_cast<int>(p.maxTiltDeg)) +
+                " deg of the sensor's up axis has support; is input_frame right?");
+
+  GroundPlane plane;
+  plane.iterations = p.iterations;
+  std::vector<Eigen::Vector3f> inliers;
+  // Two refit rounds: the second uses the inliers of the refitted plane, which
+  // removes the bias of the 3-point hypothesis.
+  for (int round = 0; round < (p.refit ? 2 : 1); ++round) {
+    inliers.clear();
+    for (const auto& q : sample)
+      if (std::fabs(bestN.dot(q) + bestD) < thr) inliers.push_back(q);
+    cancel.check();
+    if (!p.refit) break;
+    Eigen::Vector3f nn;
+    float dd;
+    if (!fitPlaneLeastSquares(inliers, nn, dd)) break;
+    bestN = nn;
+    bestD = dd;
+  }
+  orient(bestN, bestD, up);
+  double sq = 0;
+  int count = 0;
+  for (const auto& q : sample) {
+    const float r = bestN.dot(q) + bestD;
+    if (std::fabs(r) < thr) {
+      sq += double(r) * r;
+      ++count;
+    }
+  }
+  plane.normal = bestN;
+  plane.d = bestD;
+  plane.sampleInliers = count;
+  plane.rms = count ? static_cast<float>(std::sqrt(sq / count)) : 0.f;
+  return plane;
+}
+
+Eigen::Isometry3f groundFromInput(const GroundPlane& plane, InputFrame frame) {
+  const Eigen::Vector3f z = plane.normal.normalized();
+  Eigen::Vector3f x = headingAxis(frame) - headingAxis(frame).dot(z) * z;
+  if (x.norm() < 1e-4f) x = upAxis(frame).cross(z);  // sensor looking straight down
+  x.normalize();
+  const Eigen::Vector3f y = z.cross(x);
+  Eigen::Matrix3f R;
+  R.row(0) = x;
+  R.row(1) = y;
+  R.row(2) = z;
+  const Eigen::Vector3f origin = -plane.d * z;  // foot of the perpendicular from the sensor
+  Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
+  T.linear() = R;
+  T.translation() = -R * origin;
+  return T;
+}
+
+}  // namespace orchard::trunks

@@ -1,0 +1,132 @@
+#include "trunks/polar_images.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "framework/errors.h"
+
+namespace orchard::trunks {
+
+ParamSpecList PolarParams::specs() {
+  return {
+      ParamSpec::real("max_range", "Maximum range", 20, 2, 100, 0.5, "m",
+                      "Ground points farther than this are left out of the polar images."),
+      ParamSpec::integer("levels", "N - number of polar images", 2, 1, 4, "",
+                         "Polar images from coarse (mu_1, theta_1) to fine (mu_N, theta_N); "
+                         "intermediate ones step geometrically (paper: 2)."),
+      ParamSpec::real("mu_1", "mu_1 - coarse range step", 0.5, 0.05, 5, 0.05, "m",
+                      "Range covered by one row of I_1 (paper: 0.5 m)."),
+      ParamSpec::real("theta_1", "theta_1 - coarse bearing step", 1.0, 0.05, 10, 0.05, "deg",
+                      "Bearing covered by one column of I_1 (paper: 1 deg)."),
+      ParamSpec::real("mu_n", "mu_N - fine range step", 0.05, 0.005, 5, 0.005, "m",
+                      "Range covered by one row of I_N (paper: 0.05 m)."),
+      ParamSpec::real("theta_n", "theta_N - fine bearing step", 0.1, 0.01, 10, 0.01, "deg",
+                      "Bearing covered by one column of I_N (paper: 0.1 deg)."),
+      ParamSpec::real("hole_angle", "Radial hole tolerance", 0.003, 0, 0.05, 0.0005, "rad",
+                      "Fill radial gaps enclosed by ground and shorter than hole_angle * r^2 / h "
+                      "(h: sensor height), where sparse far ground leaves empty rows. 0 = the "
+                      "paper's literal images."),
+      ParamSpec::real("lateral_fill", "Lateral hole tolerance", 0.15, 0, 2, 0.05, "deg",
+                      "Fill gaps across bearing up to this wide (stereo dropouts). 0 = off."),
+  };
+}
+
+void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg) {
+  if (p.levels <= 1 || i == 0) {
+    mu = p.muCoarse;
+    thetaDeg = p.thetaCoarse;
+    return;
+  }
+  const double t = static_cast<double>(i) / (p.levels - 1);
+  mu = p.muCoarse * std::pow(p.muFine / p.muCoarse, t);
+  thetaDeg = p.thetaCoarse * std::pow(p.thetaFine / p.thetaCoarse, t);
+}
+
+int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams& p) {
+  int filled = 0;
+  if (p.holeAngle > 0 && h > 0) {
+    const double k = p.holeAngle / h;
+    for (int c = 0; c < occ.cols; ++c) {
+      int lastShape = -1;  // row of the last shape pixel seen going down
+      for (int r = 0; r < occ.rows; ++r) {
+        if (!occ.at<std::uint8_t>(r, c)) continue;
+        if (lastShape >= 0 && r - lastShape > 1) {
+          const int gap = r - lastShape - 1;
+          const double range = g.rangeNearEdge(r);
+          if (gap * g.mu <= k * range * range) {
+            for (int q = lastShape + 1; q < r; ++q) occ.at<std::uint8_t>(q, c) = 1;
+            filled += gap;
+          }
+        }
+        lastShape = r;
+      }
+    }
+  }
+  const int lateral = static_cast<int>(std::floor(p.lateralFillDeg / g.thetaDeg + 1e-9));
+  if (lateral > 0) {
+    for (int r = 0; r < occ.rows; ++r) {
+      std::uint8_t* row = occ.ptr<std::uint8_t>(r);
+      int last = -1;
+      for (int c = 0; c < occ.cols; ++c) {
+        if (!row[c]) continue;
+        if (last >= 0 && c - last > 1 && c - last - 1 <= lateral) {
+          for (int q = last + 1; q < c; ++q) row[q] = 1;
+          filled += c - last - 1;
+        }
+        last = c;
+      }
+    }
+  }
+  return filled;
+}
+
+std::vector<PolarImage> buildPolarImages(const std::vector<PolarPoint>& ground, double sensorHeight,
+                                         const PolarParams& p, const CancelToken& cancel) {
+  // The bearing span is that of the ground in view, aligned to theta_1 so that
+  // every level's pixel boundaries fall on the coarse ones.
+  float bmin = std::numeric_limits<float>::max(), bmax = -bmin;
+  const float rmax = static_cast<float>(p.maxRange);
+  for (const auto& q : ground) {
+    if (q.range >= rmax) continue;
+    bmin = std::min(bmin, q.bearing);
+    bmax = std::max(bmax, q.bearing);
+  }
+  if (bmin > bmax) throw Error("polar images: no ground point within max_range");
+  const double top = std::ceil(bmax / p.thetaCoarse + 1e-9) * p.thetaCoarse;
+  const double bottom = std::floor(bmin / p.thetaCoarse - 1e-9) * p.thetaCoarse;
+
+  std::vector<PolarImage> images(static_cast<std::size_t>(p.levels));
+  for (int i = 0; i < p.levels; ++i) {
+    PolarImage& im = images[static_cast<std::size_t>(i)];
+    PolarGeometry& g = im.geometry;
+    levelResolution(p, i, g.mu, g.thetaDeg);
+    g.bearingMaxDeg = top;
+    g.rows = static_cast<int>(std::ceil(p.maxRange / g.mu - 1e-9));
+    g.cols = static_cast<int>(std::ceil((top - bottom) / g.thetaDeg - 1e-9));
+    if (static_cast<double>(g.rows) * g.cols > 64e6)
+      throw Error("polar images: level " + std::to_string(i + 1) + " would have " +
+                  std::to_string(g.rows) + " x " + std::to_string(g.cols) +
+                  " pixels; use coarser mu/theta or a smaller max_range");
+    im.counts = cv::Mat::zeros(g.rows, g.cols, CV_16U);
+    const float invMu = static_cast<float>(1.0 / g.mu);
+    const float invTheta = static_cast<float>(1.0 / g.thetaDeg);
+    const float topF = static_cast<float>(top);
+    for (std::size_t k = 0; k < ground.size(); ++k) {
+      if ((k & 0x3FFFF) == 0) cancel.check();
+      const PolarPoint& q = ground[k];
+      if (q.range >= rmax) continue;
+      const int row = g.rows - 1 - static_cast<int>(q.range * invMu);
+      const int col = static_cast<int>((topF - q.bearing) * invTheta);
+      if (row < 0 || col < 0 || col >= g.cols) continue;
+      auto& c = im.counts.at<std::uint16_t>(row, col);
+      if (c != 0xFFFF) ++c;
+    }
+    cv::Mat mask = im.counts > 0;  // 0/255
+    im.occupied = mask / 255;
+    im.filledPixels = fillHoles(im.occupied, g, sensorHeight, p);
+  }
+  return images;
+}
+
+}  // namespace orchard::trunks

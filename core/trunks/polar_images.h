@@ -1,0 +1,44 @@
+#pragma once
+// Stage 4: N polar images of XYZ_P at increasing resolution (K_I).
+#include <vector>
+
+#include "framework/cancel.h"
+#include "framework/params.h"
+#include "trunks/ground_extract.h"
+#include "trunks/trunk_types.h"
+
+namespace orchard::trunks {
+
+struct PolarParams {
+  double maxRange = 20;  // m
+  int levels = 2;        // N
+  double muCoarse = 0.5, thetaCoarse = 1.0;  // (mu_1, theta_1): m, deg
+  double muFine = 0.05, thetaFine = 0.1;     // (mu_N, theta_N): m, deg
+  // Hole tolerance (see fillHoles): radial gaps up to holeAngle * r^2 / h are
+  // filled, lateral gaps up to lateralFillDeg. Both 0 = the paper's images.
+  double holeAngle = 0.003;     // rad
+  double lateralFillDeg = 0.15; // deg
+  static ParamSpecList specs();
+};
+
+// Resolution of level i (0-based) of n: geometric steps from coarse to fine.
+// The paper uses N = 2, so only (mu_1, theta_1) and (mu_N, theta_N) are given.
+void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg);
+
+// sensorHeight is the sensor's height above the plane (stage 2), which sets how
+// fast the ground sampling thins out with range.
+std::vector<PolarImage> buildPolarImages(const std::vector<PolarPoint>& ground, double sensorHeight,
+                                         const PolarParams& p, const CancelToken& cancel = {});
+
+// Hole tolerance, our addition to the paper (its images come from a denser,
+// nearer-looking rig). A camera at height h samples the ground at radial steps
+// of about r^2 * dphi / h (dphi: angle between pixel rows), so beyond a few
+// metres a 5 cm polar image has whole empty rows, which eject every coin.
+// Filling, per column, empty runs that are enclosed by shape above and below and
+// shorter than holeAngle * r^2 / h restores the shape without moving a shadow's
+// bottom: a shadow is open towards far range, so it is never enclosed and short.
+// Then empty runs across bearing of at most lateralFillDeg are filled (stereo
+// dropouts). Returns the number of pixels filled.
+int fillHoles(cv::Mat& occupied, const PolarGeometry& g, double sensorHeight, const PolarParams& p);
+
+}  // namespace orchard::trunks

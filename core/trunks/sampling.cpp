@@ -1,0 +1,57 @@
+#include "trunks/sampling.h"
+
+#include <cmath>
+
+#include "framework/rng.h"
+
+namespace orchard::trunks {
+
+ParamSpecList SamplingParams::specs() {
+  return {
+      ParamSpec::integer("seed", "Seed", 1, 0, 2147483647, "",
+                         "Seed of every random choice in the pipeline (sampling, RANSAC, coin "
+                         "exploration): the same input, parameters and seed give the same result."),
+      ParamSpec::integer("sample_size", "K_Sampling - sample size", 350000, 1000, 10000000, "points",
+                         "Number of points randomly drawn from the cloud for the ground-plane fit "
+                         "and the density map (paper: 350000)."),
+  };
+}
+
+namespace {
+inline bool finite(const Eigen::Vector3f& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+}
+}  // namespace
+
+std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const SamplingParams& p,
+                                          const CancelToken& cancel) {
+  const auto& pts = cloud.points;
+  std::size_t valid = 0;
+  for (const auto& q : pts) valid += finite(q);
+  std::vector<Eigen::Vector3f> out;
+  const std::size_t want = std::min<std::size_t>(valid, static_cast<std::size_t>(p.sampleSize));
+  out.reserve(want);
+  if (want == valid) {
+    for (const auto& q : pts)
+      if (finite(q)) out.push_back(q);
+    return out;
+  }
+  // Knuth's selection sampling (Algorithm S): keep point i with probability
+  // (still needed) / (still available); exactly `want` points, uniformly.
+  Rng rng = Rng::stream(p.seed, 1);
+  std::size_t needed = want, available = valid;
+  for (std::size_t i = 0; i < pts.size() && needed > 0; ++i) {
+    if (!finite(pts[i])) continue;
+    if ((i & 0xFFFF) == 0) cancel.check();
+    // Compare in 32-bit fixed point: accurate to 2^-32, far below sampling noise.
+    const std::uint64_t u = rng.next() >> 32;
+    if (u * available < (static_cast<std::uint64_t>(needed) << 32)) {
+      out.push_back(pts[i]);
+      --needed;
+    }
+    --available;
+  }
+  return out;
+}
+
+}  // namespace orchard::trunks

@@ -1,0 +1,44 @@
+#pragma once
+// Running the trunk pipeline over several frames with optional ground truth:
+// the controller shared by `orchardlab-cli trunks run`, the demo, sweeps and the
+// GUI's dataset metrics. Qt-free.
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/trunk_eval.h"
+#include "framework/params.h"
+#include "trunks/trunk_pipeline.h"
+
+namespace orchard::trunks {
+
+struct TrunkBatchInput {
+  std::string name;  // file name, for reports
+  std::shared_ptr<const PointCloud> cloud;
+  std::optional<TrunkGroundTruth> truth;
+};
+
+struct TrunkFrameOutcome {
+  std::string name;
+  nlohmann::json results;  // trunkResultsJson, timings_ms = median over repeats
+  std::optional<TrunkEvaluation> evaluation;
+};
+
+struct TrunkBatchResult {
+  std::vector<TrunkFrameOutcome> frames;
+  std::optional<TrunkEvaluation> total;  // over the frames that have ground truth
+  nlohmann::json toJson() const;         // {"frames": [...], "evaluation": ...}
+};
+
+// Accepted detections, for scoring.
+std::vector<DetectedTrunk> acceptedTrunks(const TrunkFrame& frame);
+
+// repeat >= 1 runs the whole pipeline that many times per frame (cache cleared
+// each time) and reports each stage's median time.
+TrunkBatchResult runTrunkBatch(const std::vector<TrunkBatchInput>& inputs, const ParamSet& params,
+                               int repeat, const TrunkEvalOptions& evalOptions,
+                               const CancelToken& cancel = {});
+
+}  // namespace orchard::trunks

@@ -1,0 +1,149 @@
+// Stages 4-6 on a hand-made ground fan: polar images, coins and selection find
+// a trunk from its shadow and reject an empty wedge with nothing above it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "trunks/concavity.h"
+#include "trunks/polar_images.h"
+#include "trunks/tree_selection.h"
+
+using namespace orchard::trunks;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180;
+
+struct Trunk {
+  double range, bearingDeg, radius;
+};
+
+// Near range at which a ray of bearing b meets the trunk circle, or NaN.
+double frontRange(const Trunk& t, double bDeg) {
+  const double db = (bDeg - t.bearingDeg) * kDeg;
+  const double s = t.range * std::sin(db);
+  if (std::fabs(s) >= t.radius) return NAN;
+  return t.range * std::cos(db) - std::sqrt(t.radius * t.radius - s * s);
+}
+
+// Ground from 1 to 15 m over +-40 deg, with the shadow of `trunk` removed and
+// its surface added (below T_p to XYZ_P, all of it to the sample); `wedge` is a
+// shadow-like empty band with nothing above it (e.g. a dropout).
+ExtractedGround scene(const Trunk& trunk, double wedgeBearing, double wedgeFrom) {
+  ExtractedGround g;
+  for (double b = -40; b <= 40; b += 0.06) {
+    const double front = frontRange(trunk, b);
+    const bool inWedge = std::fabs(b - wedgeBearing) < 1.5;
+    for (double r = 1; r <= 15; r += 0.03) {
+      if (!std::isnan(front) && r > front) break;
+      if (inWedge && r > wedgeFrom) break;
+      g.polar.push_back({static_cast<float>(r), static_cast<float>(b)});
+      if (static_cast<int>(r * 100) % 7 == 0) {
+        g.samplePolar.push_back({static_cast<float>(r), static_cast<float>(b)});
+        g.sampleHeight.push_back(0.f);
+      }
+    }
+    if (!std::isnan(front)) {
+      g.polar.push_back({static_cast<float>(front), static_cast<float>(b)});  // trunk base
+      for (double z = 0.3; z < 2; z += 0.02) {
+        g.samplePolar.push_back({static_cast<float>(front), static_cast<float>(b)});
+        g.sampleHeight.push_back(static_cast<float>(z));
+      }
+    }
+  }
+  return g;
+}
+
+Selection runStages(const ExtractedGround& g, const SelectionParams& sp) {
+  PolarParams pp;
+  pp.maxRange = 20;
+  const auto images = buildPolarImages(g.polar, 1.0, pp);
+  ConcavityParams cp;
+  const auto levels = detectConcavities(images, cp);
+  return selectTrees(levels.back().finals, images.back(), g, sp);
+}
+
+}  // namespace
+
+TEST(TreeSelection, FindsTrunkCentreFromItsShadowAndRejectsAnEmptyWedge) {
+  const Trunk trunk{6, 10, 0.25};
+  const auto g = scene(trunk, -20, 5);
+  SelectionParams sp;
+  sp.tO = 50;
+  const Selection s = runStages(g, sp);
+  const TrunkDetection* tree = nullptr;
+  const TrunkDetection* wedge = nullptr;
+  for (const auto& d : s.detections) {
+    if (std::fabs(d.bearingDeg - 10) < 2) tree = &d;
+    if (std::fabs(d.bearingDeg + 20) < 2) wedge = &d;
+  }
+  ASSERT_NE(tree, nullptr);
+  EXPECT_TRUE(tree->accepted);
+  const double tx = 6 * std::cos(10 * kDeg), ty = 6 * std::sin(10 * kDeg);
+  EXPECT_LT(std::hypot(tree->x - tx, tree->y - ty), 0.12) << tree->x << " " << tree->y;
+  EXPECT_NEAR(tree->diameter, 0.5, 0.15);
+  ASSERT_NE(wedge, nullptr) << "the wedge is a concavity too";
+  EXPECT_FALSE(wedge->accepted);
+  EXPECT_EQ(wedge->rawScore, 0);
+}
+
+TEST(TreeSelection, ShadowEdgeModeReportsTheConcavityBottom) {
+  const Trunk trunk{8, -5, 0.2};
+  SelectionParams sp;
+  sp.tO = 50;
+  sp.position = TrunkPosition::ShadowEdge;
+  const Selection s = runStages(scene(trunk, 30, 5), sp);
+  bool found = false;
+  for (const auto& d : s.detections)
+    if (std::fabs(d.bearingDeg + 5) < 1) {
+      found = true;
+      EXPECT_NEAR(d.range, 8 - 0.2, 0.08);
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST(TreeSelection, RangeCompensationScalesTheScore) {
+  const Trunk trunk{10, 0, 0.25};
+  SelectionParams sp;
+  sp.tO = 1e9;
+  sp.rangeExponent = 0;
+  const auto g = scene(trunk, 30, 5);
+  const Selection raw = runStages(g, sp);
+  sp.rangeExponent = 1;
+  const Selection comp = runStages(g, sp);
+  ASSERT_FALSE(raw.detections.empty());
+  ASSERT_EQ(raw.detections.size(), comp.detections.size());
+  for (std::size_t i = 0; i < raw.detections.size(); ++i) {
+    EXPECT_DOUBLE_EQ(raw.detections[i].score, raw.detections[i].rawScore);
+    EXPECT_NEAR(comp.detections[i].score, raw.detections[i].rawScore * comp.detections[i].range / 5, 1e-6);
+  }
+}
+
+TEST(PolarImages, HoleFillingClosesEnclosedRadialGapsButNotOpenShadows) {
+  PolarGeometry g;
+  g.mu = 0.05;
+  g.thetaDeg = 0.1;
+  g.rows = 300;  // 15 m
+  g.cols = 3;
+  cv::Mat occ = cv::Mat::zeros(g.rows, g.cols, CV_8U);
+  // Column 0: ground every 4th row from 10 m inwards (gaps of 3 rows = 0.15 m).
+  // Column 1: same, but empty beyond 8 m (an open shadow). Column 2: a 1 m gap.
+  for (int r = 0; r < g.rows; r += 4) {
+    const double range = g.rangeNearEdge(r);
+    if (range < 10) occ.at<std::uint8_t>(r, 0) = 1;
+    if (range < 8) occ.at<std::uint8_t>(r, 1) = 1;
+    if (range < 10 && (range < 6 || range > 7)) occ.at<std::uint8_t>(r, 2) = 1;
+  }
+  PolarParams p;
+  p.lateralFillDeg = 0;
+  const int filled = fillHoles(occ, g, 1.0, p);
+  EXPECT_GT(filled, 0);
+  const int row9m = g.rowOfRange(9.0), row9mCol1 = g.rowOfRange(9.0);
+  EXPECT_EQ(occ.at<std::uint8_t>(row9m, 0) + occ.at<std::uint8_t>(row9m + 1, 0) + occ.at<std::uint8_t>(row9m + 2, 0), 3);
+  EXPECT_EQ(occ.at<std::uint8_t>(row9mCol1, 1), 0);  // the open shadow stays empty
+  EXPECT_EQ(occ.at<std::uint8_t>(g.rowOfRange(6.5), 2), 0);  // 1 m > 0.003 * 6.5^2 m
+  // At 3 m, 0.003 * 9 = 0.027 m < one 0.05 m row: nothing is filled there.
+  EXPECT_EQ(occ.at<std::uint8_t>(g.rowOfRange(3.0) - 1, 0) + occ.at<std::uint8_t>(g.rowOfRange(3.0) - 2, 0) +
+                occ.at<std::uint8_t>(g.rowOfRange(3.0) - 3, 0),
+            1);
+}
