@@ -1,1 +1,7 @@
-# Benchmarks (Google Benchmark); not tests.
+# Benchmarks (Google Benchmark). They are not tests: run them by hand, e.g.
+#   build/tests/bench/orchard_bench_trunks --benchmark_repetitions=5
+find_package(benchmark REQUIRED)
+add_executable(orchard_bench_trunks bench_trunks.cpp bench_scene.cpp)
+target_link_libraries(orchard_bench_trunks PRIVATE orchard_core benchmark::benchmark
+  pcl_common pcl_sample_consensus pcl_segmentation pcl_filters orchard_warnings)
+target_include_directories(orchard_bench_trunks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -1,0 +1,37 @@
+#include "bench_scene.h"
+
+#include <stdexcept>
+
+#include "framework/rng.h"
+#include "synth/orchard_scene.h"
+
+namespace orchard::bench {
+
+std::shared_ptr<const PointCloud> zedCloud() {
+  static const std::shared_ptr<const PointCloud> cloud = [] {
+    OrchardSceneOptions o;
+    o.layout = orchardLayout("plum-spring");
+    o.seed = 11;
+    SyntheticFrame f = renderOrchard(o);
+    // Keep exactly kZedPoints finite points, chosen at random (seeded), in order.
+    PointCloud out;
+    const auto& pts = f.cloud.points;
+    std::size_t finite = f.cloud.countFinite();
+    if (finite < kZedPoints) throw std::runtime_error("benchmark scene has too few points");
+    Rng rng(5);
+    std::size_t need = kZedPoints;
+    for (const auto& p : pts) {
+      if (!p.allFinite()) continue;
+      if (rng.uniform() * static_cast<double>(finite) < static_cast<double>(need)) {
+        out.points.push_back(p);
+        --need;
+      }
+      --finite;
+    }
+    out.setUnorganized();
+    return std::make_shared<const PointCloud>(std::move(out));
+  }();
+  return cloud;
+}
+
+}  // namespace orchard::bench

@@ -1,0 +1,123 @@
+// Trunk pipeline speed on a 777,600-point synthetic ZED cloud, against stages
+// 1-3 written the plain way with PCL, measured in the same binary and run.
+// Quote results as ratios between these benchmarks, not as absolute times.
+#include <benchmark/benchmark.h>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/common/transforms.h>
+#include <pcl/filters/random_sample.h>
+#include <pcl/point_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include "bench_scene.h"
+#include "trunks/ground_extract.h"
+#include "trunks/ground_plane.h"
+#include "trunks/sampling.h"
+#include "trunks/trunk_pipeline.h"
+
+using namespace orchard;
+
+namespace {
+
+void BM_TrunkPipelineWhole(benchmark::State& state) {
+  const auto cloud = bench::zedCloud();
+  const auto& pipeline = trunks::trunkPipeline();
+  const ParamSet params = pipeline.defaultParams();
+  trunks::TrunkFrame frame;
+  frame.setCloud(cloud);
+  std::size_t trees = 0;
+  for (auto _ : state) {
+    frame.cache.inputChanged();
+    pipeline.run(params, frame);
+    trees = frame.selection.detections.size();
+  }
+  state.counters["candidates"] = static_cast<double>(trees);
+  state.counters["points"] = static_cast<double>(cloud->size());
+}
+BENCHMARK(BM_TrunkPipelineWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Re-run after a change of one parameter owned by the given stage: the cost of
+// a slider move (stages upstream come from the cache).
+void BM_TrunkRerunFromStage(benchmark::State& state) {
+  const auto cloud = bench::zedCloud();
+  const auto& pipeline = trunks::trunkPipeline();
+  ParamSet params = pipeline.defaultParams();
+  static const char* keys[] = {"sample_size", "ransac_threshold", "t_p", "hole_angle", "coins_per_final", "t_o"};
+  const std::string key = keys[state.range(0)];
+  const double a = params.value(key);
+  const double b = params.spec(key).type == ParamType::Int ? a + 1 : a * 1.05;
+  trunks::TrunkFrame frame;
+  frame.setCloud(cloud);
+  pipeline.run(params, frame);
+  bool flip = false;
+  for (auto _ : state) {
+    params.set(key, flip ? a : b);
+    flip = !flip;
+    pipeline.run(params, frame);
+  }
+  state.SetLabel(key);
+}
+BENCHMARK(BM_TrunkRerunFromStage)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
+
+// Our stages 1-3 alone, called as plain functions (no framework overhead).
+void BM_OurStages1to3(benchmark::State& state) {
+  const auto cloud = bench::zedCloud();
+  trunks::SamplingParams sp;
+  trunks::GroundPlaneParams gp;
+  trunks::GroundExtractParams ep;
+  for (auto _ : state) {
+    const auto sample = trunks::randomSample(*cloud, sp);
+    const auto plane = trunks::fitGroundPlane(sample, gp);
+    const auto ground = trunks::extractGround(*cloud, sample, trunks::groundFromInput(plane, gp.frame), ep);
+    benchmark::DoNotOptimize(ground.polar.data());
+  }
+}
+BENCHMARK(BM_OurStages1to3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Stages 1-3 the plain way: pcl::RandomSample, pcl::SACSegmentation (RANSAC
+// plane, same threshold and iteration budget as ours) and a loop over the full
+// cloud that keeps the points within T_p and rotates them into the ground frame.
+void BM_PlainPclStages1to3(benchmark::State& state) {
+  const auto cloud = bench::zedCloud();
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  xyz->reserve(cloud->size());
+  for (const auto& p : cloud->points) xyz->push_back({p.x(), p.y(), p.z()});
+  const ParamSet params = trunks::trunkPipeline().defaultParams();
+  for (auto _ : state) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr sample(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::RandomSample<pcl::PointXYZ> rs;
+    rs.setInputCloud(xyz);
+    rs.setSample(static_cast<unsigned>(params.integer("sample_size")));
+    rs.setSeed(1);
+    rs.filter(*sample);
+
+    pcl::SACSegmentation<pcl::PointXYZ> seg;
+    seg.setModelType(pcl::SACMODEL_PLANE);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setDistanceThreshold(params.real("ransac_threshold"));
+    seg.setMaxIterations(static_cast<int>(params.integer("ransac_iterations")));
+    seg.setOptimizeCoefficients(true);
+    seg.setInputCloud(sample);
+    pcl::ModelCoefficients coeff;
+    pcl::PointIndices inliers;
+    seg.segment(inliers, coeff);
+
+    Eigen::Vector3f n(coeff.values[0], coeff.values[1], coeff.values[2]);
+    const float d = coeff.values[3];
+    const Eigen::Quaternionf q = Eigen::Quaternionf::FromTwoVectors(n, Eigen::Vector3f::UnitZ());
+    Eigen::Affine3f T = Eigen::Affine3f::Identity();
+    T.rotate(q);
+    pcl::PointCloud<pcl::PointXYZ> ground;
+    const float tp = static_cast<float>(params.real("t_p"));
+    for (const auto& p : xyz->points)
+      if (std::fabs(n.dot(p.getVector3fMap()) + d) < tp) ground.push_back(p);
+    pcl::PointCloud<pcl::PointXYZ> rotated;
+    pcl::transformPointCloud(ground, rotated, T);
+    benchmark::DoNotOptimize(rotated.data());
+  }
+  state.counters["points"] = static_cast<double>(xyz->size());
+}
+BENCHMARK(BM_PlainPclStages1to3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
