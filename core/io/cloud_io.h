@@ -16,6 +16,7 @@
 // georeferenced coordinates (UTM: ~10^5..10^7 m); float keeps ~7 significant
 // digits, so such clouds lose centimetres to decimetres. No offset is removed:
 // the cloud keeps the file's coordinates so results stay in the file's frame.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,14 @@ const std::vector<std::string>& supportedCloudExtensions();
 // Throws IoError(path, ...) when the cloud cannot be written: no points, or
 // rgb/intensity arrays whose length differs from the number of points.
 void checkWritable(const PointCloud& cloud, const std::string& path);
+
+// Pre-flight checks for the formats PCL decodes. PCL trusts headers: it maps
+// binary PCD data by the declared size, silently zero-fills malformed ASCII
+// lines, and aborts (assert) on some PLY layouts. These parse the header and
+// check it against the file before PCL sees it; each throws IoError. The PCD
+// check returns the offset just past the point data.
+std::uint64_t checkPcdFile(const std::string& path);
+void checkPlyFile(const std::string& path);
 
 // Format-specific entry points (also used by tests).
 PointCloud readPcd(const std::string& path);

@@ -1,0 +1,431 @@
+// Format dispatch by file extension, the checks every format shares, and the
+// pre-flight header checks for PCD and PLY. The decoders live in
+// pcl_formats.cpp (PCD, PLY), text_cloud.cpp and las_reader.cpp. The header
+// checks are here, free of PCL, because they are plain text parsing and keep
+// pcl_formats.cpp about conversion only.
+#include "io/cloud_io.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "framework/errors.h"
+
+namespace orchard {
+namespace {
+
+// Lower-case extension including the dot; "" when the name has none. Only the
+// file name is looked at, so a dot in a folder name is not an extension.
+std::string extensionOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+std::string supportedList() {
+  std::string s;
+  for (const auto& e : supportedCloudExtensions()) s += (s.empty() ? "" : " ") + e;
+  return s;
+}
+
+// Fails early with the two messages users understand best ("cannot open
+// file", "is a directory") instead of a format reader's parse error.
+void requireReadableFile(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw IoError(path, std::string("cannot open file: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw IoError(path, "cannot open file: it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, std::string("cannot open file: ") + std::strerror(errno));
+}
+
+// Guards the invariants every consumer relies on, whatever the reader did.
+void finish(PointCloud& cloud, const std::string& path) {
+  if (cloud.points.empty()) throw IoError(path, "contains no points");
+  if ((!cloud.rgb.empty() && cloud.rgb.size() != cloud.points.size()) ||
+      (!cloud.intensity.empty() && cloud.intensity.size() != cloud.points.size()))
+    throw IoError(path, "internal error: attribute arrays do not match the point count");
+  if (cloud.height <= 1 ||
+      static_cast<std::uint64_t>(cloud.width) * cloud.height != cloud.points.size())
+    cloud.setUnorganized();
+  cloud.source = path;
+}
+
+std::vector<std::string> tokens(const std::string& line) {
+  std::istringstream ss(line);
+  std::vector<std::string> out;
+  for (std::string t; ss >> t;) out.push_back(t);
+  return out;
+}
+
+bool parseU64(const std::string& s, std::uint64_t& v) {
+  if (s.empty() || s.size() > 19 ||
+      !std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return false;
+  v = std::stoull(s);
+  return true;
+}
+
+std::uint64_t fileSizeOf(std::ifstream& in) {
+  in.seekg(0, std::ios::end);
+  const auto end = static_cast<std::uint64_t>(in.tellg());
+  in.seekg(0);
+  return end;
+}
+
+std::string truncated(std::uint64_t expected, std::uint64_t found, const char* what) {
+  return "truncated: expected " + std::to_string(expected) + " " + what + ", found " +
+         std::to_string(found);
+}
+
+// Reads header lines up to and including `lastKeyword`; the stream is then at
+// the first byte of the body. The cap keeps a binary non-header file from
+// being scanned to the end as one giant "line".
+std::vector<std::string> headerLines(std::ifstream& in, const std::string& path,
+                                     const std::string& lastKeyword, const char* format) {
+  constexpr std::size_t kMaxHeader = 1 << 20;
+  std::vector<std::string> lines;
+  std::size_t total = 0;
+  for (std::string line; total <= kMaxHeader && std::getline(in, line);) {
+    total += line.size() + 1;
+    lines.push_back(line);
+    const auto t = tokens(line);
+    if (!t.empty() && t[0] == lastKeyword) return lines;
+  }
+  throw IoError(path, std::string("not a ") + format + " file, or its header is truncated: no '" +
+                          lastKeyword + "' line");
+}
+
+// Walks the non-blank lines of an ASCII body. With `valuesPerLine` > 0 each of
+// the first `needed` lines must hold that many numbers (PCL would silently
+// turn a short line into a point at the origin). Returns the lines found.
+std::uint64_t checkAsciiBody(std::ifstream& in, const std::string& path, std::uint64_t needed,
+                             std::size_t valuesPerLine, std::size_t firstLineNo) {
+  std::uint64_t found = 0;
+  std::size_t lineNo = firstLineNo;
+  for (std::string line; found < needed && std::getline(in, line); ++lineNo) {
+    // PCL skips only empty lines; a whitespace-only one would become a point.
+    if (line.empty() || (valuesPerLine == 0 && line.find_first_not_of(" \t\r") == std::string::npos))
+      continue;
+    ++found;
+    if (valuesPerLine == 0) continue;
+    std::istringstream ss(line);
+    std::size_t n = 0;
+    for (std::string t; ss >> t; ++n) {
+      double v;
+      const char* b = t.data() + (t[0] == '+');
+      const auto r = std::from_chars(b, t.data() + t.size(), v);
+      if ((r.ec != std::errc() && r.ec != std::errc::result_out_of_range) || r.ptr != t.data() + t.size())
+        throw IoError(path, "line " + std::to_string(lineNo) + ": '" + t.substr(0, 40) + "' is not a number");
+    }
+    if (n != valuesPerLine)
+      throw IoError(path, "line " + std::to_string(lineNo) + ": expected " + std::to_string(valuesPerLine) +
+                              " numbers, found " + std::to_string(n));
+  }
+  return found;
+}
+
+std::uint64_t plyTypeSize(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+}  // namespace
+
+std::uint64_t checkPcdFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "cannot open file");
+  const std::uint64_t fileSize = fileSizeOf(in);
+  if (fileSize == 0) throw IoError(path, "empty file (0 bytes): contains no points");
+  const auto lines = headerLines(in, path, "DATA", "PCD");
+  const auto body = static_cast<std::uint64_t>(in.tellg());
+
+  std::vector<std::string> fields, types;
+  std::vector<std::uint64_t> sizes, counts;
+  std::uint64_t width = 0, height = 0, points = 0;
+  std::string encoding;
+  // PCL needs these lines, and FIELDS, SIZE, TYPE, COUNT in this order.
+  const std::vector<std::string> order = {"FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "POINTS", "DATA"};
+  std::vector<int> seenAt(order.size(), -1);
+  for (std::size_t ln = 0; ln < lines.size(); ++ln) {
+    const std::string& line = lines[ln];
+    auto t = tokens(line);
+    if (t.empty() || t[0][0] == '#') continue;
+    const std::string key = t[0] == "COLUMNS" ? "FIELDS" : t[0];
+    t.erase(t.begin());
+    const auto bad = [&] { return IoError(path, "invalid PCD header line: '" + line.substr(0, 60) + "'"); };
+    auto numbers = [&](std::vector<std::uint64_t>& out) {
+      out.assign(t.size(), 0);
+      for (std::size_t i = 0; i < t.size(); ++i)
+        if (!parseU64(t[i], out[i])) throw bad();
+    };
+    auto single = [&](std::uint64_t& v) {
+      if (t.size() != 1 || !parseU64(t[0], v)) throw bad();
+    };
+    const auto k = std::find(order.begin(), order.end(), key) - order.begin();
+    if (k < static_cast<long>(order.size())) seenAt[k] = static_cast<int>(ln);
+    if (key == "FIELDS") fields = t;
+    else if (key == "SIZE") numbers(sizes);
+    else if (key == "TYPE") types = t;
+    else if (key == "COUNT") numbers(counts);
+    else if (key == "WIDTH") single(width);
+    else if (key == "HEIGHT") single(height);
+    else if (key == "POINTS") single(points);
+    else if (key == "DATA") encoding = t.empty() ? "" : t[0];
+    else if (key == "VIEWPOINT" && t.size() != 7) throw bad();
+    else if (key != "VERSION" && key != "VIEWPOINT")
+      throw IoError(path, "not a PCD file: unexpected header line '" + line.substr(0, 60) + "'");
+  }
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (seenAt[k] < 0 && order[k] != "COUNT")
+      throw IoError(path, "not a PCD file, or an incomplete header: no " + order[k] + " line");
+  if (!(seenAt[0] < seenAt[1] && seenAt[1] < seenAt[2] && (seenAt[3] < 0 || seenAt[2] < seenAt[3])))
+    throw IoError(path, "PCD header lists FIELDS, SIZE, TYPE and COUNT out of order");
+  if (fields.empty()) throw IoError(path, "not a PCD file: the header has no FIELDS line");
+  if (counts.empty()) counts.assign(fields.size(), 1);
+  if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
+    throw IoError(path, "PCD header is inconsistent: FIELDS, SIZE, TYPE and COUNT list different "
+                        "numbers of entries");
+  std::uint64_t record = 0, values = 0;
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    const char ty = types[f].size() == 1 ? types[f][0] : '?';
+    const std::uint64_t sz = sizes[f];
+    if (!((ty == 'I' || ty == 'U' || ty == 'F') && (sz == 1 || sz == 2 || sz == 4 || sz == 8) &&
+          (ty != 'F' || sz >= 4) && counts[f] >= 1 && counts[f] < (1u << 20)))
+      throw IoError(path, "PCD field '" + fields[f] + "' has an unsupported type " + types[f] + ", size " +
+                              std::to_string(sz) + " or count " + std::to_string(counts[f]));
+    record += sz * counts[f];
+    values += counts[f];
+  }
+  for (const char* need : {"x", "y", "z"}) {
+    if (std::find(fields.begin(), fields.end(), need) != fields.end()) continue;
+    std::string list;
+    for (const auto& f : fields) list += (list.empty() ? "" : " ") + f;
+    throw IoError(path, std::string("PCD file has no '") + need + "' field (fields: " + list + ")");
+  }
+  if (width > 0xFFFFFFFFull || height > 0xFFFFFFFFull || (height != 0 && width > ~0ull / height))
+    throw IoError(path, "PCD WIDTH/HEIGHT out of range");
+  if (points == 0 || width == 0 || height == 0) throw IoError(path, "contains no points");
+  if (points != width * height)
+    throw IoError(path, "PCD header is inconsistent: POINTS " + std::to_string(points) +
+                            " differs from WIDTH x HEIGHT = " + std::to_string(width * height));
+  // PCL sizes its buffer with 32-bit arithmetic.
+  const std::uint64_t expected = points * record;
+  if (points > 0x7FFFFFFFull || expected >= (1ull << 32))
+    throw IoError(path, "too large for PCL's PCD reader (" + std::to_string(points) + " points)");
+
+  const std::uint64_t remain = fileSize - std::min(fileSize, body);
+  if (encoding == "ascii") {
+    const std::uint64_t found = checkAsciiBody(in, path, points, values, lines.size() + 1);
+    if (found < points) throw IoError(path, truncated(points, found, "lines of point data"));
+    return fileSize;
+  }
+  if (encoding == "binary") {
+    if (remain < expected) throw IoError(path, truncated(expected, remain, "bytes of point data"));
+    return body + expected;
+  }
+  if (encoding == "binary_compressed") {
+    unsigned char h[8];
+    if (remain < 8 || !in.read(reinterpret_cast<char*>(h), 8))
+      throw IoError(path, truncated(8, remain, "bytes of compressed-size fields"));
+    const auto le32 = [&](int at) {
+      return static_cast<std::uint64_t>(h[at]) | (static_cast<std::uint64_t>(h[at + 1]) << 8) |
+             (static_cast<std::uint64_t>(h[at + 2]) << 16) | (static_cast<std::uint64_t>(h[at + 3]) << 24);
+    };
+    const std::uint64_t compressed = le32(0), uncompressed = le32(4);
+    if (compressed == 0) throw IoError(path, "corrupt: the compressed point data has size 0");
+    if (remain < compressed + 8)
+      throw IoError(path, truncated(compressed + 8, remain, "bytes of point data (compressed)"));
+    if (uncompressed != expected)
+      throw IoError(path, "corrupt: the compressed block expands to " + std::to_string(uncompressed) +
+                              " bytes, but POINTS x record size is " + std::to_string(expected));
+    return body + 8 + compressed;
+  }
+  throw IoError(path, "unknown PCD DATA encoding '" + encoding + "' (ascii, binary, binary_compressed)");
+}
+
+// PCL's PLY reader indexes its buffer by the header and asserts (aborting the
+// program in Debian's build) when a layout surprises it: colour channels out
+// of order, list properties on vertices, range grids with file-supplied
+// indices, obj_info dimensions that disagree with the vertex count. Only
+// layouts it handles correctly get through.
+void checkPlyFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "cannot open file");
+  const std::uint64_t fileSize = fileSizeOf(in);
+  if (fileSize == 0) throw IoError(path, "empty file (0 bytes): contains no points");
+  std::string magic;
+  if (!std::getline(in, magic) || (magic != "ply" && magic != "ply\r"))
+    throw IoError(path, "not a PLY file: it does not start with 'ply'");
+  const auto lines = headerLines(in, path, "end_header", "PLY");
+  const auto body = static_cast<std::uint64_t>(in.tellg());
+
+  struct Element {
+    std::string name;
+    std::uint64_t count = 0, record = 0;
+    bool fixed = true;  // no list properties, so the byte size is known
+    std::vector<std::pair<std::string, std::string>> props;  // type, name
+  };
+  std::vector<Element> elements;
+  std::string format;
+  std::uint64_t dims[2] = {0, 0};  // obj_info num_cols, num_rows
+  bool haveDims[2] = {false, false};
+  for (const auto& line : lines) {
+    const auto t = tokens(line);
+    const auto bad = [&](const char* why) { return IoError(path, std::string(why) + ": '" + line.substr(0, 60) + "'"); };
+    if (t.empty() || t[0] == "comment" || t[0] == "end_header") continue;
+    if (t[0] == "obj_info") {
+      for (int d = 0; d < 2; ++d) {
+        if (t.size() < 2 || t[1] != (d ? "num_rows" : "num_cols")) continue;
+        if (t.size() < 3 || !parseU64(t[2], dims[d])) throw bad("invalid PLY obj_info line");
+        haveDims[d] = true;
+      }
+    } else if (t[0] == "format") {
+      if (t.size() != 3 || t[2] != "1.0") throw bad("unsupported PLY format line");
+      format = t[1];
+    } else if (t[0] == "element") {
+      if (elements.size() > 1000 || t.size() != 3) throw bad("invalid PLY element line");
+      elements.push_back({t[1], 0, 0, true, {}});
+      if (!parseU64(t[2], elements.back().count)) throw bad("invalid PLY element line");
+      if (t[1] == "range_grid")
+        throw IoError(path, "PLY range_grid elements (PCL's organized PLY) are not supported; "
+                            "save organized clouds as PCD");
+      if (t[1] == "vertex" && std::count_if(elements.begin(), elements.end(),
+                                            [](const Element& e) { return e.name == "vertex"; }) > 1)
+        throw IoError(path, "PLY file has two vertex elements");
+    } else if (t[0] == "property" && !elements.empty()) {
+      Element& e = elements.back();
+      const bool list = t.size() == 5 && t[1] == "list";
+      if (list ? (plyTypeSize(t[2]) == 0 || plyTypeSize(t[3]) == 0) : (t.size() != 3 || plyTypeSize(t[1]) == 0))
+        throw bad("invalid PLY property line");
+      if (list && e.name == "vertex") throw bad("PLY list properties on vertices are not supported");
+      e.fixed = e.fixed && !list;
+      e.record += list ? 0 : plyTypeSize(t[1]);
+      e.props.emplace_back(list ? "list" : t[1], t.back());
+    } else {
+      throw bad("invalid PLY header line");
+    }
+  }
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+    throw IoError(path, "unknown PLY format '" + format + "'");
+  const auto vertex = std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
+  if (vertex == elements.end() || vertex->count == 0) throw IoError(path, "contains no points (no vertex element)");
+  const auto& props = vertex->props;
+  const auto named = [&](const std::string& n) {
+    return std::find_if(props.begin(), props.end(), [&](const auto& p) { return p.second == n; });
+  };
+  for (const char* need : {"x", "y", "z"})
+    if (named(need) == props.end()) throw IoError(path, std::string("PLY file has no '") + need + "' vertex property");
+  // uchar colour must be red, green, blue in a row: PCL packs the three into
+  // one field, and writes it when it meets blue.
+  std::vector<std::size_t> at;
+  std::string order;
+  for (std::size_t i = 0; i < props.size(); ++i) {
+    const auto& [type, name] = props[i];
+    const bool uchar = type == "uchar" || type == "uint8";
+    const std::string base = name.rfind("diffuse_", 0) == 0 ? name.substr(8) : name;
+    if (uchar && (base == "red" || base == "green" || base == "blue")) at.push_back(i), order += base + " ";
+    if (uchar && name == "alpha" && at.size() != 3)
+      throw IoError(path, "PLY vertex property 'alpha' must follow uchar red, green and blue");
+  }
+  if (!at.empty() && (order != "red green blue " || at[2] != at[0] + 2))
+    throw IoError(path, "PLY uchar colour properties must be red, green, blue, once each and in this order");
+  if ((haveDims[0] || haveDims[1]) && !(haveDims[0] && haveDims[1] && dims[0] * dims[1] == vertex->count))
+    throw IoError(path, "PLY obj_info num_cols x num_rows does not match the " + std::to_string(vertex->count) +
+                            " vertices");
+
+  const std::uint64_t remain = fileSize - std::min(fileSize, body);
+  if (format == "ascii") {
+    std::uint64_t before = 0;  // lines of the elements stored ahead of the vertices
+    for (auto e = elements.begin(); e != vertex; ++e) before += e->count;
+    const std::uint64_t found = checkAsciiBody(in, path, before + vertex->count, 0, 0);
+    if (found < before + vertex->count)
+      throw IoError(path, truncated(vertex->count, found - std::min(found, before), "vertex lines"));
+    return;
+  }
+  std::uint64_t before = 0;  // bytes of the elements stored ahead of the vertices
+  for (auto e = elements.begin(); e != vertex; ++e) {
+    if (!e->fixed || e->count > (1ull << 40)) return;  // size unknown without parsing
+    before += e->count * e->record;
+  }
+  const std::uint64_t avail = remain - std::min(remain, before), record = vertex->record;
+  if (vertex->count > avail / record)
+    throw IoError(path, truncated(vertex->count > ~0ull / record ? ~0ull : vertex->count * record, avail,
+                                  "bytes of vertex data"));
+}
+
+const std::vector<std::string>& supportedCloudExtensions() {
+  static const std::vector<std::string> exts = {".pcd", ".ply", ".xyz", ".txt",
+                                                ".csv", ".las", ".laz"};
+  return exts;
+}
+
+void checkWritable(const PointCloud& cloud, const std::string& path) {
+  if (cloud.points.empty()) throw IoError(path, "nothing to write: the cloud has no points");
+  if (!cloud.rgb.empty() && cloud.rgb.size() != cloud.points.size())
+    throw IoError(path, "cannot write: " + std::to_string(cloud.points.size()) + " points but " +
+                            std::to_string(cloud.rgb.size()) + " colours");
+  if (!cloud.intensity.empty() && cloud.intensity.size() != cloud.points.size())
+    throw IoError(path, "cannot write: " + std::to_string(cloud.points.size()) + " points but " +
+                            std::to_string(cloud.intensity.size()) + " intensities");
+}
+
+PointCloud loadCloud(const std::string& path) {
+  const std::string ext = extensionOf(path);
+  const auto& known = supportedCloudExtensions();
+  if (std::find(known.begin(), known.end(), ext) == known.end())
+    throw IoError(path, "unsupported file type '" + ext + "'; supported: " + supportedList());
+  requireReadableFile(path);
+
+  PointCloud cloud;
+  if (ext == ".pcd") {
+    cloud = readPcd(path);
+  } else if (ext == ".ply") {
+    cloud = readPly(path);
+  } else if (ext == ".las" || ext == ".laz") {
+    // readLas refuses compressed data itself, so a .las that is really LAZ gets
+    // the same conversion advice, and a mis-named uncompressed .laz still loads.
+    cloud = readLas(path);
+  } else {
+    cloud = readTextCloud(path);
+  }
+  finish(cloud, path);
+  return cloud;
+}
+
+void saveCloud(const PointCloud& cloud, const std::string& path) {
+  const std::string ext = extensionOf(path);
+  checkWritable(cloud, path);
+  if (ext == ".pcd") {
+    savePcd(cloud, path, "binary");
+  } else if (ext == ".ply") {
+    savePly(cloud, path, true);
+  } else if (ext == ".xyz" || ext == ".txt") {
+    writeTextCloud(cloud, path, ' ');
+  } else if (ext == ".csv") {
+    writeTextCloud(cloud, path, ',');
+  } else if (ext == ".las") {
+    writeLas(cloud, path);
+  } else if (ext == ".laz") {
+    throw IoError(path, "cannot write LAZ (compressed LAS); save as .las and compress it with "
+                        "LAStools, e.g. `laszip -i out.las -o out.laz`");
+  } else {
+    throw IoError(path, "unsupported file type '" + ext +
+                            "' for saving; supported: .pcd .ply .xyz .txt .csv .las");
+  }
+}
+
+}  // namespace orchard
