@@ -179,7 +179,7 @@ void addToolCommands(CLI::App& app) {
   auto dop = std::make_shared<DemoOptions>();
   auto* demo = app.add_subcommand("demo", "Detect trunks in the built-in synthetic orchards and score them");
   demo->add_option("--layouts", dop->layouts, "Layouts to show");
-  demo->add_option("--seed", dop->seed, "Scene seed");
+  demo->add_option("--scene-seed", dop->seed, "Seed of the synthetic scenes (--seed is the pipeline's)");
   demo->add_option("--out-dir", dop->outDir, "Also write the clouds and ground truth here");
   dop->params.add(*demo);
   demo->callback([dop] { runDemo(*dop); });

@@ -9,6 +9,9 @@
 #include "framework/provenance.h"
 #include "io/cloud_io.h"
 #include "trunks/trunk_batch.h"
+#include "trunks/trunk_overlay.h"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace orchard::cli {
 namespace {
@@ -20,6 +23,7 @@ struct TrunkRunOptions {
   std::string metrics;
   int repeat = 1;
   double matchRadius = 0.5;
+  std::string dumpDir;
   ParamOptions params;
 };
 
@@ -27,6 +31,27 @@ struct TrunkRunOptions {
 std::string truthBeside(const std::string& cloud) {
   std::filesystem::path p(cloud);
   return (p.parent_path() / (p.stem().string() + ".truth.json")).string();
+}
+
+// Pictures of each frame's intermediate results (the pipeline is re-run: the
+// batch keeps only the results JSON).
+void dumpImages(const std::vector<trunks::TrunkBatchInput>& inputs, const ParamSet& params, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  for (const auto& in : inputs) {
+    trunks::TrunkFrame frame;
+    frame.setCloud(in.cloud);
+    trunks::trunkPipeline().run(params, frame);
+    const std::string stem = dir + "/" + std::filesystem::path(in.name).stem().string();
+    for (std::size_t i = 0; i < frame.polar.size(); ++i) {
+      const int scale = i == 0 ? 8 : 2;
+      const std::string path = stem + "_polar" + std::to_string(i + 1) + ".png";
+      if (!cv::imwrite(path, trunks::drawPolarLevel(frame, static_cast<int>(i), scale, in.truth ? &*in.truth : nullptr)))
+        throw IoError(path, "cannot write image");
+    }
+    const std::string path = stem + "_density.png";
+    if (!cv::imwrite(path, trunks::drawDensityMap(frame, static_cast<int>(params.integer("k_o")), 2)))
+      throw IoError(path, "cannot write image");
+  }
 }
 
 void runTrunks(const TrunkRunOptions& o) {
@@ -51,6 +76,7 @@ void runTrunks(const TrunkRunOptions& o) {
   TrunkEvalOptions eval;
   eval.matchRadius = o.matchRadius;
   const trunks::TrunkBatchResult result = trunks::runTrunkBatch(inputs, params, o.repeat, eval);
+  if (!o.dumpDir.empty()) dumpImages(inputs, params, o.dumpDir);
 
   for (const auto& f : result.frames) {
     int trees = 0;
@@ -115,6 +141,7 @@ void addTrunkCommands(CLI::App& app) {
   run->add_option("--metrics", opts->metrics, "Write the evaluation table (.md, .csv or .json)");
   run->add_option("--repeat", opts->repeat, "Run the whole pipeline N times per cloud; report median times")
       ->check(CLI::Range(1, 100000));
+  run->add_option("--dump-dir", opts->dumpDir, "Write each frame's polar images (with coins) and density map as PNG here");
   run->add_option("--match-radius", opts->matchRadius, "Detection-to-truth matching radius, m")
       ->check(CLI::Range(0.01, 10.0));
   opts->params.add(*run);

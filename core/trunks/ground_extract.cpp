@@ -12,13 +12,13 @@ ParamSpecList GroundExtractParams::specs() {
                           "the ground seen by the polar images (paper: 0.25 m).")};
 }
 
-namespace {
-constexpr float kRadToDeg = 57.2957795f;
-
-inline PolarPoint toPolar(float x, float y) {
-  return {std::sqrt(x * x + y * y), fastAtan2(y, x) * kRadToDeg};
+void toPolar(const float* x, const float* y, std::size_t n, float* range, float* bearing) {
+  constexpr float kRadToDeg = 57.2957795f;
+  for (std::size_t i = 0; i < n; ++i) {
+    range[i] = std::sqrt(x[i] * x[i] + y[i] * y[i]);
+    bearing[i] = fastAtan2(y[i], x[i]) * kRadToDeg;
+  }
 }
-}  // namespace
 
 ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::Vector3f>& sample,
                               const Eigen::Isometry3f& T, const GroundExtractParams& p,
@@ -27,31 +27,47 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
   const Eigen::Matrix3f R = T.linear();
   const Eigen::Vector3f t = T.translation();
   const float tp = static_cast<float>(p.tP);
-  // Only the height row is needed to decide; x and y only for ground points.
-  const Eigen::Vector3f rz = R.row(2);
-  const float tz = t.z();
   const auto& pts = cloud.points;
-  out.indices.reserve(pts.size() / 2);
-  out.polar.reserve(pts.size() / 2);
   const std::size_t n = pts.size();
+
+  // Pass 1: the height decides; ground indices are compacted without a branch
+  // (about half the points are ground, so a branch would mispredict often).
+  const float r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2), tz = t.z();
+  out.indices.resize(n);
+  std::size_t k = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if ((i & 0x3FFFF) == 0) cancel.check();
     const Eigen::Vector3f& q = pts[i];
-    const float z = rz.dot(q) + tz;
-    if (!(std::fabs(z) <= tp)) continue;  // also rejects NaN
-    const float x = R.row(0).dot(q) + t.x();
-    const float y = R.row(1).dot(q) + t.y();
-    out.indices.push_back(static_cast<std::uint32_t>(i));
-    out.polar.push_back(toPolar(x, y));
+    const float z = r20 * q.x() + r21 * q.y() + r22 * q.z() + tz;
+    out.indices[k] = static_cast<std::uint32_t>(i);
+    k += std::fabs(z) <= tp;  // false for NaN
   }
+  out.indices.resize(k);
   cancel.check();
-  out.samplePolar.resize(sample.size());
-  out.sampleHeight.resize(sample.size());
-  for (std::size_t i = 0; i < sample.size(); ++i) {
-    const Eigen::Vector3f g = R * sample[i] + t;
-    out.samplePolar[i] = toPolar(g.x(), g.y());
-    out.sampleHeight[i] = g.z();
+
+  // Pass 2: ground-frame x, y of XYZ_P, then polar coordinates.
+  std::vector<float> xs(k), ys(k);
+  for (std::size_t j = 0; j < k; ++j) {
+    const Eigen::Vector3f& q = pts[out.indices[j]];
+    xs[j] = R(0, 0) * q.x() + R(0, 1) * q.y() + R(0, 2) * q.z() + t.x();
+    ys[j] = R(1, 0) * q.x() + R(1, 1) * q.y() + R(1, 2) * q.z() + t.y();
   }
+  out.polar.resize(k);
+  toPolar(xs.data(), ys.data(), k, out.polar.range.data(), out.polar.bearing.data());
+  cancel.check();
+
+  const std::size_t m = sample.size();
+  xs.resize(m);
+  ys.resize(m);
+  out.sampleHeight.resize(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    const Eigen::Vector3f g = R * sample[j] + t;
+    xs[j] = g.x();
+    ys[j] = g.y();
+    out.sampleHeight[j] = g.z();
+  }
+  out.samplePolar.resize(m);
+  toPolar(xs.data(), ys.data(), m, out.samplePolar.range.data(), out.samplePolar.bearing.data());
   return out;
 }
 

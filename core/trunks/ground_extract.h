@@ -2,8 +2,8 @@
 // Stage 3: XYZ_P = every point of the full cloud within T_p of the ground
 // plane, expressed in the ground frame (ground at z = 0). The sample XYZ_S is
 // moved to the ground frame too, for the density map of stage 6.
-#include <cstdint>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <vector>
 
 #include "framework/cancel.h"
@@ -17,21 +17,35 @@ struct GroundExtractParams {
   static ParamSpecList specs();
 };
 
-// Range and bearing are computed once here: stages 4 and 6 need only those.
-struct PolarPoint {
-  float range;    // horizontal distance from the ground-frame origin, m
-  float bearing;  // degrees, positive to the left (atan2(y, x))
+// Points in polar ground coordinates, as parallel arrays (the loops over them
+// vectorise). Range and bearing are computed once, here: stages 4 and 6 need
+// nothing else.
+struct PolarPoints {
+  std::vector<float> range;    // horizontal distance from the ground-frame origin, m
+  std::vector<float> bearing;  // degrees, positive to the left (atan2(y, x))
+  std::size_t size() const { return range.size(); }
+  void resize(std::size_t n) {
+    range.resize(n);
+    bearing.resize(n);
+  }
+  void push_back(float r, float b) {
+    range.push_back(r);
+    bearing.push_back(b);
+  }
 };
 
 struct ExtractedGround {
-  std::vector<std::uint32_t> indices;  // into the input cloud (for colouring by stage)
-  std::vector<PolarPoint> polar;       // XYZ_P in polar ground coordinates
-  std::vector<PolarPoint> samplePolar; // XYZ_S in polar ground coordinates...
+  std::vector<std::uint32_t> indices;  // XYZ_P as indices into the input cloud (colouring by stage)
+  PolarPoints polar;                   // XYZ_P in polar ground coordinates
+  PolarPoints samplePolar;             // XYZ_S in polar ground coordinates...
   std::vector<float> sampleHeight;     // ...and height above the plane, m
 };
 
 ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::Vector3f>& sample,
                               const Eigen::Isometry3f& groundFromInput, const GroundExtractParams& p,
                               const CancelToken& cancel = {});
+
+// x, y (ground frame) -> range, bearing in degrees; vectorised.
+void toPolar(const float* x, const float* y, std::size_t n, float* range, float* bearing);
 
 }  // namespace orchard::trunks

@@ -68,6 +68,58 @@ void orient(Eigen::Vector3f& n, float& d, const Eigen::Vector3f& up) {
   }
 }
 
+// First and second moments of the points within thr of a plane, accumulated
+// without building an inlier list (one streaming pass; the mask is a multiply,
+// not a branch). Coordinates are taken relative to the plane's foot point so
+// the float products stay small before they reach the double sums.
+struct PlaneMoments {
+  double count = 0, sumSquaredResidual = 0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
+
+  bool fit(Eigen::Vector3f& normal, float& d) const {
+    if (count < 3) return false;
+    const Eigen::Vector3d mean = s / count;
+    const Eigen::Matrix3d cov = ss / count - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    if (es.info() != Eigen::Success || es.eigenvalues()(1) <= 1e-12 * std::max(1.0, es.eigenvalues()(2))) return false;
+    const Eigen::Vector3d n = es.eigenvectors().col(0);
+    normal = n.cast<float>();
+    d = static_cast<float>(-n.dot(mean + origin));
+    return true;
+  }
+};
+
+PlaneMoments inlierMoments(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3f& n, float d, float thr) {
+  PlaneMoments m;
+  const Eigen::Vector3f o = -d * n;
+  m.origin = o.cast<double>();
+  // Float partial sums over blocks of 4096 points, flushed to double.
+  double c = 0, r2 = 0, sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (std::size_t b = 0; b < pts.size(); b += 4096) {
+    float fc = 0, fr2 = 0, fx = 0, fy = 0, fz = 0, fxx = 0, fxy = 0, fxz = 0, fyy = 0, fyz = 0, fzz = 0;
+    const std::size_t e = std::min(pts.size(), b + 4096);
+    for (std::size_t i = b; i < e; ++i) {
+      const float x = pts[i].x() - o.x(), y = pts[i].y() - o.y(), z = pts[i].z() - o.z();
+      const float r = n.x() * x + n.y() * y + n.z() * z;
+      const float w = std::fabs(r) < thr ? 1.f : 0.f;
+      fc += w;
+      fr2 += w * r * r;
+      fx += w * x, fy += w * y, fz += w * z;
+      fxx += w * x * x, fxy += w * x * y, fxz += w * x * z;
+      fyy += w * y * y, fyz += w * y * z, fzz += w * z * z;
+    }
+    c += fc, r2 += fr2, sx += fx, sy += fy, sz += fz;
+    xx += fxx, xy += fxy, xz += fxz, yy += fyy, yz += fyz, zz += fzz;
+  }
+  m.count = c;
+  m.sumSquaredResidual = r2;
+  m.s = {sx, sy, sz};
+  m.ss << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return m;
+}
+
 }  // namespace
 
 GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const GroundPlaneParams& p,
@@ -114,35 +166,23 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
 
   GroundPlane plane;
   plane.iterations = p.iterations;
-  std::vector<Eigen::Vector3f> inliers;
   // Two refit rounds: the second uses the inliers of the refitted plane, which
   // removes the bias of the 3-point hypothesis.
-  for (int round = 0; round < (p.refit ? 2 : 1); ++round) {
-    inliers.clear();
-    for (const auto& q : sample)
-      if (std::fabs(bestN.dot(q) + bestD) < thr) inliers.push_back(q);
+  for (int round = 0; round < (p.refit ? 2 : 0); ++round) {
     cancel.check();
-    if (!p.refit) break;
+    const PlaneMoments m = inlierMoments(sample, bestN, bestD, thr);
     Eigen::Vector3f nn;
     float dd;
-    if (!fitPlaneLeastSquares(inliers, nn, dd)) break;
+    if (!m.fit(nn, dd)) break;
     bestN = nn;
     bestD = dd;
   }
   orient(bestN, bestD, up);
-  double sq = 0;
-  int count = 0;
-  for (const auto& q : sample) {
-    const float r = bestN.dot(q) + bestD;
-    if (std::fabs(r) < thr) {
-      sq += double(r) * r;
-      ++count;
-    }
-  }
+  const PlaneMoments support = inlierMoments(sample, bestN, bestD, thr);
   plane.normal = bestN;
   plane.d = bestD;
-  plane.sampleInliers = count;
-  plane.rms = count ? static_cast<float>(std::sqrt(sq / count)) : 0.f;
+  plane.sampleInliers = static_cast<int>(support.count);
+  plane.rms = support.count ? static_cast<float>(std::sqrt(support.sumSquaredResidual / support.count)) : 0.f;
   return plane;
 }
 

@@ -81,16 +81,16 @@ int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams&
   return filled;
 }
 
-std::vector<PolarImage> buildPolarImages(const std::vector<PolarPoint>& ground, double sensorHeight,
+std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double sensorHeight,
                                          const PolarParams& p, const CancelToken& cancel) {
   // The bearing span is that of the ground in view, aligned to theta_1 so that
   // every level's pixel boundaries fall on the coarse ones.
   float bmin = std::numeric_limits<float>::max(), bmax = -bmin;
   const float rmax = static_cast<float>(p.maxRange);
-  for (const auto& q : ground) {
-    if (q.range >= rmax) continue;
-    bmin = std::min(bmin, q.bearing);
-    bmax = std::max(bmax, q.bearing);
+  for (std::size_t k = 0; k < ground.size(); ++k) {
+    const float b = ground.range[k] < rmax ? ground.bearing[k] : NAN;
+    bmin = std::fmin(bmin, b);  // fmin/fmax skip the NaN of far points
+    bmax = std::fmax(bmax, b);
   }
   if (bmin > bmax) throw Error("polar images: no ground point within max_range");
   const double top = std::ceil(bmax / p.thetaCoarse + 1e-9) * p.thetaCoarse;
@@ -114,10 +114,10 @@ std::vector<PolarImage> buildPolarImages(const std::vector<PolarPoint>& ground, 
     const float topF = static_cast<float>(top);
     for (std::size_t k = 0; k < ground.size(); ++k) {
       if ((k & 0x3FFFF) == 0) cancel.check();
-      const PolarPoint& q = ground[k];
-      if (q.range >= rmax) continue;
-      const int row = g.rows - 1 - static_cast<int>(q.range * invMu);
-      const int col = static_cast<int>((topF - q.bearing) * invTheta);
+      const float range = ground.range[k];
+      if (range >= rmax) continue;
+      const int row = g.rows - 1 - static_cast<int>(range * invMu);
+      const int col = static_cast<int>((topF - ground.bearing[k]) * invTheta);
       if (row < 0 || col < 0 || col >= g.cols) continue;
       auto& c = im.counts.at<std::uint16_t>(row, col);
       if (c != 0xFFFF) ++c;

@@ -27,7 +27,7 @@ void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg);
 
 // sensorHeight is the sensor's height above the plane (stage 2), which sets how
 // fast the ground sampling thins out with range.
-std::vector<PolarImage> buildPolarImages(const std::vector<PolarPoint>& ground, double sensorHeight,
+std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double sensorHeight,
                                          const PolarParams& p, const CancelToken& cancel = {});
 
 // Hole tolerance, our addition to the paper (its images come from a denser,

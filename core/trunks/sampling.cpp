@@ -37,20 +37,26 @@ std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const Samplin
     return out;
   }
   // Knuth's selection sampling (Algorithm S): keep point i with probability
-  // (still needed) / (still available); exactly `want` points, uniformly.
+  // (still needed) / (still available); exactly `want` points, uniformly. The
+  // keep decision is applied without a branch (write always, advance by the
+  // decision): at ~45 % kept, a branch would mispredict half the time.
   Rng rng = Rng::stream(p.seed, 1);
-  std::size_t needed = want, available = valid;
-  for (std::size_t i = 0; i < pts.size() && needed > 0; ++i) {
-    if (!finite(pts[i])) continue;
+  out.resize(want + 1);
+  std::size_t kept = 0;
+  std::uint64_t needed = want, available = valid;
+  for (std::size_t i = 0; i < pts.size() && kept < want; ++i) {
     if ((i & 0xFFFF) == 0) cancel.check();
+    const Eigen::Vector3f& q = pts[i];
+    if (!finite(q)) continue;
     // Compare in 32-bit fixed point: accurate to 2^-32, far below sampling noise.
     const std::uint64_t u = rng.next() >> 32;
-    if (u * available < (static_cast<std::uint64_t>(needed) << 32)) {
-      out.push_back(pts[i]);
-      --needed;
-    }
+    const std::uint64_t keep = u * available < (needed << 32);
+    out[kept] = q;
+    kept += keep;
+    needed -= keep;
     --available;
   }
+  out.resize(kept);
   return out;
 }
 

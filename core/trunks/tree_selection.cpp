@@ -97,10 +97,10 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
   for (std::size_t i = 0; i < ground.samplePolar.size(); ++i) {
     if ((i & 0x3FFFF) == 0) cancel.check();
     if (aboveOnly && !(ground.sampleHeight[i] > tp)) continue;
-    const PolarPoint& q = ground.samplePolar[i];
-    if (!(q.range < maxR)) continue;
-    const int row = g.rows - 1 - static_cast<int>(q.range * invMu);
-    const int col = static_cast<int>((top - q.bearing) * invTheta);
+    const float range = ground.samplePolar.range[i];
+    if (!(range < maxR)) continue;
+    const int row = g.rows - 1 - static_cast<int>(range * invMu);
+    const int col = static_cast<int>((top - ground.samplePolar.bearing[i]) * invTheta);
     if (row < 0 || col < 0 || col >= g.cols) continue;
     out.density.at<float>(row, col) += 1.f;
   }

@@ -12,6 +12,10 @@ std::shared_ptr<const PointCloud> zedCloud() {
     OrchardSceneOptions o;
     o.layout = orchardLayout("plum-spring");
     o.seed = 11;
+    // The paper's ZED clouds have 777,600 points; a 1280x720 render loses sky
+    // and dropout pixels, so render finer and cut to exactly that many.
+    o.camera.width = 1440;
+    o.camera.height = 810;
     SyntheticFrame f = renderOrchard(o);
     // Keep exactly kZedPoints finite points, chosen at random (seeded), in order.
     PointCloud out;

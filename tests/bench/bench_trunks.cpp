@@ -68,7 +68,7 @@ void BM_OurStages1to3(benchmark::State& state) {
     const auto sample = trunks::randomSample(*cloud, sp);
     const auto plane = trunks::fitGroundPlane(sample, gp);
     const auto ground = trunks::extractGround(*cloud, sample, trunks::groundFromInput(plane, gp.frame), ep);
-    benchmark::DoNotOptimize(ground.polar.data());
+    benchmark::DoNotOptimize(ground.polar.range.data());
   }
 }
 BENCHMARK(BM_OurStages1to3)->Unit(benchmark::kMillisecond)->MinTime(2.0);

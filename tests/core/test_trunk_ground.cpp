@@ -128,8 +128,9 @@ TEST(GroundExtract, KeepsPointsWithinTpAndComputesPolarCoordinates) {
   const auto g = extractGround(c, c.points, Eigen::Isometry3f::Identity(), p);
   ASSERT_EQ(g.indices.size(), 3u);
   EXPECT_EQ(g.indices[2], 4u);
-  EXPECT_NEAR(g.polar[1].range, std::sqrt(18.f), 1e-4);
-  EXPECT_NEAR(g.polar[1].bearing, 45, 1e-3);
-  EXPECT_NEAR(g.polar[2].bearing, -90, 1e-3);
+  EXPECT_NEAR(g.polar.range[1], std::sqrt(18.f), 1e-4);
+  EXPECT_NEAR(g.polar.bearing[1], 45, 1e-3);
+  EXPECT_NEAR(g.polar.bearing[2], -90, 1e-3);
+  EXPECT_NEAR(g.samplePolar.bearing[0], 0, 1e-4);
   EXPECT_NEAR(g.sampleHeight[2], 0.4, 1e-6);
 }

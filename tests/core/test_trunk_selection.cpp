@@ -37,16 +37,16 @@ ExtractedGround scene(const Trunk& trunk, double wedgeBearing, double wedgeFrom)
     for (double r = 1; r <= 15; r += 0.03) {
       if (!std::isnan(front) && r > front) break;
       if (inWedge && r > wedgeFrom) break;
-      g.polar.push_back({static_cast<float>(r), static_cast<float>(b)});
+      g.polar.push_back(static_cast<float>(r), static_cast<float>(b));
       if (static_cast<int>(r * 100) % 7 == 0) {
-        g.samplePolar.push_back({static_cast<float>(r), static_cast<float>(b)});
+        g.samplePolar.push_back(static_cast<float>(r), static_cast<float>(b));
         g.sampleHeight.push_back(0.f);
       }
     }
     if (!std::isnan(front)) {
-      g.polar.push_back({static_cast<float>(front), static_cast<float>(b)});  // trunk base
+      g.polar.push_back(static_cast<float>(front), static_cast<float>(b));  // trunk base
       for (double z = 0.3; z < 2; z += 0.02) {
-        g.samplePolar.push_back({static_cast<float>(front), static_cast<float>(b)});
+        g.samplePolar.push_back(static_cast<float>(front), static_cast<float>(b));
         g.sampleHeight.push_back(static_cast<float>(z));
       }
     }

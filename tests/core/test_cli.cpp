@@ -1,0 +1,109 @@
+// The CLI binary end to end: synthesize, run, evaluate, and fail clearly.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <sys/wait.h>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#ifdef ORCHARD_CLI
+namespace {
+
+struct CliRun {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+CliRun cli(const std::string& args) {
+  const std::string cmd = std::string(ORCHARD_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string tmp(const std::string& name) { return ::testing::TempDir() + "/cli_" + name; }
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST(Cli, SynthRunEvalRoundTrip) {
+  const std::string cloud = tmp("scene.pcd"), gt = tmp("scene_gt.json"), out = tmp("results.json"), md = tmp("table.md");
+  CliRun r = cli("synth orchard --preset walnut-spring --seed 3 --width 640 --height-px 360 --out " + cloud + " --gt " + gt);
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = cli("trunks run " + cloud + " --gt " + gt + " --out " + out + " --metrics " + md + " --repeat 3 --seed 5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("| Precision |"), std::string::npos) << r.output;
+  const auto j = readJson(out);
+  ASSERT_EQ(j["frames"].size(), 1u);
+  const auto& f = j["frames"][0];
+  ASSERT_TRUE(f["detections"].is_array());
+  ASSERT_FALSE(f["detections"].empty());
+  for (const auto& d : f["detections"]) {
+    EXPECT_TRUE(d.contains("x") && d.contains("y") && d.contains("accepted") && d.contains("score"));
+  }
+  for (const char* stage : {"sampling", "ground", "extract", "polar", "concavity", "selection", "total"})
+    EXPECT_TRUE(f["timings_ms"].contains(stage)) << stage;
+  EXPECT_EQ(f["repeat"], 3);
+  EXPECT_EQ(j["seed"], 5);
+  EXPECT_EQ(j["params"]["seed"], 5);
+  EXPECT_TRUE(j["provenance"].contains("git_commit"));
+  EXPECT_EQ(j["provenance"]["inputs"].size(), 2u);
+  EXPECT_TRUE(j.contains("evaluation"));
+  std::ifstream table(md);
+  std::stringstream ss;
+  ss << table.rdbuf();
+  EXPECT_NE(ss.str().find("Number of tree"), std::string::npos);
+
+  // `eval` on the saved results gives the same table as the run.
+  const std::string md2 = tmp("table2.md");
+  r = cli("eval --results " + out + " --gt " + gt + " --metrics " + md2);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream table2(md2);
+  std::stringstream ss2;
+  ss2 << table2.rdbuf();
+  EXPECT_EQ(ss.str(), ss2.str());
+}
+
+TEST(Cli, ErrorsAreOneLineNamingTheFileOrKey) {
+  CliRun r = cli("trunks run /nonexistent/cloud.pcd");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("/nonexistent/cloud.pcd"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+
+  const std::string cloud = tmp("small.xyz");
+  std::ofstream(cloud) << "1 0 0\n2 0 0\n3 1 0\n";
+  r = cli("trunks run " + cloud + " --set t_p=9");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("t_p"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[0.01, 2]"), std::string::npos) << r.output;
+
+  r = cli("trunks run " + cloud + " --set nosuchkey=1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("nosuchkey"), std::string::npos) << r.output;
+
+  r = cli("trunks run " + cloud + " --gt /nonexistent/gt.json");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("/nonexistent/gt.json"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ParamsTableListsEveryKeyWithRange) {
+  const CliRun r = cli("params trunks");
+  ASSERT_EQ(r.status, 0);
+  for (const char* key : {"sample_size", "t_p", "mu_1", "theta_n", "k_o", "t_o", "seed"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key;
+  EXPECT_NE(r.output.find("[1000, 10000000]"), std::string::npos);
+  const CliRun j = cli("params trunks --json");
+  ASSERT_EQ(j.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(j.output)["params"]["k_o"], 11);
+}
+#endif
