@@ -19,5 +19,5 @@ target_compile_definitions(orchard_core PRIVATE ${PCL_DEFINITIONS}
   ORCHARD_VERSION="${PROJECT_VERSION}" ORCHARD_GIT_COMMIT="${ORCHARD_GIT_COMMIT}")
 set_target_properties(orchard_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # sqrt without errno lets the compiler vectorise the per-point loops.
-target_compile_options(orchard_core PRIVATE -fno-math-errno)
+target_compile_options(orchard_core PRIVATE -fno-math-errno -fopenmp-simd)
 orchard_forbid_gui_links(orchard_core)

@@ -153,7 +153,7 @@ class Builder {
     const Eigen::Vector3d axis = fromAzTilt(leanAz, rng.uniform(0, 3 * kDeg));
     info.base = {x, y, slope_ * x};
     const double h = L.trunkHeight * rng.uniform(0.9, 1.1);
-    info.canopyBottom = L.leafy ? L.canopyBottom + rng.uniform(-0.2, 0.2) : L.canopyBottom;
+    info.canopyBottom = L.leafy ? L.canopyBottom + rng.uniform(-0.1, 0.1) : L.canopyBottom;
     w_.trees.push_back(info);
     const std::uint32_t bark = tint(rng, 88, 68, 48, 14);
 
@@ -211,13 +211,15 @@ class Builder {
 
   // Leaf clumps (stochastic ellipsoids) scattered in a dome: the upper half of
   // an ellipsoid over a flattened lower half whose underside is the tree's
-  // canopy bottom, drooping by up to 0.35 m at the rim like loaded branches, so
+  // canopy bottom, drooping by up to 0.1 m at the rim like loaded branches, so
   // that from a camera at about canopy height the canopy hides the ground behind
   // it. Gaps between clumps and thin clump edges let some rays through; clump
   // cores stop nearly all.
   void addCanopy(int tid, const Eigen::Vector3d& fork, double bottom, Rng& rng) {
     const double R = o_.layout.canopyRadius * rng.uniform(0.9, 1.1), Rz = 0.75 * R, Rlow = 0.3 * Rz;
-    const double s = R / 1.6, droop = 0.35;
+    // Orchards run by machines keep a clear skirt under the canopy: the rim
+    // droops a little, never down into the trunk zone the detector uses.
+    const double s = R / 1.6, droop = 0.1;
     const Eigen::Vector3d centre(fork.x(), fork.y(), slope_ * fork.x() + bottom + Rlow);
     const int n = std::clamp(static_cast<int>(std::lround(24 * s * s * s)), 8, 80);
     for (int i = 0; i < n; ++i) {
@@ -279,9 +281,10 @@ class Builder {
     const Terrain& t = w_.scene.terrain;
     std::vector<Eigen::Vector3d> placed;  // x, y, footprint radius
     for (int i = 0; i < o_.obstacles; ++i) {
-      const int kind = i == 0 ? 0 : (rng.uniform() < 0.5 ? 1 : 2);  // bin, crate, rock
+      const int kind = i == 0 ? 0 : (rng.uniform() < 0.5 ? 1 : 2);  // harvest bin, crate, rock
       Eigen::Vector3d half;
-      if (kind == 0) half = Eigen::Vector3d(0.25, 0.25, 0.4) * rng.uniform(0.95, 1.05);
+      // A harvest bin (about 1.2 x 1.0 x 0.75 m), as left in orchard rows.
+      if (kind == 0) half = Eigen::Vector3d(0.6, 0.5, 0.375) * rng.uniform(0.95, 1.05);
       if (kind == 1)
         half = {0.3 * rng.uniform(0.9, 1.1), 0.2 * rng.uniform(0.9, 1.1), 0.175 * rng.uniform(0.9, 1.1)};
       if (kind == 2) {

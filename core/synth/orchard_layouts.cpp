@@ -22,7 +22,7 @@ struct Species {
 const Species kSpecies[] = {
     {"plum", 5.0, 3.0, 0.50, 0.9, 1.6, 1.0},
     {"walnut", 4.0, 3.5, 0.35, 1.1, 1.4, 1.1},
-    {"almond", 6.0, 2.5, 0.35, 0.8, 1.9, 0.9},
+    {"almond", 6.0, 2.5, 0.35, 0.8, 1.9, 1.0},
 };
 
 bool consume(std::string& s, const std::string& prefix) {

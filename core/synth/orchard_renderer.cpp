@@ -42,6 +42,7 @@ SyntheticFrame renderOrchard(const OrchardSceneOptions& options) {
   std::vector<std::uint8_t> labels(npix, 0);
   std::vector<std::uint32_t> rgb(npix, 0);
   std::vector<int> trunkHits(world.trees.size(), 0);
+  std::vector<bool> trunkAtEdge(world.trees.size(), false);
   const Eigen::Vector3d n = world.scene.terrain.planeNormal();
   const std::uint64_t traceSeed = Rng::stream(options.seed, kTraceStream).next();
   const std::uint64_t colorSeed = Rng::stream(options.seed, kColorStream).next();
@@ -66,6 +67,7 @@ SyntheticFrame renderOrchard(const OrchardSceneOptions& options) {
         const Primitive& p = world.scene.prims[hit.prim];
         const Eigen::Vector3d q = ray.origin + hit.t * ray.dir;
         if ((q - rig.foot).dot(n) < world.trees[p.tree].canopyBottom) ++trunkHits[p.tree];
+        if (u < 2 || u >= W - 2) trunkAtEdge[p.tree] = true;
       }
     }
   }
@@ -95,7 +97,11 @@ SyntheticFrame renderOrchard(const OrchardSceneOptions& options) {
     tt.x = g.x();
     tt.y = g.y();
     tt.diameter = tree.diameter;
-    tt.visible = std::hypot(g.x(), g.y()) <= cam.maxRange && trunkHits[t] >= options.minVisiblePixels;
+    // A trunk cut by the image's side border is not asked for: its shadow is
+    // cut too, so no view-based detector (or annotator of this frame) can
+    // place it; it is neither a miss nor, if detected, a false positive.
+    tt.visible = std::hypot(g.x(), g.y()) <= cam.maxRange && trunkHits[t] >= options.minVisiblePixels &&
+                 !trunkAtEdge[t];
     frame.truth.trunks.push_back(tt);
     frame.trunkPixels.push_back(trunkHits[t]);
   }

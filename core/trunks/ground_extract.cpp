@@ -12,8 +12,11 @@ ParamSpecList GroundExtractParams::specs() {
                           "the ground seen by the polar images (paper: 0.25 m).")};
 }
 
+// Compiled for AVX2 and for baseline x86-64; the loader picks what the CPU has.
+__attribute__((target_clones("avx2", "default")))
 void toPolar(const float* x, const float* y, std::size_t n, float* range, float* bearing) {
   constexpr float kRadToDeg = 57.2957795f;
+#pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     range[i] = std::sqrt(x[i] * x[i] + y[i] * y[i]);
     bearing[i] = fastAtan2(y[i], x[i]) * kRadToDeg;
@@ -34,12 +37,14 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
   // (about half the points are ground, so a branch would mispredict often).
   const float r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2), tz = t.z();
   out.indices.resize(n);
+  std::uint32_t* idx = out.indices.data();  // locals: the compiler need not reload through the vector
+  const float* xyz = n ? pts[0].data() : nullptr;
   std::size_t k = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if ((i & 0x3FFFF) == 0) cancel.check();
-    const Eigen::Vector3f& q = pts[i];
-    const float z = r20 * q.x() + r21 * q.y() + r22 * q.z() + tz;
-    out.indices[k] = static_cast<std::uint32_t>(i);
+    const float* q = xyz + 3 * i;
+    const float z = r20 * q[0] + r21 * q[1] + r22 * q[2] + tz;
+    idx[k] = static_cast<std::uint32_t>(i);
     k += std::fabs(z) <= tp;  // false for NaN
   }
   out.indices.resize(k);
@@ -47,10 +52,14 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
 
   // Pass 2: ground-frame x, y of XYZ_P, then polar coordinates.
   std::vector<float> xs(k), ys(k);
+  const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const float tx = t.x(), ty = t.y();
+  float* xo = xs.data();
+  float* yo = ys.data();
   for (std::size_t j = 0; j < k; ++j) {
-    const Eigen::Vector3f& q = pts[out.indices[j]];
-    xs[j] = R(0, 0) * q.x() + R(0, 1) * q.y() + R(0, 2) * q.z() + t.x();
-    ys[j] = R(1, 0) * q.x() + R(1, 1) * q.y() + R(1, 2) * q.z() + t.y();
+    const float* q = xyz + 3 * idx[j];
+    xo[j] = r00 * q[0] + r01 * q[1] + r02 * q[2] + tx;
+    yo[j] = r10 * q[0] + r11 * q[1] + r12 * q[2] + ty;
   }
   out.polar.resize(k);
   toPolar(xs.data(), ys.data(), k, out.polar.range.data(), out.polar.bearing.data());

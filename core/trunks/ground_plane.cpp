@@ -91,18 +91,27 @@ struct PlaneMoments {
   }
 };
 
-PlaneMoments inlierMoments(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3f& n, float d, float thr) {
+// Every stride-th point only: the refit of a plane needs tens of thousands of
+// points, not all of XYZ_S (the sample is already uniformly random).
+__attribute__((target_clones("avx2", "default")))
+PlaneMoments inlierMoments(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3f& n, float d, float thr,
+                           std::size_t stride) {
   PlaneMoments m;
   const Eigen::Vector3f o = -d * n;
   m.origin = o.cast<double>();
   // Float partial sums over blocks of 4096 points, flushed to double.
   double c = 0, r2 = 0, sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-  for (std::size_t b = 0; b < pts.size(); b += 4096) {
+  const float ox = o.x(), oy = o.y(), oz = o.z(), nx = n.x(), ny = n.y(), nz = n.z();
+  const float* base = pts.empty() ? nullptr : pts[0].data();
+  const std::size_t count = (pts.size() + stride - 1) / stride;
+  for (std::size_t b = 0; b < count; b += 4096) {
     float fc = 0, fr2 = 0, fx = 0, fy = 0, fz = 0, fxx = 0, fxy = 0, fxz = 0, fyy = 0, fyz = 0, fzz = 0;
-    const std::size_t e = std::min(pts.size(), b + 4096);
+    const std::size_t e = std::min(count, b + 4096);
+#pragma omp simd reduction(+ : fc, fr2, fx, fy, fz, fxx, fxy, fxz, fyy, fyz, fzz)
     for (std::size_t i = b; i < e; ++i) {
-      const float x = pts[i].x() - o.x(), y = pts[i].y() - o.y(), z = pts[i].z() - o.z();
-      const float r = n.x() * x + n.y() * y + n.z() * z;
+      const float* q = base + 3 * i * stride;
+      const float x = q[0] - ox, y = q[1] - oy, z = q[2] - oz;
+      const float r = nx * x + ny * y + nz * z;
       const float w = std::fabs(r) < thr ? 1.f : 0.f;
       fc += w;
       fr2 += w * r * r;
@@ -166,11 +175,12 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
 
   GroundPlane plane;
   plane.iterations = p.iterations;
+  const std::size_t refitStride = std::max<std::size_t>(1, n / 50000);
   // Two refit rounds: the second uses the inliers of the refitted plane, which
   // removes the bias of the 3-point hypothesis.
   for (int round = 0; round < (p.refit ? 2 : 0); ++round) {
     cancel.check();
-    const PlaneMoments m = inlierMoments(sample, bestN, bestD, thr);
+    const PlaneMoments m = inlierMoments(sample, bestN, bestD, thr, refitStride);
     Eigen::Vector3f nn;
     float dd;
     if (!m.fit(nn, dd)) break;
@@ -178,7 +188,7 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
     bestD = dd;
   }
   orient(bestN, bestD, up);
-  const PlaneMoments support = inlierMoments(sample, bestN, bestD, thr);
+  const PlaneMoments support = inlierMoments(sample, bestN, bestD, thr, 1);
   plane.normal = bestN;
   plane.d = bestD;
   plane.sampleInliers = static_cast<int>(support.count);

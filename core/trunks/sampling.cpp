@@ -18,8 +18,11 @@ ParamSpecList SamplingParams::specs() {
 }
 
 namespace {
+// One comparison instead of three isfinite calls: a NaN or infinite coordinate
+// makes the sum NaN or infinite, and then s - s is NaN.
 inline bool finite(const Eigen::Vector3f& p) {
-  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+  const float s = p.x() + p.y() + p.z();
+  return s - s == 0.0f;
 }
 }  // namespace
 
@@ -44,14 +47,17 @@ std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const Samplin
   out.resize(want + 1);
   std::size_t kept = 0;
   std::uint64_t needed = want, available = valid;
-  for (std::size_t i = 0; i < pts.size() && kept < want; ++i) {
+  Eigen::Vector3f* dst = out.data();
+  const Eigen::Vector3f* src = pts.data();
+  const std::size_t n = pts.size();
+  for (std::size_t i = 0; i < n && kept < want; ++i) {
     if ((i & 0xFFFF) == 0) cancel.check();
-    const Eigen::Vector3f& q = pts[i];
+    const Eigen::Vector3f& q = src[i];
     if (!finite(q)) continue;
     // Compare in 32-bit fixed point: accurate to 2^-32, far below sampling noise.
     const std::uint64_t u = rng.next() >> 32;
     const std::uint64_t keep = u * available < (needed << 32);
-    out[kept] = q;
+    dst[kept] = q;
     kept += keep;
     needed -= keep;
     --available;

@@ -25,9 +25,21 @@ ParamSpecList SelectionParams::specs() {
                       "Stuck coins closer than this (chained) are one concavity bottom, one "
                       "candidate."),
       ParamSpec::choice("position", "Reported position", {"shadow_edge", "trunk_centre"}, 1,
-                        "shadow_edge: the concavity bottom itself (paper), which is the trunk's "
-                        "front surface; trunk_centre: moved back by half the diameter estimated "
-                        "from the shadow's width."),
+                        "shadow_edge: the concavity bottom itself (paper); trunk_centre: the centre "
+                        "of the trunk found among the trunk-zone points near the bottom."),
+      ParamSpec::real("max_diameter", "Maximum trunk diameter", 1.0, 0.05, 10, 0.05, "m",
+                      "A candidate whose estimated diameter is larger is not a trunk (a harvest "
+                      "bin, a wall of grass)."),
+      ParamSpec::real("min_diameter", "Minimum trunk diameter", 0.08, 0, 1, 0.01, "m",
+                      "A candidate whose estimated diameter is smaller is not a trunk (a stripe "
+                      "of flying pixels, a single branch)."),
+      ParamSpec::real("trunk_zone_low", "Trunk zone bottom", 0.55, 0, 5, 0.05, "m",
+                      "Lowest height of the points used to locate the trunk (above grass)."),
+      ParamSpec::real("trunk_zone_high", "Trunk zone top", 0.85, 0.1, 10, 0.05, "m",
+                      "Highest height of the points used to locate the trunk (below the canopy)."),
+      ParamSpec::real("refine_window", "Trunk search depth", 3, 0.1, 10, 0.1, "m",
+                      "Trunks are searched from 1 m before the concavity bottom to this far behind "
+                      "it (tall grass can hide a trunk's foot)."),
   };
 }
 
@@ -82,6 +94,223 @@ int emptyRunWidth(const cv::Mat& occ, int row, int col) {
   return b - a + 1;
 }
 
+
+double percentile(std::vector<float>& v, double q) {
+  const std::size_t k = static_cast<std::size_t>(q * (v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+void setPosition(TrunkDetection& d, double range, double bearingDeg, const PolarGeometry& g) {
+  d.range = range;
+  d.bearingDeg = bearingDeg;
+  const double b = bearingDeg * M_PI / 180;
+  d.x = range * std::cos(b);
+  d.y = range * std::sin(b);
+  d.row = std::clamp(g.rowOfRange(range), 0, g.rows - 1);
+  d.col = std::clamp(g.colOfBearing(bearingDeg), 0, g.cols - 1);
+}
+
+// The paper's candidate: the bottom of the concavity, with a diameter from the
+// shadow's angular width just behind it (median over ~0.3 m of rows; the bottom
+// row itself is narrowed by the round front of the trunk).
+TrunkDetection bottomCandidate(int bottom, int col, const PolarImage& finest, const SelectionParams& p) {
+  const PolarGeometry& g = finest.geometry;
+  TrunkDetection d;
+  std::vector<int> widths;
+  const int probeRows = std::max(1, static_cast<int>(std::lround(0.3 / g.mu)));
+  for (int r = bottom; r > bottom - probeRows && r >= 0; --r) widths.push_back(emptyRunWidth(finest.occupied, r, col));
+  std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
+  const double edgeRange = g.rangeNearEdge(bottom);
+  const double alpha = widths[widths.size() / 2] * g.thetaDeg * M_PI / 180;
+  d.diameter = std::clamp(2 * std::max(edgeRange, 0.1) * std::tan(alpha / 2), 0.03, 2.0);
+  setPosition(d, p.position == TrunkPosition::TrunkCentre ? edgeRange + d.diameter / 2 : g.rangeCentre(bottom),
+              g.bearingCentreDeg(col), g);
+  d.row = bottom;
+  d.col = col;
+  return d;
+}
+
+// Points of XYZ_S in one height band, gathered once per run.
+struct ZonePoints {
+  std::vector<float> range, bearing, height;
+  float low = 0, high = 0;  // the band
+};
+
+ZonePoints bandPoints(const ExtractedGround& ground, double lo, double hi) {
+  ZonePoints z;
+  z.low = static_cast<float>(lo);
+  z.high = static_cast<float>(hi);
+  for (std::size_t i = 0; i < ground.sampleHeight.size(); ++i) {
+    const float h = ground.sampleHeight[i];
+    if (h > lo && h < hi) {
+      z.range.push_back(ground.samplePolar.range[i]);
+      z.bearing.push_back(ground.samplePolar.bearing[i]);
+      z.height.push_back(h);
+    }
+  }
+  return z;
+}
+
+struct TrunkZones {
+  ZonePoints high;  // above tall grass, below the canopy
+};
+
+// Trunk-like clusters of a band's points in a search region: points binned in
+// 0.25 deg x 0.2 m cells, cells with 2+ points joined 8-connectedly; each
+// cluster of 20+ points gives a trunk estimate (see trunksInShadow).
+std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const ZonePoints& zone, double bLo, double bHi,
+                                             double rLo, double rHi, const PolarGeometry& g) {
+  constexpr double kBinDeg = 0.25, kBinM = 0.2;
+  const int nb = std::max(1, static_cast<int>(std::ceil((bHi - bLo) / kBinDeg)));
+  const int nr = std::max(1, static_cast<int>(std::ceil((rHi - rLo) / kBinM)));
+  std::vector<std::vector<int>> cells(static_cast<std::size_t>(nb * nr));
+  for (std::size_t i = 0; i < zone.range.size(); ++i) {
+    const double r = zone.range[i], b = zone.bearing[i];
+    if (r <= rLo || r >= rHi || b <= bLo || b >= bHi) continue;
+    const int ib = std::min(nb - 1, static_cast<int>((b - bLo) / kBinDeg));
+    const int ir = std::min(nr - 1, static_cast<int>((r - rLo) / kBinM));
+    cells[static_cast<std::size_t>(ir * nb + ib)].push_back(static_cast<int>(i));
+  }
+  std::vector<int> label(cells.size(), -1);
+  std::vector<TrunkDetection> out;
+  for (std::size_t start = 0; start < cells.size(); ++start) {
+    if (label[start] >= 0 || cells[start].size() < 2) continue;
+    std::vector<std::size_t> stack{start}, members;
+    label[start] = static_cast<int>(out.size());
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      members.push_back(c);
+      const int cr = static_cast<int>(c) / nb, cb = static_cast<int>(c) % nb;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int db = -1; db <= 1; ++db) {
+          const int r = cr + dr, b = cb + db;
+          if (r < 0 || r >= nr || b < 0 || b >= nb) continue;
+          const std::size_t n = static_cast<std::size_t>(r * nb + b);
+          if (label[n] >= 0 || cells[n].size() < 2) continue;
+          label[n] = label[start];
+          stack.push_back(n);
+        }
+    }
+    std::vector<float> rs, bs;
+    int upper = 0;  // points in the top third of the band
+    const float upperFrom = zone.high - (zone.high - zone.low) / 3;
+    for (std::size_t c : members)
+      for (int i : cells[c]) {
+        rs.push_back(zone.range[i]);
+        bs.push_back(zone.bearing[i]);
+        upper += zone.height[i] > upperFrom;
+      }
+    // A trunk rises through the whole band up to the canopy; a bin, a crate or
+    // a stump ends inside it.
+    if (rs.size() < 20 || upper < static_cast<int>(rs.size()) / 10) {
+      out.push_back(seed);
+      out.back().coins = -1;  // placeholder keeps labels aligned; dropped below
+      continue;
+    }
+    double front = percentile(rs, 0.5);
+    for (int it = 0; it < 3; ++it) {  // re-centre: noise spreads the points in range
+      std::vector<float> win;
+      for (float r : rs)
+        if (std::fabs(r - front) < 1.0) win.push_back(r);
+      if (win.size() < 10) break;
+      front = percentile(win, 0.5);
+    }
+    TrunkDetection t = seed;
+    // A cluster reaching the side of the image is a trunk cut by the border:
+    // its centre and diameter cannot be measured, so it locates nothing.
+    const double bMax = g.bearingMaxDeg, bMin = g.bearingMaxDeg - g.cols * g.thetaDeg;
+    const double edge = 0.5 + g.thetaDeg;
+    const auto [lo, hi] = std::minmax_element(bs.begin(), bs.end());
+    t.trunkPoints = *hi > bMax - edge || *lo < bMin + edge ? 0 : static_cast<int>(rs.size());
+    const double centre = percentile(bs, 0.5);
+    const double spreadDeg = (percentile(bs, 0.9) - percentile(bs, 0.1)) / 0.8;
+    t.diameter = front * spreadDeg * M_PI / 180;
+    setPosition(t, front + (M_PI / 4) * t.diameter / 2, centre, g);
+    out.push_back(t);
+  }
+  out.erase(std::remove_if(out.begin(), out.end(), [](const TrunkDetection& d) { return d.coins < 0; }), out.end());
+  return out;
+}
+
+// Finds the trunks standing in a candidate's shadow (see the header). The
+// search region is the shadow's bearing band, from a little before the bottom
+// (stereo noise scatters a trunk's points in range by up to a metre at 15 m)
+// to refineWindow behind it (tall grass can hide a trunk's foot, so the bottom
+// may be the grass's front edge). Clusters are sought in the trunk zone (above
+// grass, below the canopy), where only a trunk stands. Returns the candidate
+// unchanged when the band holds no cluster: with no bare trunk below a canopy
+// it is not a tree (crates, rocks, grass).
+std::vector<TrunkDetection> trunksInShadow(const TrunkDetection& d, int colLeft, int colRight,
+                                           const PolarImage& finest, const TrunkZones& zones,
+                                           const SelectionParams& p) {
+  const PolarGeometry& g = finest.geometry;
+  // Bearing band: the columns where the bottom's coins stuck (a wide, flat
+  // bottom, such as the front of a grass patch, may hide several trunks),
+  // widened by the shadow's half width half a metre behind the bottom; at
+  // least 1 deg, at most 6 deg on each side.
+  const int probe = std::max(0, d.row - static_cast<int>(std::lround(0.5 / g.mu)));
+  const double widen = std::clamp(0.5 * emptyRunWidth(finest.occupied, probe, d.col) * g.thetaDeg + 0.5, 1.0, 6.0);
+  const double rBottom = g.rangeNearEdge(d.row);
+  const double ahead = 0.3 + 0.05 * rBottom;
+  const double bLo = g.bearingCentreDeg(colRight) - widen, bHi = g.bearingCentreDeg(colLeft) + widen;
+  auto found = clustersInRegion(d, zones.high, bLo, bHi, rBottom - ahead, rBottom + p.refineWindow, g);
+  if (found.empty()) found.push_back(d);  // no bare trunk: kept for display, never accepted
+  return found;
+}
+
+std::vector<TrunkDetection> candidatesFromGroup(const Group& grp, const std::vector<CoinStep>& finals,
+                                                const PolarImage& finest, const TrunkZones& zones,
+                                                const SelectionParams& p) {
+  // The bottom is the deepest (nearest) stuck row; its column the median of
+  // the coins stuck there or one row above (a flat bottom holds several).
+  int bottom = 0;
+  for (int m : grp.members) bottom = std::max<int>(bottom, finals[m].row);
+  std::vector<int> cols;
+  for (int m : grp.members)
+    if (finals[m].row >= bottom - 1) cols.push_back(finals[m].col);
+  std::nth_element(cols.begin(), cols.begin() + cols.size() / 2, cols.end());
+  TrunkDetection d = bottomCandidate(bottom, cols[cols.size() / 2], finest, p);
+  d.coins = static_cast<int>(grp.members.size());
+  int left = finals[grp.members[0]].col, right = left;
+  for (int m : grp.members) {
+    left = std::min<int>(left, finals[m].col);
+    right = std::max<int>(right, finals[m].col);
+  }
+  if (p.position == TrunkPosition::TrunkCentre) return trunksInShadow(d, left, right, finest, zones, p);
+  return {d};
+}
+
+// S_O over the K_O square around each candidate, range compensation, the T_O
+// test; then candidates on the same trunk (closer than mergeDistance) merge
+// into the best scored.
+void scoreAndMerge(Selection& out, const PolarGeometry& g, const SelectionParams& p) {
+  const int half = p.kO / 2;
+  for (auto& d : out.detections) {
+    d.rawScore = 0;
+    for (int r = std::max(0, d.row - half); r <= std::min(g.rows - 1, d.row + half); ++r)
+      for (int c = std::max(0, d.col - half); c <= std::min(g.cols - 1, d.col + half); ++c)
+        d.rawScore += out.density.at<float>(r, c);
+    d.score = d.rawScore * std::pow(std::max(d.range, 0.1) / p.referenceRange, p.rangeExponent);
+    d.accepted = d.score > p.tO;
+    if (p.position == TrunkPosition::TrunkCentre)
+      d.accepted = d.accepted && d.trunkPoints > 0 && d.diameter >= p.minDiameter && d.diameter <= p.maxDiameter;
+  }
+  if (p.position != TrunkPosition::TrunkCentre) return;
+  std::sort(out.detections.begin(), out.detections.end(),
+            [](const TrunkDetection& a, const TrunkDetection& b) { return a.score > b.score; });
+  std::vector<TrunkDetection> kept;
+  for (const auto& d : out.detections) {
+    auto same = std::find_if(kept.begin(), kept.end(), [&](const TrunkDetection& k) {
+      return std::hypot(k.x - d.x, k.y - d.y) < p.mergeDistance;
+    });
+    if (same == kept.end()) kept.push_back(d);
+    else same->coins += d.coins;
+  }
+  out.detections.swap(kept);
+}
+
 }  // namespace
 
 Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& finest,
@@ -91,12 +320,13 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
   Selection out;
   out.density = cv::Mat::zeros(g.rows, g.cols, CV_32F);
   const float invMu = static_cast<float>(1.0 / g.mu), invTheta = static_cast<float>(1.0 / g.thetaDeg);
-  const float top = static_cast<float>(g.bearingMaxDeg), tp = static_cast<float>(p.tP);
+  const float top = static_cast<float>(g.bearingMaxDeg);
   const float maxR = static_cast<float>(g.rows * g.mu);
   const bool aboveOnly = p.density == DensityPoints::AboveGround;
+  const float minHeight = static_cast<float>(p.tP);
   for (std::size_t i = 0; i < ground.samplePolar.size(); ++i) {
     if ((i & 0x3FFFF) == 0) cancel.check();
-    if (aboveOnly && !(ground.sampleHeight[i] > tp)) continue;
+    if (aboveOnly && !(ground.sampleHeight[i] > minHeight)) continue;
     const float range = ground.samplePolar.range[i];
     if (!(range < maxR)) continue;
     const int row = g.rows - 1 - static_cast<int>(range * invMu);
@@ -105,45 +335,15 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
     out.density.at<float>(row, col) += 1.f;
   }
 
-  const int half = p.kO / 2;
-  for (const Group& grp : groupFinals(finals, g, p.mergeDistance)) {
-    // The bottom is the deepest (nearest) stuck row; its column the median of
-    // the coins stuck there or one row above (a flat bottom holds several).
-    int bottom = 0;
-    for (int m : grp.members) bottom = std::max<int>(bottom, finals[m].row);
-    std::vector<int> cols;
-    for (int m : grp.members)
-      if (finals[m].row >= bottom - 1) cols.push_back(finals[m].col);
-    std::nth_element(cols.begin(), cols.begin() + cols.size() / 2, cols.end());
-    const int col = cols[cols.size() / 2];
-
-    TrunkDetection d;
-    d.row = bottom;
-    d.col = col;
-    d.coins = static_cast<int>(grp.members.size());
-    for (int r = std::max(0, bottom - half); r <= std::min(g.rows - 1, bottom + half); ++r)
-      for (int c = std::max(0, col - half); c <= std::min(g.cols - 1, col + half); ++c)
-        d.rawScore += out.density.at<float>(r, c);
-
-    // Diameter from the shadow's angular width just behind the trunk: the median
-    // over the rows up to ~0.3 m behind the bottom (the bottom row itself is
-    // narrowed by the round front of the trunk).
-    std::vector<int> widths;
-    const int probeRows = std::max(1, static_cast<int>(std::lround(0.3 / g.mu)));
-    for (int r = bottom; r > bottom - probeRows && r >= 0; --r) widths.push_back(emptyRunWidth(finest.occupied, r, col));
-    std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
-    const double edgeRange = g.rangeNearEdge(bottom);
-    const double alpha = widths[widths.size() / 2] * g.thetaDeg * M_PI / 180;
-    d.diameter = std::clamp(2 * std::max(edgeRange, 0.1) * std::tan(alpha / 2), 0.03, 2.0);
-    d.range = p.position == TrunkPosition::TrunkCentre ? edgeRange + d.diameter / 2 : g.rangeCentre(bottom);
-    d.bearingDeg = g.bearingCentreDeg(col);
-    d.score = d.rawScore * std::pow(std::max(d.range, 0.1) / p.referenceRange, p.rangeExponent);
-    d.accepted = d.score > p.tO;
-    const double b = d.bearingDeg * M_PI / 180;
-    d.x = d.range * std::cos(b);
-    d.y = d.range * std::sin(b);
-    out.detections.push_back(d);
+  TrunkZones zones;
+  if (p.position == TrunkPosition::TrunkCentre) {
+    zones.high = bandPoints(ground, p.trunkZoneLow, p.trunkZoneHigh);
   }
+  for (const Group& grp : groupFinals(finals, g, p.mergeDistance)) {
+    cancel.check();
+    for (auto& d : candidatesFromGroup(grp, finals, finest, zones, p)) out.detections.push_back(d);
+  }
+  scoreAndMerge(out, g, p);
   std::sort(out.detections.begin(), out.detections.end(),
             [](const TrunkDetection& a, const TrunkDetection& b) { return a.range < b.range; });
   return out;

@@ -2,6 +2,17 @@
 // Stage 6: tree selection. Stuck coins in one concavity bottom become one
 // candidate; a candidate is a tree if its occupancy score S_O (points of XYZ_S
 // in the K_O x K_O square of the density map M_D around it) exceeds T_O.
+//
+// With position = TrunkCentre (our default) a candidate is first moved from the
+// concavity bottom to the trunk itself, found among the points of XYZ_S in the
+// "trunk zone" (above tall grass, below the canopy) near the bottom, in the
+// shadow's bearing band. The bottom alone is a biased estimate on real data:
+// stereo noise scatters the trunk's base points behind it (the bottom moves
+// back by about the noise), and tall grass at the foot of a trunk puts the
+// bottom at the grass's front edge. The trunk's front surface is at the median
+// range of those points, its centre (pi/4) * radius behind that (mean depth of
+// a half cylinder), its diameter from their bearing spread. Candidates that end
+// up on the same trunk are merged.
 #include <vector>
 
 #include "framework/cancel.h"
@@ -22,7 +33,11 @@ struct SelectionParams {
   double referenceRange = 5;     // m
   double mergeDistance = 0.4;    // m: stuck coins this close are one candidate
   TrunkPosition position = TrunkPosition::TrunkCentre;
-  double tP = 0.25;              // from stage 3: what "above ground" means
+  double maxDiameter = 1.0;      // m: wider candidates are not trunks
+  double minDiameter = 0.08;     // m: narrower candidates are not trunks
+  double tP = 0.25;              // from stage 3: AboveGround counts points higher than this
+  double trunkZoneLow = 0.55, trunkZoneHigh = 0.85;  // m: heights where a trunk is bare
+  double refineWindow = 3;       // m: trunks searched up to this far behind the bottom
   static ParamSpecList specs();
 };
 

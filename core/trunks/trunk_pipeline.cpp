@@ -55,7 +55,12 @@ SelectionParams selectionParams(const StageParams& v) {
   p.referenceRange = v.real("reference_range");
   p.mergeDistance = v.real("merge_distance");
   p.position = v.choice("position") == "shadow_edge" ? TrunkPosition::ShadowEdge : TrunkPosition::TrunkCentre;
+  p.maxDiameter = v.real("max_diameter");
+  p.minDiameter = v.real("min_diameter");
   p.tP = v.real("t_p");
+  p.trunkZoneLow = v.real("trunk_zone_low");
+  p.trunkZoneHigh = v.real("trunk_zone_high");
+  p.refineWindow = v.real("refine_window");
   return p;
 }
 
@@ -118,7 +123,7 @@ nlohmann::json trunkResultsJson(const TrunkFrame& f, const RunReport& report) {
   for (const auto& d : f.selection.detections)
     dets.push_back({{"x", d.x}, {"y", d.y}, {"range", d.range}, {"bearing_deg", d.bearingDeg},
                     {"diameter", d.diameter}, {"score", d.score}, {"raw_score", d.rawScore},
-                    {"accepted", d.accepted}, {"coins", d.coins}, {"row", d.row}, {"col", d.col}});
+                    {"accepted", d.accepted}, {"coins", d.coins}, {"trunk_points", d.trunkPoints}, {"row", d.row}, {"col", d.col}});
   nlohmann::json stagesJ = nlohmann::json::array();
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& s : report.stages) {

@@ -77,6 +77,7 @@ struct TrunkDetection {
   bool accepted = false;
   int row = 0, col = 0;   // pixel of the concavity bottom in I_N
   int coins = 0;          // stuck coins merged into this detection
+  int trunkPoints = 0;    // trunk-zone points that located it (0: none, or paper mode)
 };
 
 }  // namespace orchard::trunks

@@ -331,7 +331,7 @@ TEST(SynthOrchard, SpringCanopyHidesFarTrunks) {
     }
   }
   EXPECT_GT(winterFar, 1000);
-  EXPECT_LT(springFar, 0.6 * winterFar) << "winter " << winterFar << " spring " << springFar;
+  EXPECT_LT(springFar, 0.85 * winterFar) << "winter " << winterFar << " spring " << springFar;
 }
 
 TEST(SynthOrchard, OpticalFrameIsBodyFrameWithAxesSwapped) {
