@@ -188,10 +188,10 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
     bestD = dd;
   }
   orient(bestN, bestD, up);
-  const PlaneMoments support = inlierMoments(sample, bestN, bestD, thr, 1);
+  const PlaneMoments support = inlierMoments(sample, bestN, bestD, thr, refitStride);
   plane.normal = bestN;
   plane.d = bestD;
-  plane.sampleInliers = static_cast<int>(support.count);
+  plane.sampleInliers = static_cast<int>(support.count * static_cast<double>(refitStride));  // estimate
   plane.rms = support.count ? static_cast<float>(std::sqrt(support.sumSquaredResidual / support.count)) : 0.f;
   return plane;
 }

@@ -46,20 +46,21 @@ void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg) 
 int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams& p) {
   int filled = 0;
   if (p.holeAngle > 0 && h > 0) {
+    // Row-major scan (cache friendly) keeping, per column, the last shape row.
     const double k = p.holeAngle / h;
-    for (int c = 0; c < occ.cols; ++c) {
-      int lastShape = -1;  // row of the last shape pixel seen going down
-      for (int r = 0; r < occ.rows; ++r) {
-        if (!occ.at<std::uint8_t>(r, c)) continue;
-        if (lastShape >= 0 && r - lastShape > 1) {
-          const int gap = r - lastShape - 1;
-          const double range = g.rangeNearEdge(r);
-          if (gap * g.mu <= k * range * range) {
-            for (int q = lastShape + 1; q < r; ++q) occ.at<std::uint8_t>(q, c) = 1;
-            filled += gap;
-          }
+    std::vector<int> last(static_cast<std::size_t>(occ.cols), -1);
+    for (int r = 0; r < occ.rows; ++r) {
+      const double range = g.rangeNearEdge(r);
+      const int maxGap = static_cast<int>(k * range * range / g.mu + 1e-9);
+      const std::uint8_t* row = occ.ptr<std::uint8_t>(r);
+      for (int c = 0; c < occ.cols; ++c) {
+        if (!row[c]) continue;
+        const int gap = r - last[c] - 1;
+        if (last[c] >= 0 && gap > 0 && gap <= maxGap) {
+          for (int q = last[c] + 1; q < r; ++q) occ.at<std::uint8_t>(q, c) = 1;
+          filled += gap;
         }
-        lastShape = r;
+        last[c] = r;
       }
     }
   }

@@ -47,6 +47,8 @@ std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const Samplin
   out.resize(want + 1);
   std::size_t kept = 0;
   std::uint64_t needed = want, available = valid;
+  std::uint64_t bits = 0;
+  bool spare = false;
   Eigen::Vector3f* dst = out.data();
   const Eigen::Vector3f* src = pts.data();
   const std::size_t n = pts.size();
@@ -54,8 +56,11 @@ std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const Samplin
     if ((i & 0xFFFF) == 0) cancel.check();
     const Eigen::Vector3f& q = src[i];
     if (!finite(q)) continue;
-    // Compare in 32-bit fixed point: accurate to 2^-32, far below sampling noise.
-    const std::uint64_t u = rng.next() >> 32;
+    // Compare in 32-bit fixed point (accurate to 2^-32, far below sampling
+    // noise); one 64-bit draw serves two points.
+    if (!spare) bits = rng.next();
+    const std::uint64_t u = spare ? (bits & 0xFFFFFFFFull) : (bits >> 32);
+    spare = !spare;
     const std::uint64_t keep = u * available < (needed << 32);
     dst[kept] = q;
     kept += keep;

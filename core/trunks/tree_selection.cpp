@@ -298,8 +298,11 @@ void scoreAndMerge(Selection& out, const PolarGeometry& g, const SelectionParams
       d.accepted = d.accepted && d.trunkPoints > 0 && d.diameter >= p.minDiameter && d.diameter <= p.maxDiameter;
   }
   if (p.position != TrunkPosition::TrunkCentre) return;
-  std::sort(out.detections.begin(), out.detections.end(),
-            [](const TrunkDetection& a, const TrunkDetection& b) { return a.score > b.score; });
+  // Accepted candidates win over rejected ones (a stripe of flying pixels next
+  // to a trunk must not absorb the trunk), then the higher score.
+  std::sort(out.detections.begin(), out.detections.end(), [](const TrunkDetection& a, const TrunkDetection& b) {
+    return a.accepted != b.accepted ? a.accepted : a.score > b.score;
+  });
   std::vector<TrunkDetection> kept;
   for (const auto& d : out.detections) {
     auto same = std::find_if(kept.begin(), kept.end(), [&](const TrunkDetection& k) {

@@ -14,7 +14,7 @@ namespace orchard::trunks {
 struct GroundPlane {
   Eigen::Vector3f normal{0, 0, 1};
   float d = 0;
-  int sampleInliers = 0;  // inliers among XYZ_S after the refit
+  int sampleInliers = 0;  // inliers among XYZ_S after the refit (estimated from the refit subset)
   int iterations = 0;
   float rms = 0;           // RMS distance of the inliers, m
 };
