@@ -15,8 +15,10 @@ target_link_libraries(orchard_core
   PRIVATE pcl_common pcl_io pcl_sample_consensus pcl_segmentation pcl_filters pcl_search pcl_kdtree
           orchard_warnings)
 target_include_directories(orchard_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(orchard_core PRIVATE ${PCL_DEFINITIONS}
-  ORCHARD_VERSION="${PROJECT_VERSION}" ORCHARD_GIT_COMMIT="${ORCHARD_GIT_COMMIT}")
+target_compile_definitions(orchard_core PRIVATE ${PCL_DEFINITIONS})
+# Only provenance.cpp sees the commit, so a new commit recompiles one file.
+set_source_files_properties(framework/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ORCHARD_VERSION=\"${PROJECT_VERSION}\";ORCHARD_GIT_COMMIT=\"${ORCHARD_GIT_COMMIT}\"")
 set_target_properties(orchard_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # sqrt without errno lets the compiler vectorise the per-point loops.
 target_compile_options(orchard_core PRIVATE -fno-math-errno -fopenmp-simd)
