@@ -175,36 +175,34 @@ pcl::PCLPointCloud2 toPcl(const PointCloud& cloud) {
 
 }  // namespace
 
-PointCloud readPcd(const std::string& path) {
-  checkPcdFile(path);
+namespace {
+
+// PCD and PLY readers share PCL's FileReader interface; only the names differ.
+PointCloud readWithPcl(pcl::FileReader&& reader, const std::string& path, const char* format, const char* part) {
   pcl::PCLPointCloud2 c;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int version = 0;
   int rc = -1;
   try {
-    rc = pcl::PCDReader().read(path, c, origin, orientation, version);
+    rc = reader.read(path, c, origin, orientation, version);
   } catch (const std::exception& e) {
-    throw IoError(path, std::string("PCL could not read the PCD file: ") + e.what());
+    throw IoError(path, std::string("PCL could not read the ") + format + " file: " + e.what());
   }
-  if (rc < 0) throw IoError(path, "PCL could not read the PCD file (corrupt point data?)");
+  if (rc < 0) throw IoError(path, std::string("PCL could not read the ") + format + " file (corrupt " + part + "?)");
   return fromPcl(c, path);
+}
+
+}  // namespace
+
+PointCloud readPcd(const std::string& path) {
+  checkPcdFile(path);
+  return readWithPcl(pcl::PCDReader(), path, "PCD", "point data");
 }
 
 PointCloud readPly(const std::string& path) {
   checkPlyFile(path);
-  pcl::PCLPointCloud2 c;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  int rc = -1;
-  try {
-    rc = pcl::PLYReader().read(path, c, origin, orientation, version);
-  } catch (const std::exception& e) {
-    throw IoError(path, std::string("PCL could not read the PLY file: ") + e.what());
-  }
-  if (rc < 0) throw IoError(path, "PCL could not read the PLY file (corrupt vertex data?)");
-  return fromPcl(c, path);
+  return readWithPcl(pcl::PLYReader(), path, "PLY", "vertex data");
 }
 
 void savePcd(const PointCloud& cloud, const std::string& path, const std::string& encoding) {
