@@ -21,6 +21,8 @@ const char* coinEventName(CoinEvent e) {
 
 ParamSpecList ConcavityParams::specs() {
   return {
+      ParamSpec::integer("coins_per_column", "Coins per column of I_1", 4, 1, 50, "coins",
+                         "Coins dropped from the top of each column of I_1 (paper: 1)."),
       ParamSpec::integer("coins_per_final", "Coins per final position", 3, 1, 100, "coins",
                          "Coins started in I_i inside the area of each final coin of I_{i-1} "
                          "(paper: 1)."),
@@ -126,7 +128,8 @@ std::vector<ConcavityLevel> detectConcavities(const std::vector<PolarImage>& ima
     const PolarImage& im = images[i];
     std::vector<CoinStep> starts;
     if (i == 0) {
-      for (int c = 0; c < im.geometry.cols; ++c) starts.push_back({0, static_cast<std::int16_t>(c), CoinEvent::Start});
+      for (int c = 0; c < im.geometry.cols; ++c)
+        for (int k = 0; k < p.coinsPerColumn; ++k) starts.push_back({0, static_cast<std::int16_t>(c), CoinEvent::Start});
     } else {
       starts = startsFromFinals(levels[i - 1].finals, images[i - 1].geometry, im, p.coinsPerFinal, rng);
     }

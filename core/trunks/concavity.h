@@ -15,6 +15,11 @@ struct ConcavityParams {
   // a few more make the fine search robust to a coin that lands in a side
   // pocket of the bottom (see exploreCoin).
   int coinsPerFinal = 3;
+  // Coins dropped from each column of I_1's top row. The paper drops one; a
+  // coin explores at random and, where a trunk's shadow joins a wide empty
+  // area open to the border, a single coin is often ejected before it finds
+  // the bottom, so a few per column make finding it likely.
+  int coinsPerColumn = 4;
   int maxCoinsPerLevel = 20000;  // bound on work for pathological images
   static ParamSpecList specs();
 };

@@ -29,6 +29,10 @@ ParamSpecList PolarParams::specs() {
                       "paper's literal images."),
       ParamSpec::real("lateral_fill", "Lateral hole tolerance", 0.15, 0, 2, 0.05, "deg",
                       "Fill gaps across bearing up to this wide (stereo dropouts). 0 = off."),
+      ParamSpec::boolean("fov_wall", "Wall off the field of view", true,
+                         "Treat the bearings outside the sensor's view at each range as shape, so "
+                         "that shadows near the side of the view are not open to the border (paper: "
+                         "off)."),
   };
 }
 
@@ -82,6 +86,33 @@ int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams&
   return filled;
 }
 
+int wallOffFieldOfView(cv::Mat& occ, const PolarGeometry& g) {
+  const int rows = occ.rows, cols = occ.cols;
+  std::vector<int> first(static_cast<std::size_t>(rows), cols), last(static_cast<std::size_t>(rows), -1);
+  for (int r = 0; r < rows; ++r) {
+    const std::uint8_t* row = occ.ptr<std::uint8_t>(r);
+    for (int c = 0; c < cols; ++c)
+      if (row[c]) {
+        first[r] = std::min(first[r], c);
+        last[r] = c;
+      }
+  }
+  const int w = std::max(1, static_cast<int>(std::lround(1.0 / g.mu)));
+  int set = 0;
+  for (int r = 0; r < rows; ++r) {
+    int lo = cols, hi = -1;
+    for (int q = std::max(0, r - w); q <= std::min(rows - 1, r + w); ++q) {
+      lo = std::min(lo, first[q]);
+      hi = std::max(hi, last[q]);
+    }
+    if (hi < 0) continue;
+    std::uint8_t* row = occ.ptr<std::uint8_t>(r);
+    for (int c = 0; c < lo; ++c) set += row[c] == 0, row[c] = 1;
+    for (int c = hi + 1; c < cols; ++c) set += row[c] == 0, row[c] = 1;
+  }
+  return set;
+}
+
 std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double sensorHeight,
                                          const PolarParams& p, const CancelToken& cancel) {
   // The bearing span is that of the ground in view, aligned to theta_1 so that
@@ -126,6 +157,7 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
     cv::Mat mask = im.counts > 0;  // 0/255
     im.occupied = mask / 255;
     im.filledPixels = fillHoles(im.occupied, g, sensorHeight, p);
+    if (p.fovWall) im.filledPixels += wallOffFieldOfView(im.occupied, g);
   }
   return images;
 }

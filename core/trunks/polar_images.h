@@ -18,6 +18,7 @@ struct PolarParams {
   // filled, lateral gaps up to lateralFillDeg. Both 0 = the paper's images.
   double holeAngle = 0.003;     // rad
   double lateralFillDeg = 0.15; // deg
+  bool fovWall = true;          // outside the sensor's field of view is shape, not shadow
   static ParamSpecList specs();
 };
 
@@ -40,5 +41,17 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
 // Then empty runs across bearing of at most lateralFillDeg are filled (stereo
 // dropouts). Returns the number of pixels filled.
 int fillHoles(cv::Mat& occupied, const PolarGeometry& g, double sensorHeight, const PolarParams& p);
+
+// The polar image spans the bearings of all ground seen, but at a given range
+// the sensor sees a narrower fan; the pixels outside it are empty for want of
+// a view, not because something casts a shadow. Left empty, they join any
+// trunk's shadow near the side of the view to the image border, and coins
+// exploring it are ejected (a trunk 3 m away at 35 deg in a 90 deg view is lost
+// that way). Per row the view is taken as the span between the outermost
+// shape pixels within +-1 m of range (the fan's edge moves smoothly with range,
+// holes do not), and pixels outside it become shape. Rows with no shape near
+// them (beyond the ground seen) are left alone, so coins still drop there.
+// Returns the number of pixels set.
+int wallOffFieldOfView(cv::Mat& occupied, const PolarGeometry& g);
 
 }  // namespace orchard::trunks

@@ -194,8 +194,8 @@ std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const Z
         }
     }
     std::vector<float> rs, bs;
-    int upper = 0;  // points in the top third of the band
-    const float upperFrom = zone.high - (zone.high - zone.low) / 3;
+    int upper = 0;  // points in the top 5 cm of the band
+    const float upperFrom = zone.high - 0.05f;
     for (std::size_t c : members)
       for (int i : cells[c]) {
         rs.push_back(zone.range[i]);
@@ -203,8 +203,9 @@ std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const Z
         upper += zone.height[i] > upperFrom;
       }
     // A trunk rises through the whole band up to the canopy; a bin, a crate or
-    // a stump ends inside it.
-    if (rs.size() < 20 || upper < static_cast<int>(rs.size()) / 10) {
+    // a stump ends inside it (its top points are few: 3 % of a uniform spread
+    // over a 0.3 m band would be 17 %).
+    if (rs.size() < 20 || upper < static_cast<int>(rs.size()) * 3 / 100 + 1) {
       out.push_back(seed);
       out.back().coins = -1;  // placeholder keeps labels aligned; dropped below
       continue;

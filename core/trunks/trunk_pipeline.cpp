@@ -43,6 +43,7 @@ PolarParams polarParams(const StageParams& v) {
   p.thetaFine = v.real("theta_n");
   p.holeAngle = v.real("hole_angle");
   p.lateralFillDeg = v.real("lateral_fill");
+  p.fovWall = v.flag("fov_wall");
   return p;
 }
 
@@ -94,6 +95,7 @@ std::vector<StageDef<TrunkFrame>> stages() {
                  ConcavityParams p;
                  p.seed = static_cast<std::uint64_t>(c.params.integer("seed"));
                  p.coinsPerFinal = static_cast<int>(c.params.integer("coins_per_final"));
+                 p.coinsPerColumn = static_cast<int>(c.params.integer("coins_per_column"));
                  f.concavity = detectConcavities(f.polar, p, c.cancel);
                  std::size_t coins = 0;
                  for (const auto& L : f.concavity) coins += L.coins.size();

@@ -48,6 +48,7 @@ const std::vector<std::string> kV = {
 
 TEST(Concavity, VShapeGivesItsKnownBottom) {
   ConcavityParams p;
+  p.coinsPerColumn = 1;  // the paper's one coin per column
   const auto levels = detectConcavities({draw(kV)}, p);
   ASSERT_EQ(levels.size(), 1u);
   EXPECT_EQ(levels[0].coins.size(), 21u);  // one coin per column in I_1
@@ -154,6 +155,7 @@ TEST(Concavity, FineLevelCoinsStartInsideTheCoarseFinalArea) {
   fine.counts = fine.occupied.clone();
   ConcavityParams p;
   p.coinsPerFinal = 5;
+  p.coinsPerColumn = 1;
   const auto levels = detectConcavities({coarse, fine}, p);
   ASSERT_FALSE(levels[0].finals.empty());
   ASSERT_FALSE(levels[1].coins.empty());

@@ -43,7 +43,7 @@ void expectPaperFigures(const std::string& layout) {
   ASSERT_GE(near.truths, 15) << "too few trunks within 5 m for a meaningful figure";
   ASSERT_GE(mid.truths, 40);
   EXPECT_GE(near.precision(), 0.97) << layout;
-  EXPECT_GE(near.recall(), 0.85) << layout;
+  EXPECT_GE(near.recall(), 0.9) << layout;
   EXPECT_GE(mid.precision(), 0.93) << layout;
   EXPECT_GE(mid.recall(), 0.5) << layout;
   EXPECT_LT(e.errorMean(), 0.25) << "mean position error, m";
