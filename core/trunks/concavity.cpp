@@ -24,8 +24,8 @@ ParamSpecList ConcavityParams::specs() {
       ParamSpec::integer("coins_per_column", "Coins per column of I_1", 4, 1, 50, "coins",
                          "Coins dropped from the top of each column of I_1 (paper: 1)."),
       ParamSpec::integer("coins_per_final", "Coins per final position", 3, 1, 100, "coins",
-                         "Coins started in I_i inside the area of each final coin of I_{i-1} "
-                         "(paper: 1)."),
+                         "Coins started in I_i inside the area of each distinct final position "
+                         "of I_{i-1} (paper: 1 per final coin)."),
   };
 }
 
@@ -131,7 +131,17 @@ std::vector<ConcavityLevel> detectConcavities(const std::vector<PolarImage>& ima
       for (int c = 0; c < im.geometry.cols; ++c)
         for (int k = 0; k < p.coinsPerColumn; ++k) starts.push_back({0, static_cast<std::int16_t>(c), CoinEvent::Start});
     } else {
-      starts = startsFromFinals(levels[i - 1].finals, images[i - 1].geometry, im, p.coinsPerFinal, rng);
+      // Distinct final pixels only: with several coins per column many coins
+      // stick in the same pixel, and exploring its area once per coin would
+      // repeat the same work (the fine coins are random anyway).
+      std::vector<CoinStep> distinct = levels[i - 1].finals;
+      std::sort(distinct.begin(), distinct.end(), [](const CoinStep& a, const CoinStep& b) {
+        return a.row != b.row ? a.row < b.row : a.col < b.col;
+      });
+      distinct.erase(std::unique(distinct.begin(), distinct.end(),
+                                 [](const CoinStep& a, const CoinStep& b) { return a.row == b.row && a.col == b.col; }),
+                     distinct.end());
+      starts = startsFromFinals(distinct, images[i - 1].geometry, im, p.coinsPerFinal, rng);
     }
     if (static_cast<int>(starts.size()) > p.maxCoinsPerLevel) starts.resize(static_cast<std::size_t>(p.maxCoinsPerLevel));
     ConcavityLevel& L = levels[i];

@@ -120,9 +120,10 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
   float bmin = std::numeric_limits<float>::max(), bmax = -bmin;
   const float rmax = static_cast<float>(p.maxRange);
   for (std::size_t k = 0; k < ground.size(); ++k) {
-    const float b = ground.range[k] < rmax ? ground.bearing[k] : NAN;
-    bmin = std::fmin(bmin, b);  // fmin/fmax skip the NaN of far points
-    bmax = std::fmax(bmax, b);
+    if (!(ground.range[k] < rmax)) continue;
+    const float b = ground.bearing[k];
+    bmin = b < bmin ? b : bmin;
+    bmax = b > bmax ? b : bmax;
   }
   if (bmin > bmax) throw Error("polar images: no ground point within max_range");
   const double top = std::ceil(bmax / p.thetaCoarse + 1e-9) * p.thetaCoarse;
@@ -144,15 +145,20 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
     const float invMu = static_cast<float>(1.0 / g.mu);
     const float invTheta = static_cast<float>(1.0 / g.thetaDeg);
     const float topF = static_cast<float>(top);
+    std::uint16_t* counts = im.counts.ptr<std::uint16_t>();  // continuous: made by zeros()
+    const float* ranges = ground.range.data();
+    const float* bearings = ground.bearing.data();
+    const int rows = g.rows, cols = g.cols;
     for (std::size_t k = 0; k < ground.size(); ++k) {
       if ((k & 0x3FFFF) == 0) cancel.check();
-      const float range = ground.range[k];
-      if (range >= rmax) continue;
-      const int row = g.rows - 1 - static_cast<int>(range * invMu);
-      const int col = static_cast<int>((topF - ground.bearing[k]) * invTheta);
-      if (row < 0 || col < 0 || col >= g.cols) continue;
-      auto& c = im.counts.at<std::uint16_t>(row, col);
-      if (c != 0xFFFF) ++c;
+      const float range = ranges[k];
+      if (!(range < rmax)) continue;
+      const int row = rows - 1 - static_cast<int>(range * invMu);
+      const int col = static_cast<int>((topF - bearings[k]) * invTheta);
+      if (static_cast<unsigned>(row) >= static_cast<unsigned>(rows) || static_cast<unsigned>(col) >= static_cast<unsigned>(cols))
+        continue;
+      std::uint16_t& c = counts[static_cast<std::size_t>(row) * cols + col];
+      c = static_cast<std::uint16_t>(c + (c != 0xFFFF));
     }
     cv::Mat mask = im.counts > 0;  // 0/255
     im.occupied = mask / 255;
