@@ -116,7 +116,7 @@ void runDemo(const DemoOptions& o) {
   TrunkEvalOptions evalOpt;
   for (const auto& name : o.layouts) {
     std::vector<trunks::TrunkBatchInput> inputs;
-    for (double yaw : {0.0, 35.0, -35.0}) {
+    for (double yaw : {0.0, 35.0, -35.0, 90.0, -90.0}) {
       OrchardSceneOptions scene;
       scene.layout = orchardLayout(name);
       scene.seed = o.seed;
@@ -134,7 +134,7 @@ void runDemo(const DemoOptions& o) {
     const auto result = trunks::runTrunkBatch(inputs, params, 1, evalOpt);
     double ms = 0;
     for (const auto& f : result.frames) ms += f.results["timings_ms"]["total"].get<double>();
-    std::cout << evaluationMarkdown(*result.total, name + " (seed " + std::to_string(o.seed) + ", 3 views)")
+    std::cout << evaluationMarkdown(*result.total, name + " (seed " + std::to_string(o.seed) + ", 5 views)")
               << "Mean pipeline time per frame: " << ms / result.frames.size() << " ms\n\n";
   }
 }

@@ -1,5 +1,6 @@
 #include "trunks/ground_extract.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "trunks/fast_math.h"
@@ -21,6 +22,42 @@ void toPolar(const float* x, const float* y, std::size_t n, float* range, float*
     range[i] = std::sqrt(x[i] * x[i] + y[i] * y[i]);
     bearing[i] = fastAtan2(y[i], x[i]) * kRadToDeg;
   }
+}
+
+namespace {
+
+float interpolate(const std::vector<std::pair<float, float>>& curve, float range) {
+  auto it = std::lower_bound(curve.begin(), curve.end(), std::make_pair(range, -1e9f));
+  if (it == curve.begin()) return curve.front().second;
+  if (it == curve.end()) return curve.back().second;
+  const auto& [r1, b1] = *it;
+  const auto& [r0, b0] = *(it - 1);
+  return r1 > r0 ? b0 + (b1 - b0) * (range - r0) / (r1 - r0) : b1;
+}
+
+// Where the rays of one image column meet the ground (a ray's direction is
+// known from any point it measured, whatever surface that was).
+std::vector<std::pair<float, float>> columnOnGround(const PointCloud& cloud, std::uint32_t u, const Eigen::Matrix3f& R,
+                                                    float sensorHeight) {
+  std::vector<std::pair<float, float>> curve;
+  for (std::uint32_t v = 0; v < cloud.height; ++v) {
+    const Eigen::Vector3f& q = cloud.points[static_cast<std::size_t>(v) * cloud.width + u];
+    if (!q.allFinite()) continue;
+    const Eigen::Vector3f d = R * q;
+    if (d.z() > -1e-4f * d.norm()) continue;  // at or above the horizon
+    const float s = sensorHeight / -d.z();
+    const float x = s * d.x(), y = s * d.y();
+    curve.emplace_back(std::sqrt(x * x + y * y), fastAtan2(y, x) * 57.2957795f);
+  }
+  std::sort(curve.begin(), curve.end());
+  return curve;
+}
+
+}  // namespace
+
+void FieldOfView::limitsAt(float range, float& bearingLeft, float& bearingRight) const {
+  bearingLeft = interpolate(left, range);
+  bearingRight = interpolate(right, range);
 }
 
 ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::Vector3f>& sample,
@@ -77,6 +114,19 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
   }
   out.samplePolar.resize(m);
   toPolar(xs.data(), ys.data(), m, out.samplePolar.range.data(), out.samplePolar.bearing.data());
+
+  if (cloud.isOrganized() && cloud.width >= 2 && static_cast<std::size_t>(cloud.width) * cloud.height == n) {
+    auto a = columnOnGround(cloud, 0, R, t.z());
+    auto b = columnOnGround(cloud, cloud.width - 1, R, t.z());
+    const auto meanBearing = [](const std::vector<std::pair<float, float>>& c) {
+      double s = 0;
+      for (const auto& e : c) s += e.second;
+      return c.empty() ? 0.0 : s / c.size();
+    };
+    if (meanBearing(a) < meanBearing(b)) std::swap(a, b);
+    out.fov.left = std::move(a);
+    out.fov.right = std::move(b);
+  }
   return out;
 }
 

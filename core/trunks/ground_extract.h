@@ -34,7 +34,18 @@ struct PolarPoints {
   }
 };
 
+// The sensor's field of view on the ground: for an organized cloud, where the
+// rays of the image's first and last columns meet the ground plane, as
+// (range, bearing) samples sorted by range. Empty for unorganized clouds.
+struct FieldOfView {
+  std::vector<std::pair<float, float>> left, right;  // left: larger bearings
+  bool known() const { return left.size() >= 2 && right.size() >= 2; }
+  // Bearing limits of the view at a range (nearest sample beyond the ends).
+  void limitsAt(float range, float& bearingLeft, float& bearingRight) const;
+};
+
 struct ExtractedGround {
+  FieldOfView fov;
   std::vector<std::uint32_t> indices;  // XYZ_P as indices into the input cloud (colouring by stage)
   PolarPoints polar;                   // XYZ_P in polar ground coordinates
   PolarPoints samplePolar;             // XYZ_S in polar ground coordinates...

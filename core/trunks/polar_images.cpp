@@ -86,8 +86,21 @@ int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams&
   return filled;
 }
 
-int wallOffFieldOfView(cv::Mat& occ, const PolarGeometry& g) {
+int wallOffFieldOfView(cv::Mat& occ, const PolarGeometry& g, const FieldOfView* fov) {
   const int rows = occ.rows, cols = occ.cols;
+  if (fov && fov->known()) {
+    int set = 0;
+    for (int r = 0; r < rows; ++r) {
+      float left, right;
+      fov->limitsAt(static_cast<float>(g.rangeCentre(r)), left, right);
+      // Keep a pixel's margin inside the view: its edge pixels are part-empty.
+      const int c0 = std::clamp(g.colOfBearing(left) + 1, 0, cols), c1 = std::clamp(g.colOfBearing(right) - 1, -1, cols - 1);
+      std::uint8_t* row = occ.ptr<std::uint8_t>(r);
+      for (int c = 0; c < c0; ++c) set += row[c] == 0, row[c] = 1;
+      for (int c = std::max(0, c1 + 1); c < cols; ++c) set += row[c] == 0, row[c] = 1;
+    }
+    return set;
+  }
   std::vector<int> first(static_cast<std::size_t>(rows), cols), last(static_cast<std::size_t>(rows), -1);
   for (int r = 0; r < rows; ++r) {
     const std::uint8_t* row = occ.ptr<std::uint8_t>(r);
@@ -114,7 +127,8 @@ int wallOffFieldOfView(cv::Mat& occ, const PolarGeometry& g) {
 }
 
 std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double sensorHeight,
-                                         const PolarParams& p, const CancelToken& cancel) {
+                                         const PolarParams& p, const CancelToken& cancel,
+                                         const FieldOfView* fov) {
   // The bearing span is that of the ground in view, aligned to theta_1 so that
   // every level's pixel boundaries fall on the coarse ones.
   float bmin = std::numeric_limits<float>::max(), bmax = -bmin;
@@ -163,7 +177,7 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
     cv::Mat mask = im.counts > 0;  // 0/255
     im.occupied = mask / 255;
     im.filledPixels = fillHoles(im.occupied, g, sensorHeight, p);
-    if (p.fovWall) im.filledPixels += wallOffFieldOfView(im.occupied, g);
+    if (p.fovWall) im.filledPixels += wallOffFieldOfView(im.occupied, g, fov);
   }
   return images;
 }

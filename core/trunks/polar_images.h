@@ -28,8 +28,10 @@ void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg);
 
 // sensorHeight is the sensor's height above the plane (stage 2), which sets how
 // fast the ground sampling thins out with range.
+// fov: the sensor's field of view on the ground when known (organized clouds).
 std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double sensorHeight,
-                                         const PolarParams& p, const CancelToken& cancel = {});
+                                         const PolarParams& p, const CancelToken& cancel = {},
+                                         const FieldOfView* fov = nullptr);
 
 // Hole tolerance, our addition to the paper (its images come from a denser,
 // nearer-looking rig). A camera at height h samples the ground at radial steps
@@ -47,11 +49,12 @@ int fillHoles(cv::Mat& occupied, const PolarGeometry& g, double sensorHeight, co
 // a view, not because something casts a shadow. Left empty, they join any
 // trunk's shadow near the side of the view to the image border, and coins
 // exploring it are ejected (a trunk 3 m away at 35 deg in a 90 deg view is lost
-// that way). Per row the view is taken as the span between the outermost
-// shape pixels within +-1 m of range (the fan's edge moves smoothly with range,
-// holes do not), and pixels outside it become shape. Rows with no shape near
-// them (beyond the ground seen) are left alone, so coins still drop there.
-// Returns the number of pixels set.
-int wallOffFieldOfView(cv::Mat& occupied, const PolarGeometry& g);
+// that way). When the view is known (organized clouds: the rays of the image's
+// side columns) pixels outside it become shape, at every range. Otherwise the
+// view at a row is estimated as the span between the outermost shape pixels
+// within +-1 m of range (the fan's edge moves smoothly with range, holes do
+// not), and rows with no shape near them are left alone. Returns the number of
+// pixels set.
+int wallOffFieldOfView(cv::Mat& occupied, const PolarGeometry& g, const FieldOfView* fov = nullptr);
 
 }  // namespace orchard::trunks

@@ -88,7 +88,7 @@ std::vector<StageDef<TrunkFrame>> stages() {
                  c.report.count("ground points", static_cast<double>(f.ground.indices.size()));
                }});
   s.push_back({"polar", "4: Polar images", PolarParams::specs(), [](StageContext& c, TrunkFrame& f) {
-                 f.polar = buildPolarImages(f.ground.polar, f.plane.d, polarParams(c.params), c.cancel);
+                 f.polar = buildPolarImages(f.ground.polar, f.plane.d, polarParams(c.params), c.cancel, &f.ground.fov);
                  c.report.count("filled pixels", f.polar.back().filledPixels);
                }});
   s.push_back({"concavity", "5: Concavity detection", ConcavityParams::specs(), [](StageContext& c, TrunkFrame& f) {

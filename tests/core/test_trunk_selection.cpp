@@ -147,3 +147,44 @@ TEST(PolarImages, HoleFillingClosesEnclosedRadialGapsButNotOpenShadows) {
                 occ.at<std::uint8_t>(g.rowOfRange(3.0) - 3, 0),
             1);
 }
+
+TEST(PolarImages, KnownFieldOfViewWallsOffBearingsOutsideTheView) {
+  PolarGeometry g;
+  g.mu = 0.5;
+  g.thetaDeg = 1;
+  g.bearingMaxDeg = 50;
+  g.rows = 20;  // 10 m
+  g.cols = 100; // +50 .. -50 deg
+  cv::Mat occ = cv::Mat::zeros(g.rows, g.cols, CV_8U);
+  FieldOfView fov;
+  fov.left = {{1.f, 45.f}, {10.f, 40.f}};   // the view narrows with range
+  fov.right = {{1.f, -45.f}, {10.f, -40.f}};
+  const int set = wallOffFieldOfView(occ, g, &fov);
+  EXPECT_GT(set, 0);
+  const int nearRow = g.rowOfRange(1.2), farRow = g.rowOfRange(9.7);
+  EXPECT_EQ(occ.at<std::uint8_t>(nearRow, g.colOfBearing(47)), 1);   // outside
+  EXPECT_EQ(occ.at<std::uint8_t>(nearRow, g.colOfBearing(43)), 0);   // inside
+  EXPECT_EQ(occ.at<std::uint8_t>(farRow, g.colOfBearing(42)), 1);    // outside at 10 m
+  EXPECT_EQ(occ.at<std::uint8_t>(farRow, g.colOfBearing(-38)), 0);
+  EXPECT_EQ(occ.at<std::uint8_t>(farRow, g.colOfBearing(-42)), 1);
+}
+
+TEST(GroundExtractFov, SideColumnsOfAnOrganizedCloudGiveTheView) {
+  // A 3 x 2 organized cloud from a sensor 1 m up: rays at +-30 deg bearing.
+  orchard::PointCloud c;
+  c.width = 3;
+  c.height = 2;
+  for (float x : {2.f, 4.f})
+    for (float b : {30.f, 0.f, -30.f}) {
+      const float rad = b * static_cast<float>(M_PI) / 180;
+      c.points.emplace_back(x * std::cos(rad), x * std::sin(rad), -1.f);
+    }
+  Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
+  T.translation() = Eigen::Vector3f(0, 0, 1);  // ground frame: sensor 1 m above
+  const auto g = extractGround(c, c.points, T, GroundExtractParams{});
+  ASSERT_TRUE(g.fov.known());
+  float l, r;
+  g.fov.limitsAt(3, l, r);
+  EXPECT_NEAR(l, 30, 1e-3);
+  EXPECT_NEAR(r, -30, 1e-3);
+}

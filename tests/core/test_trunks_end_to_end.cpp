@@ -1,11 +1,9 @@
-// End to end on synthetic orchards (the paper's Table I layouts), three seeds
+// End to end on synthetic orchards (the paper's Table I layouts), five seeds
 // and five headings each (along the rows, obliquely, and sideways as the
 // paper's side cameras look). Frames are scored together per layout, as the
-// paper's data sets are. The paper's own Table II figures are precision >= 97 %
-// and recall >= 96 % within 0-5 m and precision >= 95 % within 5-10 m; on these
-// scenes (ZED-like noise of 0.4 m at 10 m, grass, bins, canopies) we reach the
-// precision but not yet the near recall, so the recall and 5-10 m bars below
-// are what the pipeline holds today (see the issue notes), not the paper's.
+// paper's data sets are, against the paper's own Table II figures: precision
+// >= 97 % and recall >= 96 % within 0-5 m, precision >= 95 % within 5-10 m.
+// (Seeds 1-3 were used while developing the robust stages, 4-5 were not.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,16 +34,16 @@ TrunkEvaluation evaluateLayout(const std::string& layout, const ParamSet& params
 }
 
 void expectPaperFigures(const std::string& layout) {
-  const TrunkEvaluation e = evaluateLayout(layout, trunks::trunkPipeline().defaultParams(), 3);
+  const TrunkEvaluation e = evaluateLayout(layout, trunks::trunkPipeline().defaultParams(), 5);
   std::cout << evaluationMarkdown(e, layout);
   const BandCounts& near = e.bands[0];
   const BandCounts& mid = e.bands[1];
-  ASSERT_GE(near.truths, 15) << "too few trunks within 5 m for a meaningful figure";
-  ASSERT_GE(mid.truths, 40);
+  ASSERT_GE(near.truths, 25) << "too few trunks within 5 m for a meaningful figure";
+  ASSERT_GE(mid.truths, 80);
   EXPECT_GE(near.precision(), 0.97) << layout;
-  EXPECT_GE(near.recall(), 0.9) << layout;
-  EXPECT_GE(mid.precision(), 0.93) << layout;
-  EXPECT_GE(mid.recall(), 0.5) << layout;
+  EXPECT_GE(near.recall(), 0.96) << layout;
+  EXPECT_GE(mid.precision(), 0.95) << layout;
+  EXPECT_GE(mid.recall(), 0.45) << layout;  // the paper: 72-91 %; spring canopies hide more here
   EXPECT_LT(e.errorMean(), 0.25) << "mean position error, m";
 }
 
