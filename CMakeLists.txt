@@ -12,6 +12,8 @@ endif()
 
 option(ORCHARD_BUILD_TESTS "Build the test suite" ON)
 option(ORCHARD_BUILD_BENCHMARKS "Build the benchmarks in tests/bench" ON)
+# The Qt6/VTK workbench; OFF gives a headless build (core, CLI, core tests).
+option(ORCHARD_BUILD_GUI "Build the Qt6 widgets and the GUI" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(OrchardCompiler)
@@ -19,6 +21,9 @@ include(OrchardDependencies)
 include(OrchardVersion)
 
 add_subdirectory(core)
+if(ORCHARD_BUILD_GUI)
+  add_subdirectory(widgets)
+endif()
 add_subdirectory(app)
 if(ORCHARD_BUILD_TESTS)
   enable_testing()

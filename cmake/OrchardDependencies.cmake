@@ -8,7 +8,16 @@ find_package(CLI11 2.1 REQUIRED)
 # found first (VTK's config asks for it) and the Qt module must be cut out of
 # PCL's imported targets, or CMake mixes Qt5 into our Qt6 binaries.
 find_package(MPI COMPONENTS C)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io sample_consensus segmentation search kdtree filters)
+set(_orchard_pcl_components common io sample_consensus segmentation search kdtree filters)
+if(ORCHARD_BUILD_GUI)
+  # The cloud view draws through PCL's visualizer (on our own render window).
+  list(APPEND _orchard_pcl_components visualization)
+  # VTK's config (run inside find_package(PCL)) loads Qt5 for its Qt module;
+  # Qt5 and Qt6 would both define the versionless Qt:: targets. Always name
+  # Qt6:: targets explicitly.
+  set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)
+endif()
+find_package(PCL 1.13 REQUIRED COMPONENTS ${_orchard_pcl_components})
 foreach(_pcl_target IN ITEMS pcl_common pcl_io pcl_io_ply pcl_2d pcl_features pcl_filters
                             pcl_search pcl_kdtree pcl_octree pcl_sample_consensus pcl_segmentation
                             pcl_surface pcl_visualization pcl_ml)
@@ -31,3 +40,16 @@ function(orchard_forbid_gui_links target)
     endif()
   endforeach()
 endfunction()
+
+# The GUI: Qt6 widgets and VTK's OpenGL renderer, never VTK's Qt module (built
+# for Qt5 on Debian) -- widgets/vtk_gl_widget.cpp bridges the two instead.
+if(ORCHARD_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGLWidgets Test)
+  find_package(VTK 9.1 REQUIRED COMPONENTS
+    CommonCore CommonDataModel CommonMath CommonTransforms
+    FiltersSources RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle)
+  set(ORCHARD_VTK_LIBRARIES
+    VTK::CommonCore VTK::CommonDataModel VTK::CommonMath VTK::CommonTransforms
+    VTK::FiltersSources VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType
+    VTK::InteractionStyle)
+endif()

@@ -24,6 +24,12 @@ if(ORCHARD_REALDATA_TESTS)
   gtest_discover_tests(orchard_realdata_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "realdata")
 endif()
 
+# Widget tests (label: widgets): rendering under Xvfb, the offscreen fallback,
+# and the check that no binary loads Qt5.
+if(ORCHARD_BUILD_GUI)
+  add_subdirectory(widgets)
+endif()
+
 if(ORCHARD_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

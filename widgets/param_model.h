@@ -1,0 +1,48 @@
+#pragma once
+// The GUI's single owner of parameter values. Widgets never keep values of
+// their own: they write through set() and redraw on changed(), so the panel,
+// the pipeline runner and any other view always agree on one ParamSet.
+#include <QObject>
+#include <QString>
+
+#include "framework/params.h"
+
+namespace orchard::gui {
+
+class ParamModel : public QObject {
+  Q_OBJECT
+
+ public:
+  // `pipelineName` is written into saved presets ("trunks"), as the CLI does.
+  ParamModel(orchard::ParamSet params, QString pipelineName, QObject* parent = nullptr);
+
+  const orchard::ParamSet& params() const { return params_; }
+  const QString& pipelineName() const { return pipelineName_; }
+  double value(const QString& key) const;
+  bool isDefault(const QString& key) const;
+
+  // Validates through the spec. On orchard::ParamError the old value is kept,
+  // error() is emitted and false returned. changed() is emitted only when the
+  // value really changes, so a control echoing the model back cannot loop.
+  bool set(const QString& key, double value);
+  void reset(const QString& key);
+  void resetAll();
+
+  // Same JSON files as the CLI's --preset (partial presets keep the other
+  // values). A bad file changes nothing: it is applied to a copy first.
+  bool loadPreset(const QString& path);
+  bool savePreset(const QString& path);
+
+ signals:
+  void changed(const QString& key);
+  void error(const QString& message);
+
+ private:
+  // Replaces the whole set and emits changed() for every key that differs.
+  void replace(const orchard::ParamSet& next);
+
+  orchard::ParamSet params_;
+  QString pipelineName_;
+};
+
+}  // namespace orchard::gui
