@@ -188,3 +188,59 @@ TEST(GroundExtractFov, SideColumnsOfAnOrganizedCloudGiveTheView) {
   EXPECT_NEAR(l, 30, 1e-3);
   EXPECT_NEAR(r, -30, 1e-3);
 }
+
+namespace {
+
+// Ground fan with an open shadow starting at `bottom` (bearing b, +-1.5 deg)
+// and, inside it, a vertical object at `objRange` rising from 0.3 m to `top`.
+ExtractedGround shadowWithObject(double b, double bottom, double objRange, double top) {
+  ExtractedGround g;
+  for (double bb = -40; bb <= 40; bb += 0.06) {
+    const bool inShadow = std::fabs(bb - b) < 1.5;
+    for (double r = 1; r <= 15; r += 0.03) {
+      if (inShadow && r > bottom) break;
+      g.polar.push_back(static_cast<float>(r), static_cast<float>(bb));
+      if (static_cast<int>(r * 100) % 7 == 0) {
+        g.samplePolar.push_back(static_cast<float>(r), static_cast<float>(bb));
+        g.sampleHeight.push_back(0.f);
+      }
+    }
+    if (std::fabs(bb - b) < 1.2)
+      for (double z = 0.3; z < top; z += 0.01) {
+        g.samplePolar.push_back(static_cast<float>(objRange), static_cast<float>(bb));
+        g.sampleHeight.push_back(static_cast<float>(z));
+      }
+  }
+  return g;
+}
+
+const TrunkDetection* near(const Selection& s, double bearing) {
+  for (const auto& d : s.detections)
+    if (std::fabs(d.bearingDeg - bearing) < 2 && d.trunkPoints > 0) return &d;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(TreeSelection, TrunkBehindTallGrassIsFoundBehindTheShadowBottom) {
+  // The bottom is the grass's front edge at 5 m; the trunk stands at 6.5 m.
+  SelectionParams sp;
+  sp.tO = 10;
+  const Selection s = runStages(shadowWithObject(10, 5.0, 6.5, 2.0), sp);
+  const TrunkDetection* t = near(s, 10);
+  ASSERT_NE(t, nullptr);
+  EXPECT_TRUE(t->accepted);
+  EXPECT_NEAR(t->range, 6.5 + (M_PI / 4) * t->diameter / 2, 0.05);
+}
+
+TEST(TreeSelection, ObjectEndingInsideTheTrunkZoneIsNoTrunk) {
+  // A bin 0.75 m tall: points in the zone, none at its top (0.80-0.85 m).
+  SelectionParams sp;
+  sp.tO = 10;
+  const Selection bin = runStages(shadowWithObject(-10, 5.0, 5.2, 0.75), sp);
+  for (const auto& d : bin.detections)
+    if (std::fabs(d.bearingDeg + 10) < 2) EXPECT_FALSE(d.accepted) << d.range;
+  const Selection trunk = runStages(shadowWithObject(-10, 5.0, 5.2, 2.0), sp);
+  ASSERT_NE(near(trunk, -10), nullptr);
+  EXPECT_TRUE(near(trunk, -10)->accepted);
+}
