@@ -11,6 +11,7 @@
 #include "framework/pipeline.h"
 
 class QAbstractButton;
+class QGridLayout;
 class QLabel;
 class QSlider;
 
@@ -70,9 +71,10 @@ class ParamPanel : public QWidget {
   };
 
   QWidget* buildGroup(const ParamGroup& group);
-  void buildRow(class QGridLayout* grid, int line, const orchard::ParamSpec& spec);
+  void buildRow(QGridLayout* grid, int line, const orchard::ParamSpec& spec);
   void write(const QString& key, double value);  // control -> model
   void sync(const QString& key);                  // model -> controls, signals blocked
+  void clearStatus();
   void browseLoad();
   void browseSave();
 

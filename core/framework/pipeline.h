@@ -123,7 +123,9 @@ class Pipeline {
       cache.reports.resize(i);
       if (out.firstRecomputed < 0) out.firstRecomputed = static_cast<int>(i);
       cancel.check();
-      StageReport report{stages_[i].id, stages_[i].label};
+      StageReport report;
+      report.id = stages_[i].id;
+      report.label = stages_[i].label;
       StageParams view(params, ends_[i]);
       StageContext ctx{view, cancel, report};
       const auto t0 = std::chrono::steady_clock::now();

@@ -1,0 +1,24 @@
+// orchardlab: the workbench GUI. `orchardlab [FILE|FOLDER...]` opens frames;
+// with none it opens the built-in synthetic orchard. `--screenshot OUT.png`
+// renders the window after the pipeline ran, saves it and exits.
+#include <QApplication>
+#include <QCommandLineParser>
+
+#include "main_window.h"
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("OrchardLab");
+  QApplication::setApplicationName("OrchardLab");
+  QCommandLineParser cli;
+  cli.setApplicationDescription("OrchardLab workbench: tune perception pipelines live.");
+  cli.addHelpOption();
+  QCommandLineOption screenshot("screenshot", "Save the window as PNG after the first run, then exit.", "OUT.png");
+  cli.addOption(screenshot);
+  cli.addPositionalArgument("files", "Point clouds or folders of them.", "[FILE...]");
+  cli.process(app);
+  orchard::gui::MainWindow window(cli.positionalArguments(), cli.value(screenshot));
+  window.resize(1600, 1000);
+  window.show();
+  return QApplication::exec();
+}

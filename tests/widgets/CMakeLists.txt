@@ -1,0 +1,74 @@
+# Widget tests (label: widgets). Each binary runs as one ctest test: they need
+# a QApplication (and for rendering an X server) before any test can even be
+# listed, so gtest_discover_tests does not fit.
+
+# Rendering: under Xvfb with Mesa, as on a desktop without a GPU.
+add_executable(orchard_render_cloud_view render_cloud_view.cpp)
+target_link_libraries(orchard_render_cloud_view PRIVATE orchard_widgets Qt6::Test GTest::gtest orchard_warnings)
+
+# The fallback: QT_QPA_PLATFORM=offscreen has no GL context for widgets.
+add_executable(orchard_cloud_view_offscreen test_cloud_view_offscreen.cpp)
+target_link_libraries(orchard_cloud_view_offscreen PRIVATE orchard_widgets Qt6::Test GTest::gtest orchard_warnings)
+add_test(NAME widgets_cloud_view_offscreen COMMAND orchard_cloud_view_offscreen)
+set_tests_properties(widgets_cloud_view_offscreen PROPERTIES
+  LABELS "widgets" TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+# The other widgets' unit tests (parameter panel, polar view, runner...):
+# every other test_*.cpp here, in one binary. They create their QApplication
+# lazily, so listing them needs no display; they run on the offscreen platform.
+file(GLOB ORCHARD_WIDGET_UNIT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+list(REMOVE_ITEM ORCHARD_WIDGET_UNIT_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/test_cloud_view_offscreen.cpp")
+if(ORCHARD_WIDGET_UNIT_TESTS)
+  add_executable(orchard_widgets_tests ${ORCHARD_WIDGET_UNIT_TESTS})
+  target_link_libraries(orchard_widgets_tests PRIVATE orchard_widgets Qt6::Test GTest::gtest_main orchard_warnings)
+  gtest_discover_tests(orchard_widgets_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "widgets" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()
+
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME widgets_render_cloud_view
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:orchard_render_cloud_view>)
+  # xcb explicitly: a QT_QPA_PLATFORM=offscreen left in the caller's
+  # environment would otherwise turn the rendering test into a placeholder test.
+  set_tests_properties(widgets_render_cloud_view PROPERTIES
+    LABELS "widgets" TIMEOUT 600 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+else()
+  # Without Xvfb the rendering cannot be checked: skip on a workstation, but
+  # fail under CI=true, where a missing package must not pass unnoticed.
+  add_test(NAME widgets_render_cloud_view COMMAND sh -c
+    "echo 'xvfb-run not found (Debian: apt-get install xvfb xauth)'; if [ \"$CI\" = true ]; then exit 1; fi; exit 77")
+  set_tests_properties(widgets_render_cloud_view PROPERTIES LABELS "widgets" SKIP_RETURN_CODE 77)
+endif()
+
+# No binary may load Qt5: Debian's VTK Qt module would drag it in next to Qt6.
+find_program(LDD_PROGRAM ldd REQUIRED)
+set(_orchard_gui_binaries $<TARGET_FILE:orchard_render_cloud_view> $<TARGET_FILE:orchard_cloud_view_offscreen>)
+if(TARGET orchard_widgets_tests)
+  list(APPEND _orchard_gui_binaries $<TARGET_FILE:orchard_widgets_tests>)
+endif()
+if(TARGET orchardlab)
+  list(APPEND _orchard_gui_binaries $<TARGET_FILE:orchardlab> $<TARGET_FILE:orchardlab-cli>)
+endif()
+add_test(NAME widgets_no_qt5 COMMAND sh -c
+  "status=0; for bin in \"$@\"; do out=$(${LDD_PROGRAM} \"$bin\") || { echo \"ldd failed: $bin\"; exit 1; }; if printf '%s\\n' \"$out\" | grep -i 'libQt5'; then echo \"FAIL: $bin loads Qt5\"; status=1; else echo \"ok: $bin has no libQt5\"; fi; done; exit $status"
+  ldd-check ${_orchard_gui_binaries})
+set_tests_properties(widgets_no_qt5 PROPERTIES LABELS "widgets")
+
+# `orchardlab --screenshot`: the whole window after the pipeline ran, under
+# Xvfb, checked to be a window-sized, non-blank PNG.
+if(TARGET orchardlab)
+  add_executable(orchard_check_screenshot ${PROJECT_SOURCE_DIR}/tests/app/check_screenshot.cpp)
+  target_link_libraries(orchard_check_screenshot PRIVATE ${OpenCV_LIBS})
+  set(_shot "${CMAKE_CURRENT_BINARY_DIR}/orchardlab_screenshot.png")
+  if(XVFB_RUN)
+    add_test(NAME app_screenshot COMMAND sh -c
+      "rm -f '${_shot}' && ${XVFB_RUN} -a -s '-screen 0 1920x1200x24' '$<TARGET_FILE:orchardlab>' --screenshot '${_shot}' && '$<TARGET_FILE:orchard_check_screenshot>' '${_shot}'")
+    set_tests_properties(app_screenshot PROPERTIES LABELS "widgets" TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+  endif()
+  # Offscreen (no OpenGL): the app still runs the pipeline and saves the window.
+  add_test(NAME app_screenshot_offscreen COMMAND sh -c
+    "rm -f '${_shot}.offscreen.png' && '$<TARGET_FILE:orchardlab>' --screenshot '${_shot}.offscreen.png' && '$<TARGET_FILE:orchard_check_screenshot>' '${_shot}.offscreen.png' 100")
+  set_tests_properties(app_screenshot_offscreen PROPERTIES LABELS "widgets" TIMEOUT 300
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()

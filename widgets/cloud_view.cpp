@@ -1,0 +1,468 @@
+#include "cloud_view.h"
+
+#include <QGuiApplication>
+#include <QLabel>
+#include <QStackedLayout>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <pcl/point_types.h>
+#include <pcl/visualization/pcl_visualizer.h>
+#include <vtkCamera.h>
+#include <vtkCylinderSource.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkTransform.h>
+
+#include "vtk_gl_widget.h"
+
+namespace orchard::gui {
+
+namespace {
+
+// Detections carry a diameter but no height; a cylinder up to a typical
+// first fork reads as a trunk without hiding the canopy points above it.
+constexpr double kTrunkHeight = 1.2;
+constexpr double kMarkerHeight = kTrunkHeight + 0.25;
+constexpr double kPickSlackPx = 6;
+
+// Drawn a little wider than the estimated trunk: a cylinder of the trunk's own
+// size sits inside the trunk's points and is hidden by them.
+double drawnRadius(const trunks::TrunkDetection& det) { return std::max(det.diameter / 2, 0.03) + 0.05; }
+const std::string kCloudId = "cloud";
+
+std::string detectionId(int i) { return "detection_" + std::to_string(i); }
+std::string truthId(int i) { return "truth_" + std::to_string(i); }
+std::string truthStemId(int i) { return "truth_stem_" + std::to_string(i); }
+
+std::uint32_t packRgb(int r, int g, int b) {
+  return (static_cast<std::uint32_t>(r) << 16) | (static_cast<std::uint32_t>(g) << 8) | static_cast<std::uint32_t>(b);
+}
+
+// A perceptually ordered ramp (dark blue, cyan, green, yellow, red) so that
+// height steps of a few centimetres near the ground stay visible.
+std::uint32_t rampColor(float t) {
+  static const float stops[5][3] = {{30, 60, 170}, {40, 180, 220}, {90, 200, 80}, {240, 220, 60}, {220, 60, 40}};
+  t = std::clamp(t, 0.0f, 1.0f) * 4.0f;
+  const int i = std::min(3, static_cast<int>(t));
+  const float f = t - static_cast<float>(i);
+  const auto mix = [&](int c) { return static_cast<int>(stops[i][c] + f * (stops[i + 1][c] - stops[i][c])); };
+  return packRgb(mix(0), mix(1), mix(2));
+}
+
+}  // namespace
+
+struct CloudView::Impl {
+  QStackedLayout* stack = nullptr;
+  QLabel* placeholder = nullptr;
+  QString placeholderWhy;
+  VtkGlWidget* gl = nullptr;  // null where the platform has no OpenGL
+  vtkSmartPointer<vtkRenderer> renderer;
+  std::unique_ptr<pcl::visualization::PCLVisualizer> viz;
+  bool cloudAdded = false;
+
+  // The drawn data, kept so colour modes and presets need no new frame.
+  std::vector<Eigen::Vector3f> points;  // finite points, ground frame
+  std::vector<std::uint8_t> isGround;   // per point: in XYZ_P
+  std::vector<std::uint32_t> rgb;       // per point, when the cloud has colour
+  Eigen::Vector3f sensor = Eigen::Vector3f::Zero();  // sensor origin, ground frame
+  std::vector<trunks::TrunkDetection> detections;
+  int shownDetections = 0;
+  TrunkGroundTruth truth;
+  int shownTruth = 0;
+
+  ColorMode mode = ColorMode::Height;
+  double pointSize = 2;
+  int highlight = -1;
+  bool cameraPlaced = false;
+
+  std::vector<std::uint32_t> colors() const {
+    std::vector<std::uint32_t> out(points.size());
+    if (mode == ColorMode::Rgb && rgb.size() == points.size()) return rgb;
+    if (mode == ColorMode::Stage) {
+      for (std::size_t i = 0; i < points.size(); ++i)
+        out[i] = isGround[i] ? packRgb(205, 150, 80) : packRgb(120, 135, 155);
+      return out;
+    }
+    // Height: the 2nd..98th percentile range, so a few flying pixels or a
+    // tall canopy do not flatten the colours of everything else.
+    if (points.empty()) return out;
+    std::vector<float> z;
+    const std::size_t step = std::max<std::size_t>(1, points.size() / 20000);
+    for (std::size_t i = 0; i < points.size(); i += step) z.push_back(points[i].z());
+    const auto at = [&z](double q) {
+      auto it = z.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(z.size() - 1));
+      std::nth_element(z.begin(), it, z.end());
+      return *it;
+    };
+    const float lo = at(0.02);
+    const float hi = std::max(at(0.98), lo + 0.5f);
+    for (std::size_t i = 0; i < points.size(); ++i) out[i] = rampColor((points[i].z() - lo) / (hi - lo));
+    return out;
+  }
+
+  void detectionColor(int i, double rgbOut[3]) const {
+    const bool accepted = detections[static_cast<std::size_t>(i)].accepted;
+    const double hl[3] = {1.0, 0.85, 0.1}, ok[3] = {0.2, 0.85, 0.3}, no[3] = {0.9, 0.2, 0.2};
+    const double* c = i == highlight ? hl : accepted ? ok : no;
+    std::copy(c, c + 3, rgbOut);
+  }
+};
+
+CloudView::CloudView(QWidget* parent) : QWidget(parent), d_(std::make_unique<Impl>()) {
+  d_->stack = new QStackedLayout(this);
+  d_->stack->setContentsMargins(0, 0, 0, 0);
+  d_->placeholder = new QLabel(this);
+  d_->placeholder->setObjectName("cloudViewPlaceholder");
+  d_->placeholder->setAlignment(Qt::AlignCenter);
+  d_->placeholder->setWordWrap(true);
+  d_->placeholder->setMinimumSize(64, 64);
+  d_->placeholder->setStyleSheet("QLabel { background: #17191d; color: #c8ccd2; }");
+  d_->stack->addWidget(d_->placeholder);
+
+  if (!VtkGlWidget::platformSupportsGl()) {
+    showPlaceholder(tr("no OpenGL on the \"%1\" platform").arg(QGuiApplication::platformName()));
+    return;
+  }
+  d_->gl = new VtkGlWidget(this);
+  d_->stack->addWidget(d_->gl);
+  d_->stack->setCurrentWidget(d_->gl);
+  d_->renderer = vtkSmartPointer<vtkRenderer>::New();
+  // PCL's visualizer on our renderer and window, without its own interactor:
+  // VtkGlWidget forwards Qt's input to a VTK trackball style instead.
+  d_->viz = std::make_unique<pcl::visualization::PCLVisualizer>(
+      d_->renderer, vtkSmartPointer<vtkRenderWindow>(d_->gl->renderWindow()), "OrchardLab cloud view", false);
+  d_->viz->setShowFPS(false);
+  d_->viz->setBackgroundColor(0.09, 0.10, 0.12);
+  connect(d_->gl, &VtkGlWidget::clicked, this, &CloudView::onClicked);
+  // Queued: the failure is reported from inside the GL widget's paint.
+  connect(d_->gl, &VtkGlWidget::glUnavailable, this, &CloudView::showPlaceholder, Qt::QueuedConnection);
+  updatePlaceholderText();
+}
+
+CloudView::~CloudView() {
+  // The actors (owned by the visualizer) hold GL objects of the widget's
+  // context: free them while that context still exists.
+  if (d_->gl) d_->gl->releaseGraphics();
+  d_->viz.reset();
+}
+
+void CloudView::showPlaceholder(const QString& why) {
+  d_->placeholderWhy = why;
+  updatePlaceholderText();
+  d_->stack->setCurrentWidget(d_->placeholder);
+}
+
+bool CloudView::isPlaceholder() const { return d_->stack->currentWidget() == d_->placeholder; }
+QString CloudView::placeholderText() const { return d_->placeholder->text(); }
+std::size_t CloudView::pointCount() const { return d_->points.size(); }
+const std::vector<trunks::TrunkDetection>& CloudView::detections() const { return d_->detections; }
+CloudView::ColorMode CloudView::colorMode() const { return d_->mode; }
+bool CloudView::cloudHasRgb() const { return !d_->rgb.empty(); }
+double CloudView::pointSize() const { return d_->pointSize; }
+int CloudView::highlighted() const { return d_->highlight; }
+
+void CloudView::updatePlaceholderText() {
+  int accepted = 0;
+  for (const auto& det : d_->detections) accepted += det.accepted ? 1 : 0;
+  d_->placeholder->setText(tr("3D view unavailable (%1)\n%2 points, %3 detections (%4 accepted), %5 ground-truth trunks")
+                               .arg(d_->placeholderWhy.isEmpty() ? tr("no OpenGL") : d_->placeholderWhy)
+                               .arg(d_->points.size())
+                               .arg(d_->detections.size())
+                               .arg(accepted)
+                               .arg(d_->truth.trunks.size()));
+}
+
+void CloudView::requestRender() {
+  if (d_->gl) d_->gl->update();
+}
+
+void CloudView::setFrame(const trunks::TrunkFrame& frame) {
+  if (!frame.cloud) {
+    clear();
+    return;
+  }
+  setCloud(*frame.cloud, frame.groundFromInput, frame.ground.indices);
+  setDetections(frame.selection.detections);
+}
+
+void CloudView::setCloud(const PointCloud& cloud, const Eigen::Isometry3f& groundFromInput,
+                         const std::vector<std::uint32_t>& groundIndices) {
+  std::vector<std::uint8_t> inGround(cloud.size(), 0);
+  for (std::uint32_t i : groundIndices)
+    if (i < inGround.size()) inGround[i] = 1;
+  const bool colored = cloud.rgb.size() == cloud.size();
+  d_->points.clear();
+  d_->isGround.clear();
+  d_->rgb.clear();
+  d_->points.reserve(cloud.size());
+  d_->isGround.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.points[i];
+    if (!p.allFinite()) continue;
+    d_->points.push_back(groundFromInput * p);
+    d_->isGround.push_back(inGround[i]);
+    if (colored) d_->rgb.push_back(cloud.rgb[i]);
+  }
+  d_->sensor = groundFromInput.translation();
+  rebuildCloud();
+  updatePlaceholderText();
+  // The first cloud gets the sensor's view; later frames keep the user's.
+  if (!d_->cameraPlaced && !d_->points.empty()) {
+    setCameraPreset(CameraPreset::Sensor);
+    d_->cameraPlaced = true;
+  }
+  requestRender();
+}
+
+void CloudView::rebuildCloud() {
+  if (!d_->viz) return;
+  if (d_->points.empty()) {
+    if (d_->cloudAdded) d_->viz->removePointCloud(kCloudId);
+    d_->cloudAdded = false;
+    return;
+  }
+  auto pc = pcl::make_shared<pcl::PointCloud<pcl::PointXYZRGB>>();
+  pc->resize(d_->points.size());
+  const std::vector<std::uint32_t> colors = d_->colors();
+  for (std::size_t i = 0; i < d_->points.size(); ++i) {
+    pcl::PointXYZRGB& q = (*pc)[i];
+    q.x = d_->points[i].x();
+    q.y = d_->points[i].y();
+    q.z = d_->points[i].z();
+    q.rgba = colors[i] | 0xFF000000u;
+  }
+  pc->is_dense = true;
+  const pcl::visualization::PointCloudColorHandlerRGBField<pcl::PointXYZRGB> handler(pc);
+  if (d_->cloudAdded) {
+    d_->viz->updatePointCloud<pcl::PointXYZRGB>(pc, handler, kCloudId);
+  } else {
+    d_->viz->addPointCloud<pcl::PointXYZRGB>(pc, handler, kCloudId);
+    d_->cloudAdded = true;
+  }
+  d_->viz->setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE, d_->pointSize, kCloudId);
+}
+
+void CloudView::rebuildColors() {
+  // PCL's visualizer has no colour-only update; the geometry is re-sent.
+  rebuildCloud();
+  requestRender();
+}
+
+void CloudView::setDetections(const std::vector<trunks::TrunkDetection>& detections) {
+  d_->detections = detections;
+  d_->highlight = -1;  // indices of the old list mean nothing in the new one
+  rebuildDetections();
+  updatePlaceholderText();
+  requestRender();
+}
+
+void CloudView::rebuildDetections() {
+  if (!d_->viz) return;
+  for (int i = 0; i < d_->shownDetections; ++i) d_->viz->removeShape(detectionId(i));
+  d_->shownDetections = 0;
+  for (std::size_t i = 0; i < d_->detections.size(); ++i) {
+    const auto& det = d_->detections[i];
+    // A capped cylinder (PCL's addCylinder is an open tube, which from the
+    // top preset would be an invisible ring): VTK's source is centred on the
+    // origin along y, so stand it up on z and put its foot on the ground.
+    vtkNew<vtkCylinderSource> source;
+    source->SetRadius(drawnRadius(det));
+    source->SetHeight(kTrunkHeight);
+    source->SetResolution(24);
+    source->CappingOn();
+    source->Update();
+    auto pose = vtkSmartPointer<vtkTransform>::New();
+    pose->Translate(det.x, det.y, kTrunkHeight / 2);
+    pose->RotateX(90);
+    const std::string id = detectionId(static_cast<int>(i));
+    d_->viz->addModelFromPolyData(source->GetOutput(), pose, id);
+    double rgb[3];
+    d_->detectionColor(static_cast<int>(i), rgb);
+    d_->viz->setShapeRenderingProperties(pcl::visualization::PCL_VISUALIZER_COLOR, rgb[0], rgb[1], rgb[2], id);
+    ++d_->shownDetections;
+  }
+}
+
+void CloudView::setGroundTruth(const TrunkGroundTruth& truth) {
+  d_->truth = truth;
+  rebuildTruth();
+  updatePlaceholderText();
+  requestRender();
+}
+
+void CloudView::rebuildTruth() {
+  if (!d_->viz) return;
+  for (int i = 0; i < d_->shownTruth; ++i) {
+    d_->viz->removeShape(truthId(i));
+    d_->viz->removeShape(truthStemId(i));
+  }
+  d_->shownTruth = 0;
+  for (std::size_t i = 0; i < d_->truth.trunks.size(); ++i) {
+    const TrunkTruth& t = d_->truth.trunks[i];
+    // A ball above the true trunk on a stem down to the ground: visible from
+    // above and from the side, and never hidden inside a detection cylinder.
+    // Trunks the sensor cannot see are grey (they are not counted as misses).
+    const double r = t.visible ? 0.25 : 0.55, g = t.visible ? 0.55 : 0.55, b = t.visible ? 1.0 : 0.6;
+    const pcl::PointXYZ top(static_cast<float>(t.x), static_cast<float>(t.y), static_cast<float>(kMarkerHeight));
+    const pcl::PointXYZ foot(static_cast<float>(t.x), static_cast<float>(t.y), 0.0f);
+    const int k = static_cast<int>(i);
+    d_->viz->addSphere(top, std::max(0.08, t.diameter / 4), r, g, b, truthId(k));
+    d_->viz->addLine(foot, top, r, g, b, truthStemId(k));
+    ++d_->shownTruth;
+  }
+}
+
+void CloudView::clear() {
+  d_->points.clear();
+  d_->isGround.clear();
+  d_->rgb.clear();
+  rebuildCloud();
+  setDetections({});
+  setGroundTruth({});
+}
+
+void CloudView::setColorMode(ColorMode mode) {
+  if (mode == d_->mode) return;
+  d_->mode = mode;
+  rebuildColors();
+}
+
+void CloudView::setPointSize(double pixels) {
+  d_->pointSize = std::clamp(pixels, 1.0, 20.0);
+  if (d_->viz && d_->cloudAdded)
+    d_->viz->setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE, d_->pointSize, kCloudId);
+  requestRender();
+}
+
+void CloudView::setCameraPreset(CameraPreset preset) {
+  if (!d_->renderer) return;
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(-1), hi = Eigen::Vector3f::Constant(1);
+  if (!d_->points.empty()) {
+    lo = hi = d_->points.front();
+    for (const auto& p : d_->points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  const Eigen::Vector3f c = (lo + hi) / 2;
+  vtkCamera* cam = d_->renderer->GetActiveCamera();
+  switch (preset) {
+    case CameraPreset::Top:
+      // Heading up on screen, as in a map and in the polar view.
+      cam->SetFocalPoint(c.x(), c.y(), c.z());
+      cam->SetPosition(c.x(), c.y(), c.z() + 100);
+      cam->SetViewUp(1, 0, 0);
+      d_->renderer->ResetCamera();
+      break;
+    case CameraPreset::Side:
+      // From the sensor's right (negative y), slightly raised, so trunks
+      // stand upright and their heights can be compared.
+      cam->SetFocalPoint(c.x(), c.y(), c.z());
+      cam->SetPosition(c.x(), c.y() - 100, c.z() + 10);
+      cam->SetViewUp(0, 0, 1);
+      d_->renderer->ResetCamera();
+      break;
+    case CameraPreset::Sensor: {
+      // The ground frame's x is the sensor heading; a 10 degree downward look
+      // and a 60 degree vertical field of view match a ZED-like camera.
+      const Eigen::Vector3f& s = d_->sensor;
+      cam->SetPosition(s.x(), s.y(), s.z());
+      cam->SetFocalPoint(s.x() + 10.0, s.y(), s.z() - 10.0 * std::tan(10.0 * M_PI / 180.0));
+      cam->SetViewUp(0, 0, 1);
+      cam->SetViewAngle(60);
+      d_->renderer->ResetCameraClippingRange();
+      break;
+    }
+  }
+  requestRender();
+}
+
+void CloudView::highlight(int detectionIndex) {
+  if (detectionIndex < -1 || detectionIndex >= static_cast<int>(d_->detections.size())) detectionIndex = -1;
+  if (detectionIndex == d_->highlight) return;
+  const int previous = d_->highlight;
+  d_->highlight = detectionIndex;
+  applyHighlight(previous);
+  requestRender();
+}
+
+void CloudView::applyHighlight(int previous) {
+  if (!d_->viz) return;
+  for (int i : {previous, d_->highlight}) {
+    if (i < 0 || i >= d_->shownDetections) continue;
+    double rgb[3];
+    d_->detectionColor(i, rgb);
+    d_->viz->setShapeRenderingProperties(pcl::visualization::PCL_VISUALIZER_COLOR, rgb[0], rgb[1], rgb[2],
+                                         detectionId(i));
+  }
+}
+
+int CloudView::detectionAt(QPoint pos) const {
+  if (!d_->gl || !d_->gl->glAvailable() || isPlaceholder() || d_->detections.empty()) return -1;
+  vtkRenderer* ren = d_->renderer;
+  vtkCamera* cam = ren->GetActiveCamera();
+  const int* size = d_->gl->renderWindow()->GetSize();
+  const double dpr = d_->gl->devicePixelRatioF();
+  Eigen::Vector3d eye, dop, up;
+  cam->GetPosition(eye.data());
+  cam->GetDirectionOfProjection(dop.data());
+  cam->GetViewUp(up.data());
+  const Eigen::Vector3d right = dop.cross(up).normalized();
+  // World -> widget pixels; false for points behind the camera, whose
+  // projection would land (mirrored) inside the view.
+  const auto project = [&](const Eigen::Vector3d& w, QPointF& out) {
+    if ((w - eye).dot(dop) <= 0) return false;
+    ren->SetWorldPoint(w.x(), w.y(), w.z(), 1.0);
+    ren->WorldToDisplay();
+    const double* dp = ren->GetDisplayPoint();
+    out = QPointF(dp[0] / dpr, (size[1] - dp[1]) / dpr);
+    return true;
+  };
+  const QPointF p(pos);
+  int best = -1;
+  double bestDist = 0;
+  for (std::size_t i = 0; i < d_->detections.size(); ++i) {
+    const auto& det = d_->detections[i];
+    const Eigen::Vector3d foot(det.x, det.y, 0), top(det.x, det.y, kTrunkHeight), mid = (foot + top) / 2;
+    QPointF a, b, m, edge;
+    if (!project(foot, a) || !project(top, b) || !project(mid, m) ||
+        !project(mid + right * drawnRadius(det), edge))
+      continue;
+    const double radiusPx = std::hypot(edge.x() - m.x(), edge.y() - m.y());
+    // Distance from the click to the cylinder's projected axis.
+    const QPointF ab = b - a, ap = p - a;
+    const double len2 = QPointF::dotProduct(ab, ab);
+    const double t = len2 > 0 ? std::clamp(QPointF::dotProduct(ap, ab) / len2, 0.0, 1.0) : 0.0;
+    const QPointF q = a + t * ab;
+    const double dist = std::hypot(p.x() - q.x(), p.y() - q.y()) - radiusPx;
+    if (dist > kPickSlackPx) continue;
+    if (best < 0 || dist < bestDist) {
+      best = static_cast<int>(i);
+      bestDist = dist;
+    }
+  }
+  return best;
+}
+
+void CloudView::onClicked(QPoint pos) {
+  const int index = detectionAt(pos);
+  if (index < 0) return;
+  highlight(index);
+  emit detectionPicked(index);
+}
+
+QImage CloudView::grabImage() {
+  if (d_->gl && !isPlaceholder()) {
+    QImage img = d_->gl->grabImage();
+    // initializeGL may have failed during the grab: show what the user sees.
+    if (!isPlaceholder() && d_->gl->glAvailable()) return img;
+  }
+  return d_->placeholder->grab().toImage();
+}
+
+}  // namespace orchard::gui

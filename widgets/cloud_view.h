@@ -1,0 +1,94 @@
+#pragma once
+// The 3D view of one frame: the point cloud in the ground frame, the trunk
+// detections as cylinders and the ground-truth trunks as markers.
+//
+// Drawing goes through PCL's visualizer on the render window of a VtkGlWidget
+// (our Qt6 host for VTK). Where no OpenGL context can exist (the offscreen
+// platform, a display without GLX) the view shows a placeholder with the
+// frame's counts instead, and every setter still works. PCL and VTK types
+// stay in cloud_view.cpp.
+#include <QImage>
+#include <QWidget>
+#include <memory>
+#include <vector>
+
+#include "eval/trunk_truth.h"
+#include "framework/cloud.h"
+#include "trunks/trunk_pipeline.h"
+
+namespace orchard::gui {
+
+class CloudView : public QWidget {
+  Q_OBJECT
+ public:
+  enum class ColorMode {
+    Height,  // height above the ground plane, blue (low) to red (high)
+    Stage,   // XYZ_P (ground points within T_p, stage 3) vs the rest
+    Rgb,     // the cloud's own colours; height when the cloud has none
+  };
+  enum class CameraPreset {
+    Top,     // from above, sensor heading up
+    Side,    // from the sensor's right, level
+    Sensor,  // from the sensor, looking along its heading
+  };
+
+  explicit CloudView(QWidget* parent = nullptr);
+  ~CloudView() override;
+
+  // Cloud, ground transform, XYZ_P indices and detections of a pipeline frame
+  // (the parts that exist: a frame before stage 2 shows the raw cloud).
+  void setFrame(const trunks::TrunkFrame& frame);
+  // A cloud on its own. groundFromInput places it in the ground frame;
+  // groundIndices (indices into cloud) are the points coloured as ground.
+  void setCloud(const PointCloud& cloud,
+                const Eigen::Isometry3f& groundFromInput = Eigen::Isometry3f::Identity(),
+                const std::vector<std::uint32_t>& groundIndices = {});
+  void setDetections(const std::vector<trunks::TrunkDetection>& detections);
+  void setGroundTruth(const TrunkGroundTruth& truth);
+  void clear();
+
+  void setColorMode(ColorMode mode);
+  ColorMode colorMode() const;
+  bool cloudHasRgb() const;
+  void setPointSize(double pixels);
+  double pointSize() const;
+  void setCameraPreset(CameraPreset preset);
+
+  // Linked selection: draws detection `index` highlighted (-1: none). Does not
+  // emit detectionPicked.
+  void highlight(int detectionIndex);
+  int highlighted() const;
+  // The detection drawn nearest to `pos` (widget pixels), -1 if none is
+  // within a few pixels of its cylinder or there is no 3D view.
+  int detectionAt(QPoint pos) const;
+
+  // The view as shown (3D rendering or placeholder). Show the view first: a
+  // GL widget that has never been shown has nothing to grab.
+  QImage grabImage();
+  // True when the placeholder stands in for the 3D view.
+  bool isPlaceholder() const;
+  QString placeholderText() const;
+
+  std::size_t pointCount() const;  // finite points drawn
+  const std::vector<trunks::TrunkDetection>& detections() const;
+
+ signals:
+  // The user clicked near detection `index` (it is highlighted already).
+  void detectionPicked(int index);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> d_;
+
+  void showPlaceholder(const QString& why);
+  void onClicked(QPoint pos);
+  void rebuildCloud();
+  void rebuildColors();
+  void rebuildDetections();
+  void rebuildTruth();
+  void applyHighlight(int previous);
+  void updatePlaceholderText();
+  void requestRender();
+};
+
+}  // namespace orchard::gui

@@ -1,0 +1,153 @@
+#include "pipeline_runner.h"
+
+#include "framework/cloud.h"
+#include "framework/errors.h"
+
+namespace orchard::gui {
+
+std::shared_ptr<const TrunkFrameSnapshot> TrunkFrameSnapshot::of(const orchard::trunks::TrunkFrame& f,
+                                                                 const orchard::ParamSet& params,
+                                                                 std::uint64_t generation) {
+  auto s = std::make_shared<TrunkFrameSnapshot>();
+  s->generation = generation;
+  s->params = params;
+  s->cloud = f.cloud;  // immutable input, shared
+  s->plane = f.plane;
+  s->groundFromInput = f.groundFromInput;
+  s->groundIndices = f.ground.indices;
+  s->polar.reserve(f.polar.size());
+  for (const auto& im : f.polar) {
+    orchard::trunks::PolarImage copy = im;
+    copy.counts = im.counts.clone();
+    copy.occupied = im.occupied.clone();
+    s->polar.push_back(std::move(copy));
+  }
+  s->concavity = f.concavity;  // plain vectors: copied by value
+  s->selection.detections = f.selection.detections;
+  s->selection.density = f.selection.density.clone();
+  return s;
+}
+
+// ---------------------------------------------------------------------------
+
+void TrunkWorker::setCloud(std::shared_ptr<const orchard::PointCloud> cloud) {
+  frame_.setCloud(std::move(cloud));
+}
+
+void TrunkWorker::run(quint64 generation, orchard::ParamSet params, orchard::CancelToken cancel) {
+  // Superseded while queued: do not start, so the cache keeps the last
+  // complete run's outputs.
+  if (cancel.cancelled()) {
+    emit cancelled(generation);
+    return;
+  }
+  try {
+    orchard::RunReport report = orchard::trunks::trunkPipeline().run(params, frame_, cancel);
+    completed.fetch_add(1);
+    emit done(generation, TrunkFrameSnapshot::of(frame_, params, generation), std::move(report));
+  } catch (const orchard::Cancelled&) {
+    emit cancelled(generation);
+  } catch (const std::exception& e) {
+    emit failed(generation, QString::fromStdString(e.what()));
+  }
+}
+
+// ---------------------------------------------------------------------------
+
+TrunkRunner::TrunkRunner(QObject* parent) : QObject(parent) {
+  qRegisterMetaType<TrunkSnapshotPtr>();
+  qRegisterMetaType<orchard::RunReport>();
+  debounce_.setSingleShot(true);
+  debounce_.setInterval(120);  // long enough to skip drag steps, short enough to feel live
+  connect(&debounce_, &QTimer::timeout, this, &TrunkRunner::dispatch);
+
+  worker_ = new TrunkWorker;
+  worker_->moveToThread(&thread_);
+  // The worker is deleted in its own thread once the thread's loop ends.
+  connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+  // Cross-thread connections are queued: results arrive in the GUI thread.
+  connect(worker_, &TrunkWorker::done, this, &TrunkRunner::onDone);
+  connect(worker_, &TrunkWorker::failed, this, &TrunkRunner::onFailed);
+  connect(worker_, &TrunkWorker::cancelled, this, &TrunkRunner::onCancelled);
+  thread_.setObjectName(QStringLiteral("trunk-pipeline"));
+  thread_.start();
+}
+
+TrunkRunner::~TrunkRunner() {
+  cancel();  // a long stage notices at its next check() and unwinds
+  thread_.quit();
+  thread_.wait();
+}
+
+int TrunkRunner::workerRunsCompleted() const { return worker_->completed.load(); }
+
+void TrunkRunner::supersede() {
+  ++generation_;
+  token_.cancel();
+}
+
+void TrunkRunner::setFrame(std::shared_ptr<const orchard::PointCloud> cloud) {
+  supersede();
+  TrunkWorker* w = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [w, cloud = std::move(cloud)]() mutable { w->setCloud(std::move(cloud)); },
+      Qt::QueuedConnection);
+}
+
+void TrunkRunner::requestRun(const orchard::ParamSet& params) {
+  supersede();
+  pending_ = params;
+  debounce_.start();  // restarts: only the last request of a drag runs
+}
+
+void TrunkRunner::runNow(const orchard::ParamSet& params) {
+  supersede();
+  pending_ = params;
+  debounce_.stop();
+  dispatch();
+}
+
+void TrunkRunner::cancel() {
+  supersede();
+  debounce_.stop();
+}
+
+void TrunkRunner::dispatch() {
+  token_ = orchard::CancelToken();  // the superseded run keeps its cancelled token
+  const quint64 generation = generation_;
+  ++runCount_;
+  ++inFlight_;
+  emit started(generation);
+  TrunkWorker* w = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [w, generation, params = pending_, token = token_] { w->run(generation, params, token); },
+      Qt::QueuedConnection);
+}
+
+void TrunkRunner::onDone(quint64 generation, TrunkSnapshotPtr snapshot, orchard::RunReport report) {
+  --inFlight_;
+  if (generation != generation_) {  // a newer request exists: this result is stale
+    ++discardedCount_;
+    return;
+  }
+  ++finishedCount_;
+  lastReport_ = report;
+  last_ = snapshot;
+  emit finished(std::move(snapshot), std::move(report));
+}
+
+void TrunkRunner::onFailed(quint64 generation, const QString& message) {
+  --inFlight_;
+  if (generation != generation_) {
+    ++discardedCount_;
+    return;
+  }
+  emit failed(message);
+}
+
+void TrunkRunner::onCancelled(quint64) {
+  --inFlight_;
+  ++discardedCount_;
+}
+
+}  // namespace orchard::gui
