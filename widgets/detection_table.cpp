@@ -37,8 +37,13 @@ void DetectionTable::setDetections(const std::vector<orchard::trunks::TrunkDetec
 
 void DetectionTable::highlightDetection(int index) {
   syncing_ = true;
-  if (index >= 0 && index < rowCount()) selectRow(index);
-  else clearSelection();
+  // Through the selection model: QAbstractItemView::selectRow() depends on
+  // focus and current-index state that a hidden or unfocused view lacks.
+  if (index >= 0 && index < rowCount())
+    selectionModel()->select(model()->index(index, 0),
+                             QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+  else
+    clearSelection();
   syncing_ = false;
 }
 

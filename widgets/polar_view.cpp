@@ -213,7 +213,7 @@ void PolarView::rebuild(bool refit) {
   }
   quiet_ = false;
   // A new run can reorder detections; keep the highlight only on the same list size.
-  if (keep >= 0 && keep < detectionCount()) highlightDetection(keep);
+  if (keep >= 0) highlightDetection(keep);
   if (refit) fitImage();
 }
 
@@ -388,11 +388,13 @@ QPointF PolarView::detectionCentre(int index) const {
 void PolarView::highlightDetection(int index) {
   quiet_ = true;
   scene_->clearSelection();
-  highlighted_ = -1;
-  if (index >= 0 && index < detections_.size()) {
-    detections_[index]->setSelected(true);
-    highlighted_ = index;
-    ensureVisible(detections_[index], 20, 20);
+  // The selection is kept even where its square is not drawn (I_1 .. I_{N-1}
+  // show no candidates), so switching to I_N shows it.
+  const int known = snapshot_ ? static_cast<int>(snapshot_->selection.detections.size()) : 0;
+  highlighted_ = index >= 0 && index < known ? index : -1;
+  if (highlighted_ >= 0 && highlighted_ < detections_.size()) {
+    detections_[highlighted_]->setSelected(true);
+    ensureVisible(detections_[highlighted_], 20, 20);
   }
   quiet_ = false;
 }

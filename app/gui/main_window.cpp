@@ -23,6 +23,7 @@
 #include "param_model.h"
 #include "param_panel.h"
 #include "polar_view.h"
+#include "selection_link.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_pipeline.h"
 
@@ -68,10 +69,7 @@ MainWindow::MainWindow(const QStringList& files, const QString& screenshot) : sc
   connect(&runner_, &TrunkRunner::failed, this, &MainWindow::reportError);
   connect(&runner_, &TrunkRunner::started, this, [this] { status_->setText(tr("running...")); });
   connect(frames_, &FrameList::frameChosen, this, &MainWindow::loadFrame);
-  // One selection across the three views.
-  connect(polar_, &PolarView::detectionSelected, this, [this](int i) { select(i, polar_); });
-  connect(table_, &DetectionTable::detectionSelected, this, [this](int i) { select(i, table_); });
-  connect(cloud_, &CloudView::detectionPicked, this, [this](int i) { select(i, cloud_); });
+  new SelectionLink(polar_, table_, cloud_, this);  // one selection across the three views
 
   demoTimer_ = new QTimer(this);
   demoTimer_->setInterval(8000);
@@ -132,6 +130,26 @@ void MainWindow::buildMenus() {
   view->addAction(tr("&Density map"), QKeySequence(Qt::Key_D), polar_, &PolarView::showDensity);
   view->addAction(tr("&Animate coins"), QKeySequence(Qt::Key_A), this, [this] { polar_->startCoinAnimation(); });
   view->addAction(tr("Demo &mode"), QKeySequence(Qt::Key_F11), this, &MainWindow::toggleDemoMode);
+  QMenu* layers = view->addMenu(tr("Polar &layers"));
+  const QStringList names = {tr("Coin starts"), tr("Drops"), tr("Entrances"), tr("Exploration"), tr("Ejected"),
+                             tr("Stuck"), tr("I_1 candidates"), tr("Candidates"), tr("5 / 10 m lines"),
+                             tr("Ground truth")};
+  for (int l = 0; l < PolarView::LayerCount; ++l) {
+    QAction* a = layers->addAction(names.value(l));
+    a->setCheckable(true);
+    a->setChecked(polar_->layerVisible(static_cast<PolarView::Layer>(l)));
+    connect(a, &QAction::toggled, this, [this, l](bool on) { polar_->setLayerVisible(static_cast<PolarView::Layer>(l), on); });
+  }
+  QMenu* colour = view->addMenu(tr("3D &colour"));
+  colour->addAction(tr("By &height"), this, [this] { cloud_->setColorMode(CloudView::ColorMode::Height); });
+  colour->addAction(tr("By &stage (ground inliers)"), this, [this] { cloud_->setColorMode(CloudView::ColorMode::Stage); });
+  colour->addAction(tr("By &RGB"), this, [this] { cloud_->setColorMode(CloudView::ColorMode::Rgb); });
+  QMenu* camera = view->addMenu(tr("3D ca&mera"));
+  camera->addAction(tr("&Top"), QKeySequence(Qt::Key_T), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Top); });
+  camera->addAction(tr("&Side"), QKeySequence(Qt::Key_S), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Side); });
+  camera->addAction(tr("Se&nsor"), QKeySequence(Qt::Key_V), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Sensor); });
+  for (double size : {1.0, 2.0, 4.0})
+    view->addAction(tr("3D point size %1").arg(size), this, [this, size] { cloud_->setPointSize(size); });
 }
 
 void MainWindow::loadFrame(const QString& path) {
@@ -196,12 +214,6 @@ void MainWindow::showRun(TrunkSnapshotPtr s, const orchard::RunReport& report) {
       QApplication::exit(ok ? 0 : 1);
     });
   }
-}
-
-void MainWindow::select(int detection, QObject* source) {
-  if (source != polar_) polar_->highlightDetection(detection);
-  if (source != table_) table_->highlightDetection(detection);
-  if (source != cloud_) cloud_->highlight(detection);
 }
 
 void MainWindow::saveScreenshot(QWidget* what) {

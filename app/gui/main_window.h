@@ -39,7 +39,6 @@ class MainWindow : public QMainWindow {
   void loadFrame(const QString& path);
   void loadDemoScene();
   void showRun(TrunkSnapshotPtr snapshot, const orchard::RunReport& report);
-  void select(int detection, QObject* source);
   void saveScreenshot(QWidget* what);
   void toggleDemoMode();
   void addRecent(const QString& path);

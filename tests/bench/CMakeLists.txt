@@ -5,3 +5,8 @@ add_executable(orchard_bench_trunks bench_trunks.cpp bench_scene.cpp)
 target_link_libraries(orchard_bench_trunks PRIVATE orchard_core benchmark::benchmark
   pcl_common pcl_sample_consensus pcl_segmentation pcl_filters orchard_warnings)
 target_include_directories(orchard_bench_trunks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+if(TARGET orchard_widgets)
+  add_executable(orchard_bench_gui bench_gui_rerun.cpp bench_scene.cpp)
+  target_link_libraries(orchard_bench_gui PRIVATE orchard_widgets benchmark::benchmark orchard_warnings)
+endif()
