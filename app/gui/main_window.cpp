@@ -10,16 +10,17 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QProgressDialog>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTimer>
+#include <cstdio>
 
+#include "cloud_loader.h"
 #include "cloud_view.h"
 #include "detection_table.h"
 #include "frame_list.h"
-#include "framework/errors.h"
-#include "io/cloud_io.h"
 #include "param_model.h"
 #include "param_panel.h"
 #include "polar_view.h"
@@ -69,6 +70,18 @@ MainWindow::MainWindow(const QStringList& files, const QString& screenshot) : sc
   connect(&runner_, &TrunkRunner::failed, this, &MainWindow::reportError);
   connect(&runner_, &TrunkRunner::started, this, [this] { status_->setText(tr("running...")); });
   connect(frames_, &FrameList::frameChosen, this, &MainWindow::loadFrame);
+  loader_ = new CloudLoader(this);
+  progress_ = new QProgressDialog(this);
+  progress_->setRange(0, 0);  // the readers report no progress: a busy indicator
+  progress_->setMinimumDuration(0);
+  progress_->reset();
+  progress_->hide();
+  connect(progress_, &QProgressDialog::canceled, loader_, &CloudLoader::cancel);
+  connect(loader_, &CloudLoader::loaded, this, &MainWindow::showFrame);
+  connect(loader_, &CloudLoader::failed, this, [this](const QString& m) {
+    progress_->hide();
+    reportError(m);
+  });
   new SelectionLink(polar_, table_, cloud_, this);  // one selection across the three views
 
   demoTimer_ = new QTimer(this);
@@ -129,6 +142,16 @@ void MainWindow::buildMenus() {
                     [this, level] { if (level < polar_->levelCount()) polar_->showLevel(level); });
   view->addAction(tr("&Density map"), QKeySequence(Qt::Key_D), polar_, &PolarView::showDensity);
   view->addAction(tr("&Animate coins"), QKeySequence(Qt::Key_A), this, [this] { polar_->startCoinAnimation(); });
+  // Step through the coins one by one (for demos), or show them all again.
+  view->addAction(tr("Next c&oin"), QKeySequence(Qt::Key_Period), this, [this] {
+    polar_->stopCoinAnimation();
+    const int shown = polar_->visibleCoinCount();
+    polar_->setVisibleCoinCount(shown >= polar_->coinCount() ? 1 : shown + 1);
+  });
+  view->addAction(tr("All coins"), QKeySequence(Qt::Key_Comma), this, [this] {
+    polar_->stopCoinAnimation();
+    polar_->setVisibleCoinCount(-1);
+  });
   view->addAction(tr("Demo &mode"), QKeySequence(Qt::Key_F11), this, &MainWindow::toggleDemoMode);
   QMenu* layers = view->addMenu(tr("Polar &layers"));
   const QStringList names = {tr("Coin starts"), tr("Drops"), tr("Entrances"), tr("Exploration"), tr("Ejected"),
@@ -153,21 +176,23 @@ void MainWindow::buildMenus() {
 }
 
 void MainWindow::loadFrame(const QString& path) {
-  try {
-    auto cloud = std::make_shared<const PointCloud>(loadCloud(path.toStdString()));
-    const QFileInfo info(path);
-    const QString truthPath = info.dir().filePath(info.completeBaseName() + ".truth.json");
-    truth_.reset();
-    if (QFileInfo::exists(truthPath)) truth_ = loadTrunkTruth(truthPath.toStdString());
-    if (truth_) polar_->setGroundTruth(*truth_), cloud_->setGroundTruth(*truth_);
-    else polar_->clearGroundTruth(), cloud_->setGroundTruth({});
-    runner_.setFrame(std::move(cloud));
-    runner_.runNow(model_->params());
-    setWindowTitle("OrchardLab - " + info.fileName());
-    addRecent(path);
-  } catch (const orchard::Error& e) {
-    reportError(QString::fromStdString(e.what()));
-  }
+  // Off the GUI thread; a progress dialog with cancel appears if it is slow.
+  loader_->load(path);
+  progress_->setLabelText(tr("Loading %1 ...").arg(QFileInfo(path).fileName()));
+  QTimer::singleShot(400, this, [this] {
+    if (loader_->busy()) progress_->show();
+  });
+}
+
+void MainWindow::showFrame(const LoadedFrame& f) {
+  progress_->hide();
+  truth_ = f.truth;
+  if (truth_) polar_->setGroundTruth(*truth_), cloud_->setGroundTruth(*truth_);
+  else polar_->clearGroundTruth(), cloud_->setGroundTruth({});
+  runner_.setFrame(f.cloud);
+  runner_.runNow(model_->params());
+  setWindowTitle("OrchardLab - " + QFileInfo(f.path).fileName());
+  addRecent(f.path);
 }
 
 void MainWindow::loadDemoScene() {
@@ -248,6 +273,12 @@ void MainWindow::addRecent(const QString& path) {
 }
 
 void MainWindow::reportError(const QString& message) {
+  if (!screenshot_.isEmpty()) {
+    // --screenshot runs unattended: fail with the message instead of waiting.
+    std::fprintf(stderr, "orchardlab: error: %s\n", qPrintable(message));
+    QTimer::singleShot(0, [] { QApplication::exit(2); });
+    return;
+  }
   statusBar()->showMessage(message, 10000);
   if (screenshot_.isEmpty() && isVisible()) QMessageBox::warning(this, tr("OrchardLab"), message);
 }

@@ -10,12 +10,15 @@
 #include "pipeline_runner.h"
 
 class QLabel;
+class QProgressDialog;
 class QTimer;
 
 namespace orchard::gui {
 
+class CloudLoader;
 class CloudView;
 class DetectionTable;
+struct LoadedFrame;
 class FrameList;
 class ParamModel;
 class ParamPanel;
@@ -37,6 +40,7 @@ class MainWindow : public QMainWindow {
  private:
   void buildMenus();
   void loadFrame(const QString& path);
+  void showFrame(const LoadedFrame& frame);
   void loadDemoScene();
   void showRun(TrunkSnapshotPtr snapshot, const orchard::RunReport& report);
   void saveScreenshot(QWidget* what);
@@ -53,6 +57,8 @@ class MainWindow : public QMainWindow {
   FrameList* frames_ = nullptr;
   QLabel* status_ = nullptr;
   QTimer* demoTimer_ = nullptr;
+  CloudLoader* loader_ = nullptr;
+  QProgressDialog* progress_ = nullptr;
   std::optional<orchard::TrunkGroundTruth> truth_;
   QString screenshot_;
   bool demo_ = false;

@@ -71,4 +71,8 @@ if(TARGET orchardlab)
     "rm -f '${_shot}.offscreen.png' && '$<TARGET_FILE:orchardlab>' --screenshot '${_shot}.offscreen.png' && '$<TARGET_FILE:orchard_check_screenshot>' '${_shot}.offscreen.png' 100")
   set_tests_properties(app_screenshot_offscreen PROPERTIES LABELS "widgets" TIMEOUT 300
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  # A frame that cannot be read: one line naming it, a non-zero exit, no hang.
+  add_test(NAME app_bad_file COMMAND sh -c
+    "out=$('$<TARGET_FILE:orchardlab>' --screenshot '${_shot}.bad.png' /nonexistent/frame.pcd 2>&1); rc=$?; echo \"$out\"; [ $rc -ne 0 ] && printf '%s' \"$out\" | grep -q '/nonexistent/frame.pcd'")
+  set_tests_properties(app_bad_file PROPERTIES LABELS "widgets" TIMEOUT 60 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()

@@ -1,0 +1,81 @@
+// Frames load off the GUI thread: the result (with the ground truth beside the
+// cloud) arrives by signal, a bad file gives a message naming it, and a
+// cancelled or superseded load delivers nothing.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QSignalSpy>
+#include <QTest>
+#include <fstream>
+
+#include "cloud_loader.h"
+#include "eval/trunk_truth.h"
+
+using namespace orchard;
+using orchard::gui::CloudLoader;
+using orchard::gui::LoadedFrame;
+
+namespace {
+
+void ensureApp() {
+  if (QApplication::instance()) return;
+  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  static int argc = 1;
+  static char name[] = "orchard_widgets_tests";
+  static char* argv[] = {name, nullptr};
+  new QApplication(argc, argv);
+}
+
+QString writeCloud(const std::string& name, bool withTruth) {
+  const std::string path = ::testing::TempDir() + "/" + name + ".xyz";
+  std::ofstream(path) << "1 0 0\n2 0 0\n3 1 0\n4 1 1\n";
+  if (withTruth) {
+    TrunkGroundTruth t;
+    t.trunks.push_back({3.0, 1.0, 0.4, true});
+    saveTrunkTruth(t, ::testing::TempDir() + "/" + name + ".truth.json");
+  }
+  return QString::fromStdString(path);
+}
+
+}  // namespace
+
+TEST(CloudLoader, LoadsCloudAndGroundTruthBesideItInTheBackground) {
+  ensureApp();
+  CloudLoader loader;
+  QSignalSpy loaded(&loader, &CloudLoader::loaded);
+  loader.load(writeCloud("loader_ok", true));
+  ASSERT_TRUE(loaded.wait(10000));
+  const auto frame = loaded.at(0).at(0).value<LoadedFrame>();
+  ASSERT_TRUE(frame.cloud);
+  EXPECT_EQ(frame.cloud->size(), 4u);
+  ASSERT_TRUE(frame.truth.has_value());
+  EXPECT_EQ(frame.truth->trunks.size(), 1u);
+  EXPECT_FALSE(loader.busy());
+}
+
+TEST(CloudLoader, BadFileFailsWithItsName) {
+  ensureApp();
+  CloudLoader loader;
+  QSignalSpy failed(&loader, &CloudLoader::failed);
+  const std::string path = ::testing::TempDir() + "/loader_bad.pcd";
+  std::ofstream(path) << "not a pcd";
+  loader.load(QString::fromStdString(path));
+  ASSERT_TRUE(failed.wait(10000));
+  EXPECT_TRUE(failed.at(0).at(0).toString().contains("loader_bad.pcd"));
+}
+
+TEST(CloudLoader, CancelledOrSupersededLoadDeliversNothing) {
+  ensureApp();
+  CloudLoader loader;
+  QSignalSpy loaded(&loader, &CloudLoader::loaded);
+  loader.load(writeCloud("loader_first", false));
+  loader.load(writeCloud("loader_second", false));  // supersedes the first
+  ASSERT_TRUE(loaded.wait(10000));
+  QTest::qWait(200);
+  ASSERT_EQ(loaded.count(), 1);
+  EXPECT_TRUE(loaded.at(0).at(0).value<LoadedFrame>().path.contains("loader_second"));
+  loader.load(writeCloud("loader_third", false));
+  loader.cancel();
+  QTest::qWait(500);
+  EXPECT_EQ(loaded.count(), 1);
+}

@@ -1,0 +1,45 @@
+#pragma once
+// Loads a frame (point cloud plus its ground truth beside it) off the GUI
+// thread, so a 20-million-point file does not freeze the window. A newer
+// request or cancel() makes the running load's result be dropped (the readers
+// themselves cannot be interrupted, so the thread finishes in the background).
+#include <QObject>
+#include <QString>
+#include <memory>
+#include <optional>
+
+#include "eval/trunk_truth.h"
+#include "framework/cloud.h"
+
+namespace orchard::gui {
+
+struct LoadedFrame {
+  QString path;
+  std::shared_ptr<const orchard::PointCloud> cloud;
+  std::optional<orchard::TrunkGroundTruth> truth;  // NAME.truth.json beside the cloud
+};
+
+class CloudLoader : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit CloudLoader(QObject* parent = nullptr);
+  ~CloudLoader() override;  // waits for running loads: they touch no GUI object
+  void load(const QString& path);
+  void cancel();
+  bool busy() const { return running_ > 0; }
+  // Ground truth beside a cloud: "scene.pcd" -> "scene.truth.json".
+  static QString truthPathFor(const QString& cloudPath);
+
+ signals:
+  void loaded(const orchard::gui::LoadedFrame& frame);
+  void failed(const QString& message);
+
+ private:
+  quint64 generation_ = 0;
+  int running_ = 0;
+};
+
+}  // namespace orchard::gui
+
+Q_DECLARE_METATYPE(orchard::gui::LoadedFrame)
