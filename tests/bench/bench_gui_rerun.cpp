@@ -17,18 +17,14 @@ void BM_ChangeToSnapshot(benchmark::State& state) {
   const auto cloud = bench::zedCloud();
   const auto& pipeline = trunks::trunkPipeline();
   ParamSet params = pipeline.defaultParams();
-  static const char* keys[] = {"sample_size", "ransac_threshold", "t_p", "hole_angle", "coins_per_final", "t_o"};
-  const std::string key = keys[state.range(0)];
-  const double a = params.value(key);
-  const double b = params.spec(key).type == ParamType::Int ? a + 1 : a * 1.05;
+  bench::ParamToggle toggle(params, bench::kStageKeys[state.range(0)]);
+  const std::string& key = toggle.key();
   trunks::TrunkFrame frame;
   frame.setCloud(cloud);
   pipeline.run(params, frame);
-  bool flip = false;
   std::uint64_t generation = 0;
   for (auto _ : state) {
-    params.set(key, flip ? a : b);
-    flip = !flip;
+    toggle.next(params);
     pipeline.run(params, frame);
     auto snapshot = gui::TrunkFrameSnapshot::of(frame, params, ++generation);
     benchmark::DoNotOptimize(snapshot.get());

@@ -38,4 +38,15 @@ std::shared_ptr<const PointCloud> zedCloud() {
   return cloud;
 }
 
+const char* const kStageKeys[6] = {"sample_size", "ransac_threshold", "t_p", "hole_angle", "coins_per_final", "t_o"};
+
+ParamToggle::ParamToggle(const ParamSet& params, std::string key)
+    : key_(std::move(key)), a_(params.value(key_)),
+      b_(params.spec(key_).type == ParamType::Int ? a_ + 1 : a_ * 1.05) {}
+
+void ParamToggle::next(ParamSet& params) {
+  params.set(key_, flip_ ? a_ : b_);
+  flip_ = !flip_;
+}
+
 }  // namespace orchard::bench

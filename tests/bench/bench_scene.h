@@ -4,10 +4,28 @@
 #include <memory>
 
 #include "framework/cloud.h"
+#include "framework/params.h"
 
 namespace orchard::bench {
 
 constexpr std::size_t kZedPoints = 777600;
 std::shared_ptr<const PointCloud> zedCloud();  // rendered once per process
+
+// One parameter per stage, for "re-run after a change in stage k" benchmarks.
+extern const char* const kStageKeys[6];
+
+// Alternates a parameter between its value and a nearby one, so every
+// iteration is a real change (a repeated value would be served from the cache).
+class ParamToggle {
+ public:
+  ParamToggle(const ParamSet& params, std::string key);
+  void next(ParamSet& params);
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+  double a_, b_;
+  bool flip_ = false;
+};
 
 }  // namespace orchard::bench

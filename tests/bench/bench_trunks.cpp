@@ -41,20 +41,15 @@ void BM_TrunkRerunFromStage(benchmark::State& state) {
   const auto cloud = bench::zedCloud();
   const auto& pipeline = trunks::trunkPipeline();
   ParamSet params = pipeline.defaultParams();
-  static const char* keys[] = {"sample_size", "ransac_threshold", "t_p", "hole_angle", "coins_per_final", "t_o"};
-  const std::string key = keys[state.range(0)];
-  const double a = params.value(key);
-  const double b = params.spec(key).type == ParamType::Int ? a + 1 : a * 1.05;
+  bench::ParamToggle toggle(params, bench::kStageKeys[state.range(0)]);
   trunks::TrunkFrame frame;
   frame.setCloud(cloud);
   pipeline.run(params, frame);
-  bool flip = false;
   for (auto _ : state) {
-    params.set(key, flip ? a : b);
-    flip = !flip;
+    toggle.next(params);
     pipeline.run(params, frame);
   }
-  state.SetLabel(key);
+  state.SetLabel(toggle.key());
 }
 BENCHMARK(BM_TrunkRerunFromStage)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 

@@ -3,6 +3,8 @@
 // cancelled or superseded load delivers nothing.
 #include <gtest/gtest.h>
 
+#include "test_app.h"
+
 #include <QApplication>
 #include <QSignalSpy>
 #include <QTest>
@@ -17,14 +19,7 @@ using orchard::gui::LoadedFrame;
 
 namespace {
 
-void ensureApp() {
-  if (QApplication::instance()) return;
-  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "orchard_widgets_tests";
-  static char* argv[] = {name, nullptr};
-  new QApplication(argc, argv);
-}
+using orchard::gui::testing::ensureApp;
 
 QString writeCloud(const std::string& name, bool withTruth) {
   const std::string path = ::testing::TempDir() + "/" + name + ".xyz";

@@ -2,6 +2,8 @@
 // holds values itself: it writes to ParamModel and mirrors it.
 #include <gtest/gtest.h>
 
+#include "test_app.h"
+
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -28,14 +30,7 @@ using orchard::gui::ParamPanel;
 namespace {
 
 // Works with gtest_main or with a main that already made a QApplication.
-void ensureApp() {
-  if (QApplication::instance()) return;
-  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "orchard_widgets_tests";
-  static char* argv[] = {name, nullptr};
-  new QApplication(argc, argv);  // lives for the whole test run
-}
+using orchard::gui::testing::ensureApp;
 
 class ParamPanelTest : public ::testing::Test {
  protected:

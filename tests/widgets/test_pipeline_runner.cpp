@@ -2,6 +2,8 @@
 // parameter's stage, and stale results that never reach the GUI.
 #include <gtest/gtest.h>
 
+#include "test_app.h"
+
 #include <QApplication>
 #include <QSignalSpy>
 #include <QSlider>
@@ -23,14 +25,7 @@ using orchard::gui::TrunkSnapshotPtr;
 
 namespace {
 
-void ensureApp() {
-  if (QApplication::instance()) return;
-  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "orchard_widgets_tests";
-  static char* argv[] = {name, nullptr};
-  new QApplication(argc, argv);
-}
+using orchard::gui::testing::ensureApp;
 
 // A small frame (320 x 180 camera) so a full run takes a fraction of a second.
 std::shared_ptr<const PointCloud> smallCloud() {

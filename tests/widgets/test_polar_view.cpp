@@ -2,6 +2,8 @@
 // shown level, one square per candidate; clicking a square names it.
 #include <gtest/gtest.h>
 
+#include "test_app.h"
+
 #include <QApplication>
 #include <QSignalSpy>
 #include <QTest>
@@ -18,14 +20,7 @@ using orchard::gui::TrunkSnapshotPtr;
 
 namespace {
 
-void ensureApp() {
-  if (QApplication::instance()) return;
-  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "orchard_widgets_tests";
-  static char* argv[] = {name, nullptr};
-  new QApplication(argc, argv);
-}
+using orchard::gui::testing::ensureApp;
 
 struct Scene {
   SyntheticFrame synth;

@@ -2,6 +2,8 @@
 // 3D view is its placeholder but keeps the detections and the highlight).
 #include <gtest/gtest.h>
 
+#include "test_app.h"
+
 #include <QApplication>
 #include <QTableWidget>
 
@@ -18,14 +20,7 @@ using namespace orchard::gui;
 
 namespace {
 
-void ensureApp() {
-  if (QApplication::instance()) return;
-  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "orchard_widgets_tests";
-  static char* argv[] = {name, nullptr};
-  new QApplication(argc, argv);
-}
+using orchard::gui::testing::ensureApp;
 
 struct Views {
   PolarView polar;
