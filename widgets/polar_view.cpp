@@ -20,24 +20,16 @@ using orchard::trunks::CoinStep;
 using orchard::trunks::CoinTrajectory;
 using orchard::trunks::PolarGeometry;
 
-// Fig. 5 of the paper (the same colours as core/trunks/trunk_overlay.cpp, in RGB).
-const QColor kGreen(0, 200, 0), kWhite(255, 255, 255), kPurple(160, 0, 200), kCyan(0, 230, 230),
-    kOrange(255, 140, 0), kRed(230, 0, 0), kYellow(230, 230, 0), kTruth(0, 120, 255),
-    kTruthHidden(0, 40, 120), kRange(255, 60, 60);
+// Fig. 5 of the paper: the colour code is the core's (trunks/trunk_types.h).
+QColor qcolor(orchard::trunks::Rgb c) { return QColor(c.r, c.g, c.b); }
+
+const QColor kGreen = qcolor(orchard::trunks::kAcceptedColour), kRed = qcolor(orchard::trunks::kRejectedColour),
+             kYellow = qcolor(orchard::trunks::kCoarseCandidateColour), kTruth(0, 120, 255), kTruthHidden(0, 40, 120),
+             kRange(255, 60, 60);
 
 PolarView::Layer layerOf(CoinEvent e) { return static_cast<PolarView::Layer>(static_cast<int>(e)); }
 
-QColor colourOf(CoinEvent e) {
-  switch (e) {
-    case CoinEvent::Start: return kGreen;
-    case CoinEvent::Drop: return kWhite;
-    case CoinEvent::Entrance: return kPurple;
-    case CoinEvent::Explore: return kCyan;
-    case CoinEvent::Ejected: return kOrange;
-    case CoinEvent::Stuck: return kRed;
-  }
-  return kWhite;
-}
+QColor colourOf(CoinEvent e) { return qcolor(orchard::trunks::coinEventColour(e)); }
 
 QPen cosmetic(const QColor& c, double width) {
   QPen p(c, width);

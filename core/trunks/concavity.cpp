@@ -19,6 +19,18 @@ const char* coinEventName(CoinEvent e) {
   return "?";
 }
 
+Rgb coinEventColour(CoinEvent e) {
+  switch (e) {
+    case CoinEvent::Start: return {0, 200, 0};
+    case CoinEvent::Drop: return {255, 255, 255};
+    case CoinEvent::Entrance: return {160, 0, 200};
+    case CoinEvent::Explore: return {0, 230, 230};
+    case CoinEvent::Ejected: return {255, 140, 0};
+    case CoinEvent::Stuck: return {230, 0, 0};
+  }
+  return {255, 255, 255};
+}
+
 ParamSpecList ConcavityParams::specs() {
   return {
       ParamSpec::integer("coins_per_column", "Coins per column of I_1", 4, 1, 50, "coins",

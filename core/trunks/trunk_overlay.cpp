@@ -7,20 +7,10 @@
 namespace orchard::trunks {
 namespace {
 
-const cv::Vec3b kGreen(0, 200, 0), kWhite(255, 255, 255), kPurple(200, 0, 160), kCyan(230, 230, 0),
-    kOrange(0, 140, 255), kRed(0, 0, 230), kYellow(0, 230, 230);
+cv::Vec3b bgr(Rgb c) { return {c.b, c.g, c.r}; }
 
-cv::Vec3b colourOf(CoinEvent e) {
-  switch (e) {
-    case CoinEvent::Start: return kGreen;
-    case CoinEvent::Drop: return kWhite;
-    case CoinEvent::Entrance: return kPurple;
-    case CoinEvent::Explore: return kCyan;
-    case CoinEvent::Ejected: return kOrange;
-    case CoinEvent::Stuck: return kRed;
-  }
-  return kWhite;
-}
+cv::Vec3b colourOf(CoinEvent e) { return bgr(coinEventColour(e)); }
+const cv::Vec3b kGreen = bgr(kAcceptedColour), kRed = bgr(kRejectedColour), kYellow = bgr(kCoarseCandidateColour);
 
 
 void putPixel(cv::Mat& img, int row, int col, int scale, const cv::Vec3b& c) {

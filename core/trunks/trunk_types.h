@@ -51,6 +51,17 @@ struct PolarImage {
 enum class CoinEvent : std::uint8_t { Start, Drop, Entrance, Explore, Ejected, Stuck };
 const char* coinEventName(CoinEvent e);
 
+// The paper's Fig. 5 / Fig. 7 colour code, shared by every drawing of coins
+// and candidates (the CLI's pictures and the GUI's polar view).
+struct Rgb {
+  std::uint8_t r, g, b;
+};
+Rgb coinEventColour(CoinEvent e);  // start green, drop white, entrance purple,
+                                   // explore cyan, ejected orange, stuck red
+constexpr Rgb kCoarseCandidateColour{230, 230, 0};  // candidates of I_1: yellow
+constexpr Rgb kAcceptedColour{0, 200, 0};           // selected: green
+constexpr Rgb kRejectedColour{230, 0, 0};           // rejected: red
+
 struct CoinStep {
   std::int16_t row = 0;
   std::int16_t col = 0;
