@@ -1,36 +1,35 @@
 #pragma once
-// The workbench window. It only wires widgets together: the parameter panel
-// edits the model, the runner re-runs the pipeline off the GUI thread, and the
-// views (polar, 3D, table) show each finished run and share one selection.
+// The workbench window. It only wires widgets together and knows no pipeline:
+// each pipeline's workbench (widgets/workbench.h) brings its parameters, views
+// and menu entries; the window adds frames, loading, presets, screenshots,
+// demo mode and window state, and shows the active pipeline.
 #include <QMainWindow>
 #include <QStringList>
-#include <optional>
-
-#include "eval/trunk_truth.h"
-#include "pipeline_runner.h"
+#include <memory>
+#include <vector>
 
 class QLabel;
+class QMenu;
 class QProgressDialog;
+class QStackedWidget;
 class QTimer;
 
 namespace orchard::gui {
 
 class CloudLoader;
-class CloudView;
-class DetectionTable;
-struct LoadedFrame;
 class FrameList;
-class ParamModel;
-class ParamPanel;
-class PolarView;
+class PipelineWorkbench;
+struct LoadedFrame;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
-  // files empty: the built-in synthetic orchard. screenshot non-empty: save
-  // the window as PNG after the first run, then quit (exit code 0 on success).
+  // files empty: the active pipeline's built-in demo frame. screenshot
+  // non-empty: save the window as PNG after the first run, then quit (exit
+  // code 0 on success, 2 on an error).
   MainWindow(const QStringList& files, const QString& screenshot);
+  ~MainWindow() override;
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -38,28 +37,28 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* event) override;
 
  private:
+  PipelineWorkbench& active() { return *workbenches_[static_cast<std::size_t>(active_)]; }
   void buildMenus();
+  void activate(int index);
   void loadFrame(const QString& path);
   void showFrame(const LoadedFrame& frame);
-  void loadDemoScene();
-  void showRun(TrunkSnapshotPtr snapshot, const orchard::RunReport& report);
+  void onRunFinished(const QString& status);
   void saveScreenshot(QWidget* what);
   void toggleDemoMode();
   void addRecent(const QString& path);
   void reportError(const QString& message);
 
-  ParamModel* model_ = nullptr;
-  ParamPanel* panel_ = nullptr;
-  TrunkRunner runner_;
-  PolarView* polar_ = nullptr;
-  CloudView* cloud_ = nullptr;
-  DetectionTable* table_ = nullptr;
+  std::vector<std::unique_ptr<PipelineWorkbench>> workbenches_;
+  int active_ = 0;
+  QStackedWidget* panels_ = nullptr;   // one parameter panel per pipeline
+  QStackedWidget* mains_ = nullptr;    // one main view per pipeline
+  QStackedWidget* details_ = nullptr;  // one detail view per pipeline
+  QMenu* viewMenu_ = nullptr;
   FrameList* frames_ = nullptr;
   QLabel* status_ = nullptr;
   QTimer* demoTimer_ = nullptr;
   CloudLoader* loader_ = nullptr;
   QProgressDialog* progress_ = nullptr;
-  std::optional<orchard::TrunkGroundTruth> truth_;
   QString screenshot_;
   bool demo_ = false;
 };

@@ -1,0 +1,52 @@
+// A pipeline plugs into the window through its workbench: the registry offers
+// it, its parameter change re-runs it, and each run reports a status line.
+#include <gtest/gtest.h>
+
+#include "test_app.h"
+
+#include <QSignalSpy>
+
+#include "detection_table.h"
+#include "param_model.h"
+#include "synth/orchard_scene.h"
+#include "trunk_workbench.h"
+#include "workbench.h"
+
+using namespace orchard;
+using namespace orchard::gui;
+using orchard::gui::testing::ensureApp;
+
+TEST(Workbench, RegistryOffersTheTrunkPipelineWithViewsAndParameters) {
+  ensureApp();
+  const auto all = makeWorkbenches();
+  ASSERT_FALSE(all.empty());
+  EXPECT_EQ(all.front()->name(), "trunks");
+  EXPECT_NE(all.front()->mainView(), nullptr);
+  EXPECT_NE(all.front()->detailView(), nullptr);
+  std::size_t specs = 0;
+  for (const auto& g : all.front()->paramGroups()) specs += g.specs.size();
+  EXPECT_EQ(specs, all.front()->model()->params().specs().size());
+}
+
+TEST(Workbench, FrameAndParameterChangesRunThePipelineAndReportStatus) {
+  ensureApp();
+  TrunkWorkbench wb;
+  wb.runner().setDebounceMs(10);
+  QSignalSpy finished(&wb, &PipelineWorkbench::runFinished);
+  OrchardSceneOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  SyntheticFrame f = renderOrchard(o);
+  LoadedFrame frame;
+  frame.path = "synthetic";
+  frame.truth = f.truth;
+  frame.cloud = std::make_shared<const PointCloud>(std::move(f.cloud));
+  wb.setFrame(frame);
+  ASSERT_TRUE(finished.wait(20000));
+  EXPECT_TRUE(finished.at(0).at(0).toString().contains("trees"));
+  EXPECT_GT(wb.table()->rowCount(), 0);
+  wb.model()->set("t_o", 1e5);  // nothing passes: the table shows no accepted rows
+  ASSERT_TRUE(finished.wait(20000));
+  EXPECT_TRUE(finished.last().at(0).toString().contains("trees 0"));
+  EXPECT_EQ(wb.runner().lastFirstRecomputed(), trunks::trunkPipeline().stageOf("t_o"));
+}
