@@ -1,6 +1,7 @@
 #include "trunk_workbench.h"
 
 #include <QAction>
+#include <QFileDialog>
 #include <QMenu>
 #include <QSplitter>
 
@@ -80,6 +81,13 @@ void TrunkWorkbench::populateViewMenu(QMenu* view) {
   camera->addAction(tr("Se&nsor"), QKeySequence(Qt::Key_V), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Sensor); });
   for (double size : {1.0, 2.0, 4.0})
     view->addAction(tr("3D point size %1").arg(size), this, [this, size] { cloud_->setPointSize(size); });
+  view->addSeparator();
+  const auto save = [this](const QImage& image) {
+    const QString p = QFileDialog::getSaveFileName(nullptr, tr("Save as PNG"), {}, tr("PNG images (*.png)"));
+    if (!p.isEmpty() && !image.save(p, "PNG")) emit failed(tr("cannot write %1").arg(p));
+  };
+  view->addAction(tr("Save &polar view as PNG..."), this, [this, save] { save(polar_->grab().toImage()); });
+  view->addAction(tr("Save 3D &view as PNG..."), this, [this, save] { save(cloud_->grabImage()); });
 }
 
 LoadedFrame TrunkWorkbench::demoFrame() {
