@@ -10,6 +10,7 @@
 #include "io/cloud_io.h"
 #include "trunks/trunk_batch.h"
 #include "trunks/trunk_overlay.h"
+#include "trunks/trunk_sweep.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -31,6 +32,47 @@ struct TrunkRunOptions {
 std::string truthBeside(const std::string& cloud) {
   std::filesystem::path p(cloud);
   return (p.parent_path() / (p.stem().string() + ".truth.json")).string();
+}
+
+// Clouds and their ground truth (--gt in order, else NAME.truth.json beside
+// each cloud when it exists); `files` collects every path read, for provenance.
+std::vector<trunks::TrunkBatchInput> loadInputs(const std::vector<std::string>& clouds,
+                                                const std::vector<std::string>& truths,
+                                                std::vector<std::string>& files) {
+  if (!truths.empty() && truths.size() != clouds.size())
+    throw Error("--gt is given " + std::to_string(truths.size()) + " times for " + std::to_string(clouds.size()) +
+                " clouds; give one per cloud, in order");
+  std::vector<trunks::TrunkBatchInput> inputs;
+  for (std::size_t i = 0; i < clouds.size(); ++i) {
+    trunks::TrunkBatchInput in;
+    in.name = clouds[i];
+    in.cloud = std::make_shared<PointCloud>(loadCloud(clouds[i]));
+    files.push_back(clouds[i]);
+    const std::string gt = !truths.empty() ? truths[i] : truthBeside(clouds[i]);
+    if (!truths.empty() || std::filesystem::exists(gt)) {
+      in.truth = loadTrunkTruth(gt);
+      files.push_back(gt);
+    }
+    inputs.push_back(std::move(in));
+  }
+  return inputs;
+}
+
+struct SweepOptions {
+  std::vector<std::string> clouds, truths;
+  std::string key, range, out = "-";
+  double matchRadius = 0.5;
+  ParamOptions params;
+};
+
+void runSweep(const SweepOptions& o) {
+  const ParamSet params = o.params.build(trunks::trunkPipeline().defaultParams(), "trunks");
+  std::vector<std::string> files;
+  const auto inputs = loadInputs(o.clouds, o.truths, files);
+  TrunkEvalOptions eval;
+  eval.matchRadius = o.matchRadius;
+  const auto points = trunks::sweepTrunks(inputs, params, o.key, trunks::SweepRange::parse(o.range), eval);
+  writeOutput(o.out, trunks::sweepCsv(o.key, points));
 }
 
 // Pictures of each frame's intermediate results (the pipeline is re-run: the
@@ -56,23 +98,8 @@ void dumpImages(const std::vector<trunks::TrunkBatchInput>& inputs, const ParamS
 
 void runTrunks(const TrunkRunOptions& o) {
   const ParamSet params = o.params.build(trunks::trunkPipeline().defaultParams(), "trunks");
-  if (!o.truths.empty() && o.truths.size() != o.clouds.size())
-    throw Error("--gt is given " + std::to_string(o.truths.size()) + " times for " +
-                std::to_string(o.clouds.size()) + " clouds; give one per cloud, in order");
-  std::vector<trunks::TrunkBatchInput> inputs;
   std::vector<std::string> files;
-  for (std::size_t i = 0; i < o.clouds.size(); ++i) {
-    trunks::TrunkBatchInput in;
-    in.name = o.clouds[i];
-    in.cloud = std::make_shared<PointCloud>(loadCloud(o.clouds[i]));
-    files.push_back(o.clouds[i]);
-    const std::string gt = !o.truths.empty() ? o.truths[i] : truthBeside(o.clouds[i]);
-    if (!o.truths.empty() || std::filesystem::exists(gt)) {
-      in.truth = loadTrunkTruth(gt);
-      files.push_back(gt);
-    }
-    inputs.push_back(std::move(in));
-  }
+  const std::vector<trunks::TrunkBatchInput> inputs = loadInputs(o.clouds, o.truths, files);
   TrunkEvalOptions eval;
   eval.matchRadius = o.matchRadius;
   const trunks::TrunkBatchResult result = trunks::runTrunkBatch(inputs, params, o.repeat, eval);
@@ -146,6 +173,17 @@ void addTrunkCommands(CLI::App& app) {
       ->check(CLI::Range(0.01, 10.0));
   opts->params.add(*run);
   run->callback([opts] { runTrunks(*opts); });
+
+  auto so = std::make_shared<SweepOptions>();
+  auto* sweep = app.add_subcommand("sweep", "Sweep one trunk parameter over a range and score each value (CSV)");
+  sweep->add_option("clouds", so->clouds, "Point clouds, each with ground truth")->required();
+  sweep->add_option("--gt", so->truths, "Ground-truth JSON, one per cloud (default: CLOUD.truth.json)");
+  sweep->add_option("--param", so->key, "Parameter key (see `params trunks`)")->required();
+  sweep->add_option("--range", so->range, "A:B:STEP")->required();
+  sweep->add_option("--out", so->out, "CSV to write; - for stdout");
+  sweep->add_option("--match-radius", so->matchRadius, "Matching radius, m")->check(CLI::Range(0.01, 10.0));
+  so->params.add(*sweep);
+  sweep->callback([so] { runSweep(*so); });
 }
 
 }  // namespace orchard::cli

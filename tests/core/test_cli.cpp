@@ -74,6 +74,19 @@ TEST(Cli, SynthRunEvalRoundTrip) {
   EXPECT_EQ(ss.str(), ss2.str());
 }
 
+TEST(Cli, SweepWritesOneCsvRowPerValue) {
+  const std::string cloud = tmp("sweep.pcd"), gt = tmp("sweep.truth.json"), csv = tmp("sweep.csv");
+  ASSERT_EQ(cli("synth orchard --preset plum-winter --seed 2 --width 640 --height-px 360 --out " + cloud + " --gt " + gt).status, 0);
+  const CliRun r = cli("sweep " + cloud + " --gt " + gt + " --param t_o --range 100:400:100 --out " + csv);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(csv);
+  std::string line;
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 5);  // header + 4 values
+  EXPECT_NE(cli("sweep " + cloud + " --gt " + gt + " --param t_o --range 1:2").status, 0);
+}
+
 TEST(Cli, ErrorsAreOneLineNamingTheFileOrKey) {
   CliRun r = cli("trunks run /nonexistent/cloud.pcd");
   EXPECT_NE(r.status, 0);
