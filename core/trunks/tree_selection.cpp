@@ -152,10 +152,6 @@ ZonePoints bandPoints(const ExtractedGround& ground, double lo, double hi) {
   return z;
 }
 
-struct TrunkZones {
-  ZonePoints high;  // above tall grass, below the canopy
-};
-
 // Trunk-like clusters of a band's points in a search region: points binned in
 // 0.25 deg x 0.2 m cells, cells with 2+ points joined 8-connectedly; each
 // cluster of 20+ points gives a trunk estimate (see trunksInShadow).
@@ -244,7 +240,7 @@ std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const Z
 // unchanged when the band holds no cluster: with no bare trunk below a canopy
 // it is not a tree (crates, rocks, grass).
 std::vector<TrunkDetection> trunksInShadow(const TrunkDetection& d, int colLeft, int colRight,
-                                           const PolarImage& finest, const TrunkZones& zones,
+                                           const PolarImage& finest, const ZonePoints& zone,
                                            const SelectionParams& p) {
   const PolarGeometry& g = finest.geometry;
   // Bearing band: the columns where the bottom's coins stuck (a wide, flat
@@ -256,13 +252,13 @@ std::vector<TrunkDetection> trunksInShadow(const TrunkDetection& d, int colLeft,
   const double rBottom = g.rangeNearEdge(d.row);
   const double ahead = 0.3 + 0.05 * rBottom;
   const double bLo = g.bearingCentreDeg(colRight) - widen, bHi = g.bearingCentreDeg(colLeft) + widen;
-  auto found = clustersInRegion(d, zones.high, bLo, bHi, rBottom - ahead, rBottom + p.refineWindow, g);
+  auto found = clustersInRegion(d, zone, bLo, bHi, rBottom - ahead, rBottom + p.refineWindow, g);
   if (found.empty()) found.push_back(d);  // no bare trunk: kept for display, never accepted
   return found;
 }
 
 std::vector<TrunkDetection> candidatesFromGroup(const Group& grp, const std::vector<CoinStep>& finals,
-                                                const PolarImage& finest, const TrunkZones& zones,
+                                                const PolarImage& finest, const ZonePoints& zone,
                                                 const SelectionParams& p) {
   // The bottom is the deepest (nearest) stuck row; its column the median of
   // the coins stuck there or one row above (a flat bottom holds several).
@@ -279,7 +275,7 @@ std::vector<TrunkDetection> candidatesFromGroup(const Group& grp, const std::vec
     left = std::min<int>(left, finals[m].col);
     right = std::max<int>(right, finals[m].col);
   }
-  if (p.position == TrunkPosition::TrunkCentre) return trunksInShadow(d, left, right, finest, zones, p);
+  if (p.position == TrunkPosition::TrunkCentre) return trunksInShadow(d, left, right, finest, zone, p);
   return {d};
 }
 
@@ -339,13 +335,12 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
     out.density.at<float>(row, col) += 1.f;
   }
 
-  TrunkZones zones;
-  if (p.position == TrunkPosition::TrunkCentre) {
-    zones.high = bandPoints(ground, p.trunkZoneLow, p.trunkZoneHigh);
-  }
+  // The trunk zone: above tall grass, below the canopy.
+  const ZonePoints zone =
+      p.position == TrunkPosition::TrunkCentre ? bandPoints(ground, p.trunkZoneLow, p.trunkZoneHigh) : ZonePoints{};
   for (const Group& grp : groupFinals(finals, g, p.mergeDistance)) {
     cancel.check();
-    for (auto& d : candidatesFromGroup(grp, finals, finest, zones, p)) out.detections.push_back(d);
+    for (auto& d : candidatesFromGroup(grp, finals, finest, zone, p)) out.detections.push_back(d);
   }
   scoreAndMerge(out, g, p);
   std::sort(out.detections.begin(), out.detections.end(),

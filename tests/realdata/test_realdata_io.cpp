@@ -29,6 +29,15 @@ Bounds boundsOf(const PointCloud& c) {
   return b;
 }
 
+// The cloud's bounding box equals the README's figures within tol.
+void expectBounds(const PointCloud& c, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, float tol) {
+  const Bounds b = boundsOf(c);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(b.lo[k], lo[k], tol) << "axis " << k;
+    EXPECT_NEAR(b.hi[k], hi[k], tol) << "axis " << k;
+  }
+}
+
 void expectLazRefused(const std::string& path) {
   try {
     loadCloud(path);
@@ -62,14 +71,8 @@ TEST(RealDataIo, PinePlotPcdLoadsWithReadmeCountAndBounds) {
   EXPECT_FALSE(c.isOrganized());
   EXPECT_FALSE(c.hasColor());
   EXPECT_FALSE(c.hasIntensity());
-  const Bounds b = boundsOf(c);
   // README: x, y in [0.0001, 9.9998] m; z in [49.0418, 69.3673] m.
-  EXPECT_NEAR(b.lo.x(), 0.0001, 1e-4);
-  EXPECT_NEAR(b.hi.x(), 9.9998, 1e-4);
-  EXPECT_NEAR(b.lo.y(), 0.0001, 1e-4);
-  EXPECT_NEAR(b.hi.y(), 9.9998, 1e-4);
-  EXPECT_NEAR(b.lo.z(), 49.0418, 1e-4);
-  EXPECT_NEAR(b.hi.z(), 69.3673, 1e-4);
+  expectBounds(c, {0.0001f, 0.0001f, 49.0418f}, {9.9998f, 9.9998f, 69.3673f}, 1e-4f);
 }
 
 TEST(RealDataIo, PinePlotSurvivesLasAndCompressedPcdRoundTrips) {
@@ -104,14 +107,8 @@ TEST(RealDataIo, DbhSliceAsciiPcdKeepsIntensity) {
   const PointCloud c = loadCloud(dir + "/dbh.pcd");
   ASSERT_EQ(c.size(), 1369u);
   ASSERT_TRUE(c.hasIntensity());
-  const Bounds b = boundsOf(c);
   // README: x 101.101-101.695, y 151.869-152.748, z 4.129-4.227; intensity up to 78.
-  EXPECT_NEAR(b.lo.x(), 101.101, 2e-3);
-  EXPECT_NEAR(b.hi.x(), 101.695, 2e-3);
-  EXPECT_NEAR(b.lo.y(), 151.869, 2e-3);
-  EXPECT_NEAR(b.hi.y(), 152.748, 2e-3);
-  EXPECT_NEAR(b.lo.z(), 4.129, 2e-3);
-  EXPECT_NEAR(b.hi.z(), 4.227, 2e-3);
+  expectBounds(c, {101.101f, 151.869f, 4.129f}, {101.695f, 152.748f, 4.227f}, 2e-3f);
   EXPECT_FLOAT_EQ(*std::max_element(c.intensity.begin(), c.intensity.end()), 78.0f);
   EXPECT_FLOAT_EQ(c.intensity[0], 23.0f);  // first data line: 101.102 152.747 4.131 23
 }
