@@ -18,8 +18,7 @@ CloudLoader::~CloudLoader() {
 }
 
 QString CloudLoader::truthPathFor(const QString& cloudPath) {
-  const QFileInfo info(cloudPath);
-  return info.dir().filePath(info.completeBaseName() + ".truth.json");
+  return QString::fromStdString(orchard::sidecarPathFor(cloudPath.toStdString()));
 }
 
 void CloudLoader::load(const QString& path) {
@@ -32,7 +31,7 @@ void CloudLoader::load(const QString& path) {
       result->path = path;
       result->cloud = std::make_shared<const orchard::PointCloud>(orchard::loadCloud(path.toStdString()));
       const QString truth = truthPathFor(path);
-      if (QFileInfo::exists(truth)) result->truth = orchard::loadTrunkTruth(truth.toStdString());
+      if (QFileInfo::exists(truth)) result->truth = orchard::loadFrameTruth(truth.toStdString());
     } catch (const std::exception& e) {  // IoError names the file; anything else too
       *error = QString::fromStdString(e.what());
     }

@@ -8,7 +8,7 @@
 #include <memory>
 #include <optional>
 
-#include "eval/trunk_truth.h"
+#include "annotation/frame_truth.h"
 #include "framework/cloud.h"
 
 namespace orchard::gui {
@@ -16,7 +16,7 @@ namespace orchard::gui {
 struct LoadedFrame {
   QString path;
   std::shared_ptr<const orchard::PointCloud> cloud;
-  std::optional<orchard::TrunkGroundTruth> truth;  // NAME.truth.json beside the cloud
+  std::optional<orchard::FrameTruth> truth;  // NAME.truth.json beside the cloud
 };
 
 class CloudLoader : public QObject {

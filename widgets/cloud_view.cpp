@@ -72,7 +72,7 @@ struct CloudView::Impl {
   Eigen::Vector3f sensor = Eigen::Vector3f::Zero();  // sensor origin, ground frame
   std::vector<trunks::TrunkDetection> detections;
   int shownDetections = 0;
-  TrunkGroundTruth truth;
+  FrameTruth truth;
   int shownTruth = 0;
 
   ColorMode mode = ColorMode::Height;
@@ -288,7 +288,7 @@ void CloudView::rebuildDetections() {
   }
 }
 
-void CloudView::setGroundTruth(const TrunkGroundTruth& truth) {
+void CloudView::setGroundTruth(const FrameTruth& truth) {
   d_->truth = truth;
   rebuildTruth();
   updatePlaceholderText();

@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-#include "eval/trunk_truth.h"
+#include "annotation/frame_truth.h"
 #include "framework/cloud.h"
 #include "trunks/trunk_pipeline.h"
 
@@ -44,7 +44,7 @@ class CloudView : public QWidget {
                 const Eigen::Isometry3f& groundFromInput = Eigen::Isometry3f::Identity(),
                 const std::vector<std::uint32_t>& groundIndices = {});
   void setDetections(const std::vector<trunks::TrunkDetection>& detections);
-  void setGroundTruth(const TrunkGroundTruth& truth);
+  void setGroundTruth(const FrameTruth& truth);
   void clear();
 
   void setColorMode(ColorMode mode);

@@ -164,7 +164,7 @@ void PolarView::setSnapshot(TrunkSnapshotPtr snapshot) {
   rebuild(!after || after->rows != rows || after->cols != cols);
 }
 
-void PolarView::setGroundTruth(const orchard::TrunkGroundTruth& truth) {
+void PolarView::setGroundTruth(const orchard::FrameTruth& truth) {
   truth_ = truth;
   rebuild(false);
 }

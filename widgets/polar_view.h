@@ -14,7 +14,7 @@
 #include <array>
 #include <optional>
 
-#include "eval/trunk_truth.h"
+#include "annotation/frame_truth.h"
 #include "pipeline_runner.h"
 
 class QGraphicsPixmapItem;
@@ -43,7 +43,7 @@ class PolarView : public QGraphicsView {
 
   void setSnapshot(TrunkSnapshotPtr snapshot);  // keeps the shown level and zoom where possible
   TrunkSnapshotPtr snapshot() const { return snapshot_; }
-  void setGroundTruth(const orchard::TrunkGroundTruth& truth);
+  void setGroundTruth(const orchard::FrameTruth& truth);
   void clearGroundTruth();
 
   void showLevel(int level);  // 0-based: 0 is I_1
@@ -97,7 +97,7 @@ class PolarView : public QGraphicsView {
 
   QGraphicsScene* scene_;
   TrunkSnapshotPtr snapshot_;
-  std::optional<orchard::TrunkGroundTruth> truth_;
+  std::optional<orchard::FrameTruth> truth_;
   int level_ = 0;
   bool density_ = false;
   std::array<bool, LayerCount> layers_;

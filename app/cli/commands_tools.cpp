@@ -42,7 +42,7 @@ void runSynth(SynthOptions o) {
   o.scene.camera.opticalFrame = o.optical;
   const SyntheticFrame frame = renderOrchard(o.scene);
   saveCloud(frame.cloud, o.out);
-  if (!o.gt.empty()) saveTrunkTruth(frame.truth, o.gt);
+  if (!o.gt.empty()) saveFrameTruth(frame.truth, o.gt);
   int visible = 0;
   for (const auto& t : frame.truth.trunks) visible += t.visible;
   std::cout << o.out << ": " << frame.cloud.countFinite() << " points; " << visible << " visible trunks of "
@@ -91,7 +91,7 @@ void runEval(const EvalOptions& o) {
     std::vector<DetectedTrunk> dets;
     for (const auto& d : frames[i].at("detections"))
       if (d.at("accepted").get<bool>()) dets.push_back({d.at("x").get<double>(), d.at("y").get<double>()});
-    const TrunkEvaluation e = evaluateTrunks(dets, loadTrunkTruth(o.truths[i]), opt);
+    const TrunkEvaluation e = evaluateTrunks(dets, loadFrameTruth(o.truths[i]), opt);
     if (total) total->accumulate(e);
     else total = e;
   }
@@ -127,7 +127,7 @@ void runDemo(const DemoOptions& o) {
       if (!o.outDir.empty()) {
         std::filesystem::create_directories(o.outDir);
         saveCloud(frame.cloud, o.outDir + "/" + id.str() + ".pcd");
-        saveTrunkTruth(frame.truth, o.outDir + "/" + id.str() + ".truth.json");
+        saveFrameTruth(frame.truth, o.outDir + "/" + id.str() + ".truth.json");
       }
       inputs.push_back({id.str(), std::make_shared<PointCloud>(std::move(frame.cloud)), frame.truth});
     }

@@ -28,12 +28,6 @@ struct TrunkRunOptions {
   ParamOptions params;
 };
 
-// Ground truth beside a cloud: "scene.pcd" -> "scene.truth.json".
-std::string truthBeside(const std::string& cloud) {
-  std::filesystem::path p(cloud);
-  return (p.parent_path() / (p.stem().string() + ".truth.json")).string();
-}
-
 // Clouds and their ground truth (--gt in order, else NAME.truth.json beside
 // each cloud when it exists); `files` collects every path read, for provenance.
 std::vector<trunks::TrunkBatchInput> loadInputs(const std::vector<std::string>& clouds,
@@ -48,9 +42,9 @@ std::vector<trunks::TrunkBatchInput> loadInputs(const std::vector<std::string>& 
     in.name = clouds[i];
     in.cloud = std::make_shared<PointCloud>(loadCloud(clouds[i]));
     files.push_back(clouds[i]);
-    const std::string gt = !truths.empty() ? truths[i] : truthBeside(clouds[i]);
+    const std::string gt = !truths.empty() ? truths[i] : sidecarPathFor(clouds[i]);
     if (!truths.empty() || std::filesystem::exists(gt)) {
-      in.truth = loadTrunkTruth(gt);
+      in.truth = loadFrameTruth(gt);
       files.push_back(gt);
     }
     inputs.push_back(std::move(in));

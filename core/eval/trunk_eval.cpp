@@ -138,7 +138,7 @@ void TrunkEvaluation::accumulate(const TrunkEvaluation& other) {
 }
 
 TrunkEvaluation evaluateTrunks(const std::vector<DetectedTrunk>& detections,
-                               const TrunkGroundTruth& truth, const TrunkEvalOptions& options) {
+                               const FrameTruth& truth, const TrunkEvalOptions& options) {
   validateOptions(options);
   const auto& truths = truth.trunks;
   for (std::size_t d = 0; d < detections.size(); ++d)

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/trunk_truth.h"
+#include "annotation/frame_truth.h"
 
 namespace orchard {
 
@@ -63,7 +63,7 @@ struct TrunkEvaluation {
 // that are not positive, finite and strictly increasing, and on non-finite
 // detection or truth coordinates.
 TrunkEvaluation evaluateTrunks(const std::vector<DetectedTrunk>& detections,
-                               const TrunkGroundTruth& truth, const TrunkEvalOptions& options = {});
+                               const FrameTruth& truth, const TrunkEvalOptions& options = {});
 
 // Table II layout: rows "Number of tree", "Precision", "Recall"; columns bands;
 // percentages with one decimal, "N/A" where undefined. A non-empty title becomes

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/trunk_truth.h"
+#include "annotation/frame_truth.h"
 #include "framework/cloud.h"
 
 namespace orchard {
@@ -78,7 +78,7 @@ enum class SynthLabel : std::uint8_t { None = 0, Ground, Trunk, Branch, Foliage,
 
 struct SyntheticFrame {
   PointCloud cloud;        // sensor body frame (x forward, y left, z up) or optical
-  TrunkGroundTruth truth;  // ground frame, with visibility from the camera
+  FrameTruth truth;  // ground frame, with visibility from the camera
   // Maps cloud coordinates (body or optical, as output) into the ground frame.
   Eigen::Isometry3d sensorToGround = Eigen::Isometry3d::Identity();
   std::vector<std::uint8_t> labels;  // per pixel, a SynthLabel; same layout as cloud

@@ -17,7 +17,7 @@ namespace orchard::trunks {
 struct TrunkBatchInput {
   std::string name;  // file name, for reports
   std::shared_ptr<const PointCloud> cloud;
-  std::optional<TrunkGroundTruth> truth;
+  std::optional<FrameTruth> truth;
 };
 
 struct TrunkFrameOutcome {

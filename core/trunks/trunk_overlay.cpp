@@ -33,7 +33,7 @@ void drawCandidates(cv::Mat& img, const TrunkFrame& f, int kO, int scale) {
   }
 }
 
-void drawTruth(cv::Mat& img, const PolarGeometry& g, const TrunkGroundTruth& truth, int scale) {
+void drawTruth(cv::Mat& img, const PolarGeometry& g, const FrameTruth& truth, int scale) {
   for (const auto& t : truth.trunks) {
     const double r = std::hypot(t.x, t.y), b = std::atan2(t.y, t.x) * 180 / M_PI;
     const int row = g.rowOfRange(r), col = g.colOfBearing(b);
@@ -46,7 +46,7 @@ void drawTruth(cv::Mat& img, const PolarGeometry& g, const TrunkGroundTruth& tru
 
 }  // namespace
 
-cv::Mat drawPolarLevel(const TrunkFrame& f, int level, int scale, const TrunkGroundTruth* truth) {
+cv::Mat drawPolarLevel(const TrunkFrame& f, int level, int scale, const FrameTruth* truth) {
   const PolarImage& im = f.polar.at(static_cast<std::size_t>(level));
   cv::Mat img(im.geometry.rows * scale, im.geometry.cols * scale, CV_8UC3, cv::Scalar(40, 40, 40));
   for (int r = 0; r < im.geometry.rows; ++r)

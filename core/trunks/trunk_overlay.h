@@ -4,7 +4,7 @@
 // the same layers itself, as vector items.)
 #include <opencv2/core/mat.hpp>
 
-#include "eval/trunk_truth.h"
+#include "annotation/frame_truth.h"
 #include "trunks/trunk_pipeline.h"
 
 namespace orchard::trunks {
@@ -15,7 +15,7 @@ namespace orchard::trunks {
 // the 5 m and 10 m range lines; ground-truth trunks as blue circles (visible)
 // or dark blue (not visible). `scale` enlarges pixels.
 cv::Mat drawPolarLevel(const TrunkFrame& frame, int level, int scale = 1,
-                       const TrunkGroundTruth* truth = nullptr);
+                       const FrameTruth* truth = nullptr);
 
 // The density map M_D (log scale) with the candidate squares.
 cv::Mat drawDensityMap(const TrunkFrame& frame, int kO, int scale = 1);

@@ -1,4 +1,4 @@
-// Ground-truth files and Table II style scoring of trunk detections.
+// Table II style scoring of trunk detections.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <string>
 
 #include "eval/trunk_eval.h"
-#include "eval/trunk_truth.h"
+#include "annotation/frame_truth.h"
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
 
@@ -20,191 +20,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Each test gets its own directory so parallel ctest runs never share files.
-class TrunkTruthFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::string tmpl = (fs::temp_directory_path() / "orchard-truth-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add);
-    fs::remove_all(dir_);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  static void write(const std::string& p, const std::string& text) {
-    std::ofstream(p, std::ios::binary) << text;
-  }
-  // Names of everything in the directory except `keep`: catches leftover temps.
-  std::vector<std::string> othersThan(const std::string& keep) const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_))
-      if (e.path().filename() != keep) names.push_back(e.path().filename().string());
-    return names;
-  }
-  // Loading must fail with an IoError naming the file and the problem, and
-  // must never rewrite or "repair" the corrupt file.
-  void expectLoadFails(const std::string& text, const std::string& problem) {
-    const std::string p = path("bad.json");
-    write(p, text);
-    try {
-      loadTrunkTruth(p);
-      ADD_FAILURE() << "no error for: " << text;
-    } catch (const IoError& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find(p), std::string::npos) << m;
-      EXPECT_NE(m.find(problem), std::string::npos) << "expected '" << problem << "' in: " << m;
-      EXPECT_EQ(e.path(), p);
-    }
-    EXPECT_EQ(readFile(p), text);
-  }
-  fs::path dir_;
-};
-
-TrunkGroundTruth sampleTruth() {
-  TrunkGroundTruth t;
-  t.source = "synth orchard seed=42";
-  t.trunks = {{1.25, -0.5, 0.12, true}, {7.0 / 3.0, 0.1, 0.2, false}, {-4.0, 1e-3, 0.0, true}};
-  return t;
-}
-
-const std::string kValid =
-    R"({"schema_version": 1, "frame": "ground", "source": "hand",
-        "trunks": [{"x": 1, "y": 2, "diameter": 0.1}, {"x": 3, "y": 4, "diameter": 0.2}]})";
-
-TrunkGroundTruth truths(std::initializer_list<TrunkTruth> list) {
-  TrunkGroundTruth t;
+FrameTruth truths(std::initializer_list<TrunkTruth> list) {
+  FrameTruth t;
   t.trunks = list;
   return t;
 }
 
 }  // namespace
-
-TEST_F(TrunkTruthFiles, RoundTripKeepsEveryFieldIncludingInvisible) {
-  const TrunkGroundTruth in = sampleTruth();
-  saveTrunkTruth(in, path("t.json"));
-  const TrunkGroundTruth out = loadTrunkTruth(path("t.json"));
-  EXPECT_EQ(out.source, in.source);
-  ASSERT_EQ(out.trunks.size(), in.trunks.size());
-  for (std::size_t i = 0; i < in.trunks.size(); ++i) {
-    SCOPED_TRACE(i);
-    // Exact equality: doubles must survive the text format bit for bit.
-    EXPECT_EQ(out.trunks[i].x, in.trunks[i].x);
-    EXPECT_EQ(out.trunks[i].y, in.trunks[i].y);
-    EXPECT_EQ(out.trunks[i].diameter, in.trunks[i].diameter);
-    EXPECT_EQ(out.trunks[i].visible, in.trunks[i].visible);
-  }
-  const auto j = nlohmann::json::parse(readFile(path("t.json")));
-  EXPECT_EQ(j.at("schema_version"), kTrunkTruthSchemaVersion);
-  EXPECT_EQ(j.at("frame"), "ground");
-}
-
-TEST_F(TrunkTruthFiles, VisibleAndFrameAreOptionalOnLoad) {
-  write(path("t.json"), kValid);
-  const TrunkGroundTruth t = loadTrunkTruth(path("t.json"));
-  ASSERT_EQ(t.trunks.size(), 2u);
-  EXPECT_TRUE(t.trunks[0].visible);
-  EXPECT_TRUE(t.trunks[1].visible);
-  EXPECT_DOUBLE_EQ(t.trunks[1].y, 4.0);
-  EXPECT_EQ(t.source, "hand");
-  write(path("u.json"), R"({"schema_version":1,"trunks":[]})");
-  EXPECT_TRUE(loadTrunkTruth(path("u.json")).trunks.empty());
-}
-
-TEST_F(TrunkTruthFiles, CorruptFilesThrowIoErrorNamingFileAndProblem) {
-  expectLoadFails("{\"schema_version\": 1, \"trunks\": [", "invalid JSON");
-  expectLoadFails(kValid.substr(0, kValid.size() / 2), "invalid JSON");  // truncated
-  expectLoadFails("not json at all", "invalid JSON");
-  expectLoadFails("", "invalid JSON");
-  expectLoadFails(R"({"schema_version":1,"frame":"ground"})", "missing \"trunks\"");
-  expectLoadFails(R"({"schema_version":1,"trunks":{}})", "trunks: expected an array");
-  expectLoadFails(R"({"schema_version":1,"trunks":[{"x":1,"y":2,"diameter":0.1},
-                    {"x":1,"y":2,"diameter":"0.2"}]})",
-                  "trunks[1].diameter: expected a number");
-  expectLoadFails(R"({"schema_version":1,"trunks":[{"x":1,"diameter":0.1}]})", "trunks[0].y: missing");
-  expectLoadFails(R"({"schema_version":1,"trunks":[{"x":true,"y":2,"diameter":0.1}]})",
-                  "trunks[0].x: expected a number");
-  expectLoadFails(R"({"schema_version":1,"trunks":[{"x":1,"y":2,"diameter":-0.1}]})",
-                  "trunks[0].diameter: negative");
-  expectLoadFails(R"({"schema_version":1,"trunks":[{"x":1e999,"y":2,"diameter":0.1}]})", "1e999");
-  expectLoadFails(R"({"schema_version":1,"trunks":[{"x":1,"y":2,"diameter":0.1,"visible":"no"}]})",
-                  "trunks[0].visible: expected true or false");
-  expectLoadFails(R"({"schema_version":1,"trunks":[3]})", "trunks[0]: expected an object");
-  expectLoadFails(R"({"schema_version":3,"trunks":[]})",
-                  "written by a newer OrchardLab (schema 3; this version reads 1)");
-  expectLoadFails(R"({"trunks":[]})", "missing schema_version");
-  expectLoadFails(R"({"schema_version":"1","trunks":[]})", "schema_version: expected an integer");
-  expectLoadFails(R"({"schema_version":1,"frame":"sensor","trunks":[]})",
-                  "frame: expected \"ground\", got \"sensor\"");
-  expectLoadFails("[1, 2]", "expected a JSON object");
-}
-
-TEST_F(TrunkTruthFiles, MissingFileThrowsIoErrorNamingIt) {
-  const std::string p = path("absent.json");
-  try {
-    loadTrunkTruth(p);
-    FAIL() << "no error";
-  } catch (const IoError& e) {
-    EXPECT_EQ(e.path(), p);
-    EXPECT_NE(std::string(e.what()).find(p), std::string::npos);
-  }
-}
-
-TEST_F(TrunkTruthFiles, SuccessfulSaveLeavesNoTemporaryFiles) {
-  saveTrunkTruth(sampleTruth(), path("t.json"));
-  saveTrunkTruth(sampleTruth(), path("t.json"));  // replace an existing file too
-  EXPECT_TRUE(othersThan("t.json").empty());
-}
-
-TEST_F(TrunkTruthFiles, FailingSaveThrowsAndLeavesOtherFilesAlone) {
-  saveTrunkTruth(sampleTruth(), path("keep.json"));
-  const std::string before = readFile(path("keep.json"));
-  const std::string target = path("no-such-dir/t.json");
-  try {
-    saveTrunkTruth(TrunkGroundTruth{}, target);
-    FAIL() << "no error";
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find(target), std::string::npos) << e.what();
-  }
-  EXPECT_EQ(readFile(path("keep.json")), before);
-  EXPECT_TRUE(othersThan("keep.json").empty());
-}
-
-// The rename is the last step of an atomic save; when it fails (here the target
-// is a non-empty directory, which works even as root) the temporary file must
-// be gone and the target untouched.
-TEST_F(TrunkTruthFiles, FailedReplaceLeavesTargetAndNoTemporary) {
-  fs::create_directory(path("t.json"));
-  write(path("t.json/inside"), "x");
-  EXPECT_THROW(saveTrunkTruth(sampleTruth(), path("t.json")), IoError);
-  EXPECT_TRUE(fs::is_directory(path("t.json")));
-  EXPECT_EQ(readFile(path("t.json/inside")), "x");
-  EXPECT_TRUE(othersThan("t.json").empty());
-}
-
-TEST_F(TrunkTruthFiles, SaveIntoReadOnlyDirectoryKeepsPreviousFile) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root ignores directory permissions";
-  saveTrunkTruth(sampleTruth(), path("t.json"));
-  const std::string before = readFile(path("t.json"));
-  fs::permissions(dir_, fs::perms::owner_read | fs::perms::owner_exec);
-  EXPECT_THROW(saveTrunkTruth(TrunkGroundTruth{}, path("t.json")), IoError);
-  fs::permissions(dir_, fs::perms::owner_all);
-  EXPECT_EQ(readFile(path("t.json")), before);
-  EXPECT_TRUE(othersThan("t.json").empty());
-}
-
-TEST_F(TrunkTruthFiles, SaveRefusesValuesThatCouldNotLoadBack) {
-  saveTrunkTruth(sampleTruth(), path("t.json"));
-  const std::string before = readFile(path("t.json"));
-  TrunkGroundTruth bad = sampleTruth();
-  bad.trunks[1].x = std::nan("");
-  EXPECT_THROW(saveTrunkTruth(bad, path("t.json")), IoError);
-  bad = sampleTruth();
-  bad.trunks[0].diameter = -1;
-  EXPECT_THROW(saveTrunkTruth(bad, path("t.json")), IoError);
-  EXPECT_EQ(readFile(path("t.json")), before);
-}
 
 TEST(TrunkEval, PerfectDetectionsScoreFullMarks) {
   const auto gt = truths({{2, 0}, {7, 1}, {12, -1}});

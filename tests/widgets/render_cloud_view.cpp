@@ -26,7 +26,7 @@ namespace {
 
 struct Scene {
   trunks::TrunkFrame frame;
-  TrunkGroundTruth truth;
+  FrameTruth truth;
 };
 
 // One small frame for every test: 640x360 keeps the pipeline under a second.

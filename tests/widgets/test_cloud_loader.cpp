@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "cloud_loader.h"
-#include "eval/trunk_truth.h"
+#include "annotation/frame_truth.h"
 
 using namespace orchard;
 using orchard::gui::CloudLoader;
@@ -25,9 +25,9 @@ QString writeCloud(const std::string& name, bool withTruth) {
   const std::string path = ::testing::TempDir() + "/" + name + ".xyz";
   std::ofstream(path) << "1 0 0\n2 0 0\n3 1 0\n4 1 1\n";
   if (withTruth) {
-    TrunkGroundTruth t;
+    FrameTruth t;
     t.trunks.push_back({3.0, 1.0, 0.4, true});
-    saveTrunkTruth(t, ::testing::TempDir() + "/" + name + ".truth.json");
+    saveFrameTruth(t, ::testing::TempDir() + "/" + name + ".truth.json");
   }
   return QString::fromStdString(path);
 }

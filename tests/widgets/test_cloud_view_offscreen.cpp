@@ -20,7 +20,7 @@ using orchard::gui::CloudView;
 
 namespace {
 
-trunks::TrunkFrame smallFrame(TrunkGroundTruth* truth) {
+trunks::TrunkFrame smallFrame(FrameTruth* truth) {
   OrchardSceneOptions o;
   o.camera.width = 320;
   o.camera.height = 180;
@@ -40,7 +40,7 @@ TEST(CloudViewOffscreen, PlatformIsOffscreenAndHasNoGlWidgets) {
 }
 
 TEST(CloudViewOffscreen, ShowsThePlaceholderWithTheFrameCounts) {
-  TrunkGroundTruth truth;
+  FrameTruth truth;
   const trunks::TrunkFrame frame = smallFrame(&truth);
   CloudView view;
   view.resize(400, 300);

@@ -1,0 +1,62 @@
+#pragma once
+// Ground truth of one frame, for every pipeline: the "sidecar" stored next to
+// the frame ("scene.pcd" -> "scene.truth.json"). Documented JSON, schema 2:
+//   {"schema_version": 2, "kind": "orchardlab-frame-truth",
+//    "frame": "scene.pcd",                  file name of the frame, relative to the sidecar
+//    "source": "...",                       what produced it (generator and seed, annotator...)
+//    "trunks": [{"x", "y", "diameter", "visible"}],       ground frame, m
+//    "apples": [{"id", "kind", "centre": [x, y, z], "centre_known", "diameter",
+//                "visibility": "full"|"partial"|"unknown", "box": [u0, v0, u1, v1]}],
+//    "rejected": [{"object": "trunk"|"apple", "position": [x, y, z]}]}
+// Trunks live in the ground frame of the trunk pipeline (origin on the ground
+// below the sensor, x along the heading, y left, z up); apples in the camera
+// frame (x right, y down, z forward). "visible": false marks trunks that exist
+// but the sensor cannot see: evaluation neither asks for them (no miss) nor
+// punishes detecting them (no false positive). "rejected" records detections a
+// reviewer marked as false positives, so a review survives re-runs.
+//
+// Schema 1 files (trunks only, "frame": "ground") still load. A file from a
+// newer schema, or one that does not parse, is refused with an IoError naming
+// the file and the problem -- and never overwritten by the loader.
+#include <string>
+#include <vector>
+
+#include "apples/apple_truth.h"
+
+namespace orchard {
+
+struct TrunkTruth {
+  double x = 0;
+  double y = 0;
+  double diameter = 0;
+  bool visible = true;
+};
+
+// A detection a reviewer rejected ("mark as false positive").
+struct RejectedDetection {
+  std::string object;  // "trunk" or "apple"
+  Eigen::Vector3d position{0, 0, 0};
+};
+
+struct FrameTruth {
+  std::string frame;   // the frame's file name (relative to the sidecar), may be empty
+  std::string source;  // what produced it
+  std::vector<TrunkTruth> trunks;
+  AppleTruthList apples;
+  std::vector<RejectedDetection> rejected;
+  bool operator==(const FrameTruth& other) const;
+};
+
+constexpr int kFrameTruthSchemaVersion = 2;
+
+FrameTruth loadFrameTruth(const std::string& path);  // throws IoError
+// Atomic (temporary file + rename): an interrupted save leaves the old file.
+// Refuses (IoError) values that would not load back (NaN, negative diameter).
+void saveFrameTruth(const FrameTruth& truth, const std::string& path);
+FrameTruth frameTruthFromJson(const std::string& text, const std::string& origin);
+std::string frameTruthToJson(const FrameTruth& truth, const std::string& origin);
+
+// "dir/scene.pcd" -> "dir/scene.truth.json"
+std::string sidecarPathFor(const std::string& framePath);
+
+}  // namespace orchard
