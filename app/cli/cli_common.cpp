@@ -1,10 +1,13 @@
 #include "cli_common.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 
 #include "framework/atomic_file.h"
+#include "annotation/frame_truth.h"
 #include "framework/builtin_presets.h"
+#include "framework/errors.h"
 
 namespace orchard::cli {
 
@@ -25,6 +28,27 @@ ParamSet ParamOptions::build(const ParamSet& defaults, const std::string& pipeli
 void writeOutput(const std::string& path, const std::string& text) {
   if (path == "-") std::cout << text;
   else writeFileAtomically(path, text);
+}
+
+Dataset datasetFromArgs(const std::vector<std::string>& args, const std::vector<std::string>& truths,
+                        const std::string& pipeline) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (args.size() == 1 && (fs::is_directory(args[0], ec) || extensionOf(args[0]) == "json")) {
+    if (!truths.empty()) throw Error("--gt cannot be combined with a dataset (" + args[0] + "): its file lists the ground truth");
+    return openDataset(args[0], pipeline);
+  }
+  if (!truths.empty() && truths.size() != args.size())
+    throw Error("--gt is given " + std::to_string(truths.size()) + " times for " + std::to_string(args.size()) +
+                " frames; give one per frame, in order");
+  Dataset d;
+  d.path = "command line";
+  d.pipeline = pipeline;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (!truths.empty() && !fs::exists(truths[i], ec)) throw IoError(truths[i], "no such ground-truth file");
+    d.frames.push_back({args[i], truths.empty() ? sidecarPathFor(args[i]) : truths[i]});
+  }
+  return d;
 }
 
 std::string extensionOf(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "annotation/dataset.h"
 #include "framework/params.h"
 
 namespace orchard::cli {
@@ -24,7 +25,15 @@ void writeOutput(const std::string& path, const std::string& text);
 // "results.json" -> "json"
 std::string extensionOf(const std::string& path);
 
+// The frames of `args`: one dataset file or folder (see annotation/dataset.h),
+// or frame files whose ground truth is --gt in order, else the sidecar beside
+// each frame when it exists. An explicit --gt file must exist.
+Dataset datasetFromArgs(const std::vector<std::string>& args, const std::vector<std::string>& truths,
+                        const std::string& pipeline);
+
 void addTrunkCommands(CLI::App& app);
+void addDatasetCommands(CLI::App& app);
 void addToolCommands(CLI::App& app);
+void addSynthAppleCommands(CLI::App& app);  // needs addToolCommands first (adds under `synth`)
 
 }  // namespace orchard::cli

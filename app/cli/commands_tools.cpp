@@ -1,4 +1,4 @@
-// `synth orchard`, `sensor reobserve`, `eval` and `demo`.
+// `synth orchard`, `sensor reobserve` and `demo`.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -62,44 +62,6 @@ void runReobserve(const ReobserveOptions& o) {
   const PointCloud seen = reobserveCloud(world, pose, o.camera, o.seed);
   saveCloud(seen, o.out);
   std::cout << o.out << ": " << seen.countFinite() << " of " << world.size() << " points seen\n";
-}
-
-struct EvalOptions {
-  std::string results;
-  std::vector<std::string> truths;
-  double matchRadius = 0.5;
-  std::string metrics;
-};
-
-void runEval(const EvalOptions& o) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(readFile(o.results));
-  } catch (const nlohmann::json::exception& e) {
-    throw IoError(o.results, std::string("not valid JSON (") + e.what() + ")");
-  }
-  if (!j.contains("frames") || !j["frames"].is_array())
-    throw IoError(o.results, "not an OrchardLab results file (no \"frames\" array)");
-  const auto& frames = j["frames"];
-  if (frames.size() != o.truths.size())
-    throw Error(o.results + " has " + std::to_string(frames.size()) + " frames but --gt is given " +
-                std::to_string(o.truths.size()) + " times");
-  TrunkEvalOptions opt;
-  opt.matchRadius = o.matchRadius;
-  std::optional<TrunkEvaluation> total;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    std::vector<DetectedTrunk> dets;
-    for (const auto& d : frames[i].at("detections"))
-      if (d.at("accepted").get<bool>()) dets.push_back({d.at("x").get<double>(), d.at("y").get<double>()});
-    const TrunkEvaluation e = evaluateTrunks(dets, loadFrameTruth(o.truths[i]), opt);
-    if (total) total->accumulate(e);
-    else total = e;
-  }
-  std::cout << evaluationMarkdown(*total, "Tree detection performance");
-  if (!o.metrics.empty()) {
-    const std::string ext = extensionOf(o.metrics);
-    writeOutput(o.metrics, ext == "csv" ? evaluationCsv(*total) : ext == "md" ? evaluationMarkdown(*total, "Tree detection performance") : evaluationJson(*total));
-  }
 }
 
 struct DemoOptions {
@@ -167,14 +129,6 @@ void addToolCommands(CLI::App& app) {
   re->add_option("--hfov", ro->camera.hfovDeg, "Horizontal field of view, deg");
   re->add_option("--noise", ro->camera.noiseCoeff, "Depth noise: sigma = noise * range^2, m");
   re->callback([ro] { runReobserve(*ro); });
-
-  auto eo = std::make_shared<EvalOptions>();
-  auto* eval = app.add_subcommand("eval", "Score a results JSON against ground truth (Table II layout)");
-  eval->add_option("--results", eo->results, "Results JSON of `trunks run --out`")->required();
-  eval->add_option("--gt", eo->truths, "Ground-truth JSON, one per frame, in order")->required();
-  eval->add_option("--match-radius", eo->matchRadius, "Matching radius, m")->check(CLI::Range(0.01, 10.0));
-  eval->add_option("--metrics", eo->metrics, "Write the table (.md, .csv or .json)");
-  eval->callback([eo] { runEval(*eo); });
 
   auto dop = std::make_shared<DemoOptions>();
   auto* demo = app.add_subcommand("demo", "Detect trunks in the built-in synthetic orchards and score them");

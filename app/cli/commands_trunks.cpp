@@ -10,7 +10,7 @@
 #include "io/cloud_io.h"
 #include "trunks/trunk_batch.h"
 #include "trunks/trunk_overlay.h"
-#include "trunks/trunk_sweep.h"
+#include "trunks/trunk_dataset.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -21,53 +21,12 @@ struct TrunkRunOptions {
   std::vector<std::string> clouds;
   std::vector<std::string> truths;
   std::string out;
-  std::string metrics;
+  std::vector<std::string> metrics;
   int repeat = 1;
   double matchRadius = 0.5;
   std::string dumpDir;
   ParamOptions params;
 };
-
-// Clouds and their ground truth (--gt in order, else NAME.truth.json beside
-// each cloud when it exists); `files` collects every path read, for provenance.
-std::vector<trunks::TrunkBatchInput> loadInputs(const std::vector<std::string>& clouds,
-                                                const std::vector<std::string>& truths,
-                                                std::vector<std::string>& files) {
-  if (!truths.empty() && truths.size() != clouds.size())
-    throw Error("--gt is given " + std::to_string(truths.size()) + " times for " + std::to_string(clouds.size()) +
-                " clouds; give one per cloud, in order");
-  std::vector<trunks::TrunkBatchInput> inputs;
-  for (std::size_t i = 0; i < clouds.size(); ++i) {
-    trunks::TrunkBatchInput in;
-    in.name = clouds[i];
-    in.cloud = std::make_shared<PointCloud>(loadCloud(clouds[i]));
-    files.push_back(clouds[i]);
-    const std::string gt = !truths.empty() ? truths[i] : sidecarPathFor(clouds[i]);
-    if (!truths.empty() || std::filesystem::exists(gt)) {
-      in.truth = loadFrameTruth(gt);
-      files.push_back(gt);
-    }
-    inputs.push_back(std::move(in));
-  }
-  return inputs;
-}
-
-struct SweepOptions {
-  std::vector<std::string> clouds, truths;
-  std::string key, range, out = "-";
-  double matchRadius = 0.5;
-  ParamOptions params;
-};
-
-void runSweep(const SweepOptions& o) {
-  const ParamSet params = o.params.build(trunks::trunkPipeline().defaultParams(), "trunks");
-  std::vector<std::string> files;
-  const auto inputs = loadInputs(o.clouds, o.truths, files);
-  TrunkEvalOptions eval;
-  eval.matchRadius = o.matchRadius;
-  const auto points = trunks::sweepTrunks(inputs, params, o.key, trunks::SweepRange::parse(o.range), eval);
-  writeOutput(o.out, trunks::sweepCsv(o.key, points));
-}
 
 // Pictures of each frame's intermediate results (the pipeline is re-run: the
 // batch keeps only the results JSON).
@@ -93,7 +52,8 @@ void dumpImages(const std::vector<trunks::TrunkBatchInput>& inputs, const ParamS
 void runTrunks(const TrunkRunOptions& o) {
   const ParamSet params = o.params.build(trunks::trunkPipeline().defaultParams(), "trunks");
   std::vector<std::string> files;
-  const std::vector<trunks::TrunkBatchInput> inputs = loadInputs(o.clouds, o.truths, files);
+  const std::vector<trunks::TrunkBatchInput> inputs =
+      trunks::loadTrunkInputs(datasetFromArgs(o.clouds, o.truths, "trunks"), &files);
   TrunkEvalOptions eval;
   eval.matchRadius = o.matchRadius;
   const trunks::TrunkBatchResult result = trunks::runTrunkBatch(inputs, params, o.repeat, eval);
@@ -118,15 +78,12 @@ void runTrunks(const TrunkRunOptions& o) {
   j["pipeline"] = "trunks";
   j["params"] = params.toJson("trunks")["params"];
   j["seed"] = params.integer("seed");
-  j["provenance"] = provenanceJson(files);
+  j["provenance"] = exportProvenance(files, params, "trunks");
   if (!o.out.empty()) writeOutput(o.out, j.dump(2) + "\n");
   if (!o.metrics.empty()) {
     if (!result.total) throw Error("--metrics needs ground truth (--gt, or a .truth.json beside each cloud)");
-    const std::string ext = extensionOf(o.metrics);
-    if (ext == "md") writeOutput(o.metrics, evaluationMarkdown(*result.total, "Tree detection performance"));
-    else if (ext == "csv") writeOutput(o.metrics, evaluationCsv(*result.total));
-    else if (ext == "json") writeOutput(o.metrics, evaluationJson(*result.total));
-    else throw Error(o.metrics + ": --metrics writes .md, .csv or .json");
+    for (const std::string& path : o.metrics)
+      writeMetrics(trunks::trunkMetricsExport(result, "Tree detection performance", j["provenance"]), path);
   }
 }
 
@@ -159,7 +116,7 @@ void addTrunkCommands(CLI::App& app) {
   run->add_option("clouds", opts->clouds, "Point clouds (.pcd .ply .xyz .txt .csv .las)")->required();
   run->add_option("--gt", opts->truths, "Ground-truth JSON, one per cloud (default: CLOUD.truth.json if present)");
   run->add_option("--out", opts->out, "Results JSON (detections, timings_ms per stage, evaluation); - for stdout");
-  run->add_option("--metrics", opts->metrics, "Write the evaluation table (.md, .csv or .json)");
+  run->add_option("--metrics", opts->metrics, "Write the evaluation (.md, .html, .csv or .json, with provenance); repeatable");
   run->add_option("--repeat", opts->repeat, "Run the whole pipeline N times per cloud; report median times")
       ->check(CLI::Range(1, 100000));
   run->add_option("--dump-dir", opts->dumpDir, "Write each frame's polar images (with coins) and density map as PNG here");
@@ -168,16 +125,6 @@ void addTrunkCommands(CLI::App& app) {
   opts->params.add(*run);
   run->callback([opts] { runTrunks(*opts); });
 
-  auto so = std::make_shared<SweepOptions>();
-  auto* sweep = app.add_subcommand("sweep", "Sweep one trunk parameter over a range and score each value (CSV)");
-  sweep->add_option("clouds", so->clouds, "Point clouds, each with ground truth")->required();
-  sweep->add_option("--gt", so->truths, "Ground-truth JSON, one per cloud (default: CLOUD.truth.json)");
-  sweep->add_option("--param", so->key, "Parameter key (see `params trunks`)")->required();
-  sweep->add_option("--range", so->range, "A:B:STEP")->required();
-  sweep->add_option("--out", so->out, "CSV to write; - for stdout");
-  sweep->add_option("--match-radius", so->matchRadius, "Matching radius, m")->check(CLI::Range(0.01, 10.0));
-  so->params.add(*sweep);
-  sweep->callback([so] { runSweep(*so); });
 }
 
 }  // namespace orchard::cli

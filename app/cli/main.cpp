@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", orchard::orchardVersion() + " (" + orchard::orchardGitCommit() + ")");
   orchard::cli::addTrunkCommands(app);
   orchard::cli::addToolCommands(app);
+  orchard::cli::addSynthAppleCommands(app);  // after addToolCommands: adds `synth apples`
+  orchard::cli::addDatasetCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

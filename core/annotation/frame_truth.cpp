@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "framework/json_fields.h"
@@ -180,6 +181,26 @@ FrameTruth loadFrameTruth(const std::string& path) { return frameTruthFromJson(r
 
 void saveFrameTruth(const FrameTruth& truth, const std::string& path) {
   writeFileAtomically(path, frameTruthToJson(truth, path));
+}
+
+std::string frameTruthCsv(const FrameTruth& truth) {
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "object,x,y,z,diameter,visible,visibility,id,kind,u0,v0,u1,v1\n";
+  for (const TrunkTruth& t : truth.trunks)
+    csv << "trunk," << t.x << "," << t.y << ",," << t.diameter << "," << (t.visible ? "true" : "false") << ",,,,,,,\n";
+  for (const AppleTruth& a : truth.apples) {
+    csv << "apple," << a.centre.x() << "," << a.centre.y() << "," << a.centre.z() << "," << a.diameter << ","
+        << (a.visibility != AppleVisibility::Unknown ? "true" : "") << "," << visibilityText(a.visibility) << ",\""
+        << a.id << "\",\"" << a.kind << "\",";
+    if (a.box) csv << a.box->u0 << "," << a.box->v0 << "," << a.box->u1 << "," << a.box->v1;
+    else csv << ",,,";
+    csv << "\n";
+  }
+  for (const RejectedDetection& r : truth.rejected)
+    csv << "rejected-" << r.object << "," << r.position.x() << "," << r.position.y() << "," << r.position.z()
+        << ",,,,,,,,,\n";
+  return csv.str();
 }
 
 std::string sidecarPathFor(const std::string& framePath) {

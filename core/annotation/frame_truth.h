@@ -56,6 +56,12 @@ void saveFrameTruth(const FrameTruth& truth, const std::string& path);
 FrameTruth frameTruthFromJson(const std::string& text, const std::string& origin);
 std::string frameTruthToJson(const FrameTruth& truth, const std::string& origin);
 
+// One row per object: object,x,y,z,diameter,visible,visibility,id,kind,u0,v0,u1,v1
+// (trunks: z empty, ground frame; apples: camera frame; rejected detections as
+// object "rejected-trunk"/"rejected-apple"). For spreadsheets; the sidecar
+// stays the format that loads back.
+std::string frameTruthCsv(const FrameTruth& truth);
+
 // "dir/scene.pcd" -> "dir/scene.truth.json"
 std::string sidecarPathFor(const std::string& framePath);
 

@@ -288,4 +288,8 @@ std::string evaluationJson(const TrunkEvaluation& eval) {
   return root.dump(2) + "\n";
 }
 
+EvaluationText evaluationText(const TrunkEvaluation& eval) {
+  return {evaluationMarkdown(eval, ""), evaluationCsv(eval), nlohmann::json::parse(evaluationJson(eval))};
+}
+
 }  // namespace orchard

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "annotation/frame_truth.h"
+#include "eval/metrics_export.h"
 
 namespace orchard {
 
@@ -77,5 +78,7 @@ std::string evaluationCsv(const TrunkEvaluation& eval);
 // {"frames", "bands":[...], "position_error_m":{"mean","std","count"},
 //  "false_positives":[...], "missed":[...]}; null for NaN.
 std::string evaluationJson(const TrunkEvaluation& eval);  // pretty JSON text
+// The three renderings above, for metrics exports (the Markdown without a title).
+EvaluationText evaluationText(const TrunkEvaluation& eval);
 
 }  // namespace orchard

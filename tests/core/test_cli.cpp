@@ -5,6 +5,7 @@
 #include <array>
 #include <sys/wait.h>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -71,7 +72,58 @@ TEST(Cli, SynthRunEvalRoundTrip) {
   std::ifstream table2(md2);
   std::stringstream ss2;
   ss2 << table2.rdbuf();
-  EXPECT_EQ(ss.str(), ss2.str());
+  // Same tables; the provenance differs (other inputs, other date) but both
+  // carry the run's seed.
+  const auto tables = [](const std::string& md) { return md.substr(0, md.find("### Provenance")); };
+  EXPECT_EQ(tables(ss.str()), tables(ss2.str()));
+  EXPECT_NE(ss2.str().find("- Seed: 5"), std::string::npos) << ss2.str();
+  EXPECT_NE(ss.str().find("- Seed: 5"), std::string::npos) << ss.str();
+}
+
+// A folder is a dataset: frames with sidecars are scored, the others are run
+// but not scored; every export carries its provenance.
+TEST(Cli, EvalAndSweepTakeADatasetFolder) {
+  const std::string dir = tmp("dataset");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (int seed : {2, 3, 4}) {
+    const std::string stem = dir + "/frame" + std::to_string(seed);
+    const std::string gt = seed == 4 ? tmp("unannotated.json") : stem + ".truth.json";
+    ASSERT_EQ(cli("synth orchard --preset plum-winter --seed " + std::to_string(seed) +
+                  " --width 640 --height-px 360 --out " + stem + ".pcd --gt " + gt).status, 0);
+  }
+  const std::string html = tmp("dataset.html"), csv = tmp("dataset.csv"), json = tmp("dataset.json");
+  CliRun r = cli("eval " + dir + " --set t_o=250 --metrics " + html + " --metrics " + csv + " --metrics " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2 of 3 frames annotated"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| Precision |"), std::string::npos) << r.output;
+  const auto j = readJson(json);
+  EXPECT_EQ(j["frames"].size(), 2u);
+  EXPECT_EQ(j["provenance"]["params"]["t_o"], 250.0);
+  EXPECT_EQ(j["provenance"]["inputs"].size(), 5u);  // three clouds, two sidecars
+  std::ifstream csvIn(csv);
+  std::string first;
+  std::getline(csvIn, first);
+  EXPECT_EQ(first.rfind("# orchardlab_version: ", 0), 0u) << first;
+  std::stringstream page;
+  page << std::ifstream(html).rdbuf();
+  EXPECT_NE(page.str().find("<table>"), std::string::npos);
+  EXPECT_NE(page.str().find("commit "), std::string::npos);
+  EXPECT_NE(page.str().find("Provenance"), std::string::npos);
+
+  const std::string curve = tmp("dataset_sweep.csv");
+  r = cli("sweep " + dir + " --param t_o --range 100:300:100 --out " + curve);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("best t_o = "), std::string::npos) << r.output;
+  std::ifstream in(curve);
+  std::string line;
+  int rows = 0;
+  while (std::getline(in, line)) rows += !line.empty() && line[0] != '#';
+  EXPECT_EQ(rows, 4);  // header + 3 values
+
+  r = cli("eval " + dir + " --gt " + tmp("unannotated.json"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--gt cannot be combined"), std::string::npos) << r.output;
 }
 
 TEST(Cli, SweepWritesOneCsvRowPerValue) {
@@ -81,9 +133,10 @@ TEST(Cli, SweepWritesOneCsvRowPerValue) {
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(csv);
   std::string line;
-  int rows = 0;
-  while (std::getline(in, line)) ++rows;
+  int rows = 0, comments = 0;
+  while (std::getline(in, line)) (line[0] == '#' ? comments : rows) += 1;
   EXPECT_EQ(rows, 5);  // header + 4 values
+  EXPECT_GE(comments, 5);  // provenance: version, commit, date, pipeline, seed, params, inputs
   EXPECT_NE(cli("sweep " + cloud + " --gt " + gt + " --param t_o --range 1:2").status, 0);
 }
 
