@@ -1,0 +1,88 @@
+#include "apples/apple_batch.h"
+
+#include <algorithm>
+
+#include "framework/errors.h"
+
+namespace orchard::apples {
+
+void AppleFrameInput::applyTo(AppleFrame& frame) const {
+  if (rgbd) frame.setRgbd(rgbd);
+  else if (cloud) frame.setCloud(cloud);
+  else throw Error("apple batch: a frame has neither images nor a cloud");
+}
+
+std::vector<DetectedApple> detectedApples(const AppleFrame& frame) {
+  std::vector<DetectedApple> out;
+  for (const auto& a : frame.apples) out.push_back({a.centre, a.diameter, a.u, a.v});
+  return out;
+}
+
+namespace {
+
+nlohmann::json evaluationObject(const AppleEvaluation& e) { return nlohmann::json::parse(appleEvaluationJson(e)); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+nlohmann::json AppleBatchResult::toJson() const {
+  nlohmann::json framesJ = nlohmann::json::array();
+  for (const auto& f : frames) {
+    nlohmann::json j = f.results;
+    j["file"] = f.name;
+    if (f.evaluation) j["evaluation"] = evaluationObject(*f.evaluation);
+    framesJ.push_back(std::move(j));
+  }
+  nlohmann::json out = {{"frames", framesJ}};
+  if (total) out["evaluation"] = evaluationObject(*total);
+  return out;
+}
+
+AppleBatchResult runAppleBatch(const std::vector<AppleBatchInput>& inputs, const ParamSet& params, int repeat,
+                               const AppleEvalOptions& evalOptions, const CancelToken& cancel,
+                               const AppleFrameCallback& onFrame) {
+  const ApplePipeline& pipeline = applePipeline();
+  AppleBatchResult out;
+  for (const auto& in : inputs) {
+    AppleFrame frame;
+    in.frame.applyTo(frame);
+    std::vector<RunReport> runs;
+    for (int r = 0; r < std::max(1, repeat); ++r) {
+      frame.cache.inputChanged();
+      runs.push_back(pipeline.run(params, frame, cancel));
+    }
+    RunReport summary = runs.back();
+    for (std::size_t s = 0; s < summary.stages.size(); ++s) {
+      std::vector<double> ms;
+      for (const auto& run : runs) ms.push_back(run.stages[s].ms);
+      summary.stages[s].ms = median(ms);
+    }
+    std::vector<double> totals;
+    for (const auto& run : runs) totals.push_back(run.totalMs());
+    AppleFrameOutcome outcome{in.name, appleResultsJson(frame, summary), std::nullopt};
+    outcome.results["timings_ms"]["total"] = median(totals);  // median of totals, not sum of medians
+    outcome.results["repeat"] = std::max(1, repeat);
+    if (in.truth) {
+      AppleEvalOptions o = evalOptions;
+      o.exhaustiveTruth = evalOptions.exhaustiveTruth && in.truthExhaustive;
+      outcome.evaluation = evaluateApples(detectedApples(frame), *in.truth, o);
+      if (out.total) out.total->accumulate(*outcome.evaluation);
+      else out.total = outcome.evaluation;
+    }
+    if (onFrame) onFrame(in, frame);
+    out.frames.push_back(std::move(outcome));
+  }
+  if (out.total) {  // the total keeps no per-frame indices
+    out.total->matches.clear();
+    out.total->falsePositiveIndices.clear();
+    out.total->missed.clear();
+  }
+  return out;
+}
+
+}  // namespace orchard::apples

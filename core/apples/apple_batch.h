@@ -1,0 +1,55 @@
+#pragma once
+// Running the apple pipeline over several frames with optional ground truth:
+// the controller shared by `orchardlab-cli apples run`, tests, benchmarks and
+// (later) the GUI's dataset metrics. Qt-free.
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apples/apple_eval.h"
+#include "apples/apple_pipeline.h"
+#include "framework/params.h"
+
+namespace orchard::apples {
+
+// A frame's input: the images (preferred: the cloud is built from them) or a cloud.
+struct AppleFrameInput {
+  std::shared_ptr<const RgbdFrame> rgbd;
+  std::shared_ptr<const PointCloud> cloud;
+  void applyTo(AppleFrame& frame) const;  // Error when neither is set
+};
+
+struct AppleBatchInput {
+  std::string name;  // file name, for reports
+  AppleFrameInput frame;
+  std::optional<AppleTruthList> truth;
+  bool truthExhaustive = true;  // false: only some fruits are labelled (FPR undefined)
+};
+
+struct AppleFrameOutcome {
+  std::string name;
+  nlohmann::json results;  // appleResultsJson, timings_ms = median over repeats
+  std::optional<AppleEvaluation> evaluation;
+};
+
+struct AppleBatchResult {
+  std::vector<AppleFrameOutcome> frames;
+  std::optional<AppleEvaluation> total;  // over the frames that have ground truth
+  nlohmann::json toJson() const;         // {"frames": [...], "evaluation": ...}
+};
+
+std::vector<DetectedApple> detectedApples(const AppleFrame& frame);
+
+// Called after each frame has run (e.g. to draw it), with its final state.
+using AppleFrameCallback = std::function<void(const AppleBatchInput&, const AppleFrame&)>;
+
+// repeat >= 1 runs the whole pipeline that many times per frame (cache cleared
+// each time) and reports each stage's median time.
+AppleBatchResult runAppleBatch(const std::vector<AppleBatchInput>& inputs, const ParamSet& params, int repeat,
+                               const AppleEvalOptions& evalOptions, const CancelToken& cancel = {},
+                               const AppleFrameCallback& onFrame = {});
+
+}  // namespace orchard::apples

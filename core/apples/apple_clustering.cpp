@@ -1,0 +1,158 @@
+// The only translation unit of the apple pipeline that includes PCL (its
+// templates compile slowly; keep them here).
+#include "apples/apple_clustering.h"
+
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "framework/errors.h"
+
+namespace orchard::apples {
+
+ParamSpecList ClusteringParams::specs() {
+  const ClusteringParams c;
+  return {
+      ParamSpec::real("d_th", "d_th - cluster tolerance", c.tolerance, 0.0005, 0.05, 0.0005, "m",
+                      "Euclidean clustering: points closer than d_th join a cluster (paper: 3 mm)."),
+      ParamSpec::integer("min_cluster", "Minimum cluster size", c.minSize, 1, 1000000, "points",
+                         "Smaller clusters are dropped as noise (paper: 165 points)."),
+      ParamSpec::choice("cluster_method", "Clustering implementation", {"auto", "kdtree"}, 0,
+                        "auto: search the image grid of organized clouds with known intrinsics (same "
+                        "clusters as the kd-tree, faster); kdtree: pcl::EuclideanClusterExtraction."),
+  };
+}
+
+namespace {
+
+void sortClusters(std::vector<IndexList>& clusters) {
+  for (auto& c : clusters) std::sort(c.begin(), c.end());
+  // Largest first; ties by first index so the order is the same on every run.
+  std::sort(clusters.begin(), clusters.end(), [](const IndexList& a, const IndexList& b) {
+    return a.size() != b.size() ? a.size() > b.size() : a.front() < b.front();
+  });
+}
+
+struct UnionFind {
+  std::vector<std::uint32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+std::vector<IndexList> euclideanClustersKdTree(const PointCloud& cloud, const IndexList& indices,
+                                               const ClusteringParams& p) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  xyz->reserve(indices.size());
+  for (std::uint32_t i : indices) {
+    const auto& q = cloud.points[i];
+    xyz->push_back({q.x(), q.y(), q.z()});
+  }
+  std::vector<IndexList> out;
+  if (xyz->empty()) return out;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(xyz);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(p.tolerance);
+  ec.setMinClusterSize(p.minSize);
+  ec.setMaxClusterSize(p.maxSize);
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(xyz);
+  std::vector<pcl::PointIndices> found;
+  ec.extract(found);
+  for (const auto& c : found) {
+    IndexList list;
+    list.reserve(c.indices.size());
+    for (int k : c.indices) list.push_back(indices[static_cast<std::size_t>(k)]);
+    out.push_back(std::move(list));
+  }
+  sortClusters(out);
+  return out;
+}
+
+std::vector<IndexList> euclideanClustersGrid(const PointCloud& cloud, const IndexList& indices,
+                                             const ClusteringParams& p, const CameraIntrinsics& k,
+                                             const CancelToken& cancel) {
+  if (!cloud.isOrganized() || static_cast<int>(cloud.width) != k.width || static_cast<int>(cloud.height) != k.height)
+    throw Error("grid clustering needs an organized cloud of the intrinsics' size");
+  const int w = k.width, h = k.height;
+  // slot[pixel] = position in `indices` + 1 (0: not in P_r).
+  std::vector<std::uint32_t> slot(static_cast<std::size_t>(w) * h, 0);
+  for (std::size_t s = 0; s < indices.size(); ++s) slot[indices[s]] = static_cast<std::uint32_t>(s + 1);
+  UnionFind uf(indices.size());
+  const float d = static_cast<float>(p.tolerance), d2 = d * d;
+  const double fx = k.fx, fy = k.fy;
+  for (std::size_t s = 0; s < indices.size(); ++s) {
+    if ((s & 0xFFFF) == 0) cancel.check();
+    const std::uint32_t i = indices[s];
+    const Eigen::Vector3f& q = cloud.points[i];
+    const int u = static_cast<int>(i % static_cast<std::uint32_t>(w)), v = static_cast<int>(i / static_cast<std::uint32_t>(w));
+    const double zNear = q.z() - p.tolerance;
+    const double a = q.x() / q.z(), b = q.y() / q.z();
+    // Pixel offsets are whole numbers, so the floor of the bound suffices (+0.1 px
+    // for intrinsics estimated from a cloud to 0.05 px, see estimateIntrinsics). Points
+    // within d_th of the camera have no bound: search the whole image then.
+    int ru = w, rv = h;
+    if (zNear > 0) {
+      ru = static_cast<int>(std::min<double>(w, std::floor(fx * p.tolerance * std::sqrt(1 + a * a) / zNear + 0.1)));
+      rv = static_cast<int>(std::min<double>(h, std::floor(fy * p.tolerance * std::sqrt(1 + b * b) / zNear + 0.1)));
+    }
+    // Forward half-window only: a pair behind p is found from the other point,
+    // whose own bound covers p.
+    const int vEnd = std::min(h - 1, v + rv);
+    for (int vv = v; vv <= vEnd; ++vv) {
+      const int uStart = vv == v ? u + 1 : std::max(0, u - ru);
+      const int uEnd = std::min(w - 1, u + ru);
+      const std::uint32_t* row = slot.data() + static_cast<std::size_t>(vv) * w;
+      for (int uu = uStart; uu <= uEnd; ++uu) {
+        const std::uint32_t t = row[uu];
+        if (!t) continue;
+        if ((cloud.points[static_cast<std::size_t>(vv) * w + uu] - q).squaredNorm() < d2)
+          uf.unite(static_cast<std::uint32_t>(s), t - 1);
+      }
+    }
+  }
+  std::vector<std::uint32_t> groupOf(indices.size(), UINT32_MAX);
+  std::vector<IndexList> groups;
+  for (std::size_t s = 0; s < indices.size(); ++s) {
+    const std::uint32_t r = uf.find(static_cast<std::uint32_t>(s));
+    if (groupOf[r] == UINT32_MAX) {
+      groupOf[r] = static_cast<std::uint32_t>(groups.size());
+      groups.emplace_back();
+    }
+    groups[groupOf[r]].push_back(indices[s]);
+  }
+  std::vector<IndexList> out;
+  for (auto& g : groups)
+    if (static_cast<int>(g.size()) >= p.minSize && static_cast<int>(g.size()) <= p.maxSize) out.push_back(std::move(g));
+  sortClusters(out);
+  return out;
+}
+
+std::vector<IndexList> euclideanClusters(const PointCloud& cloud, const IndexList& indices,
+                                         const ClusteringParams& p, const CameraIntrinsics* grid,
+                                         const CancelToken& cancel) {
+  const bool useGrid = p.method == ClusterMethod::Grid ||
+                       (p.method == ClusterMethod::Auto && grid && cloud.isOrganized() &&
+                        static_cast<int>(cloud.width) == grid->width && static_cast<int>(cloud.height) == grid->height);
+  if (useGrid) {
+    if (!grid) throw Error("grid clustering needs the frame's intrinsics");
+    return euclideanClustersGrid(cloud, indices, p, *grid, cancel);
+  }
+  cancel.check();
+  return euclideanClustersKdTree(cloud, indices, p);
+}
+
+}  // namespace orchard::apples

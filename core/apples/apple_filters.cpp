@@ -1,0 +1,86 @@
+#include "apples/apple_filters.h"
+
+#include "framework/errors.h"
+
+namespace orchard::apples {
+
+ParamSpecList DistanceFilterParams::specs() {
+  const DistanceFilterParams d;
+  auto bound = [](const char* key, const char* label, double def, const char* help) {
+    return ParamSpec::real(key, label, def, -10, 10, 0.01, "m", help);
+  };
+  return {
+      bound("x_min", "Distance filter x min", d.xMin, "Camera frame (x right): points left of this are dropped."),
+      bound("x_max", "Distance filter x max", d.xMax, "Camera frame (x right): points right of this are dropped."),
+      bound("y_min", "Distance filter y min", d.yMin, "Camera frame (y down): points above this are dropped."),
+      bound("y_max", "Distance filter y max", d.yMax, "Camera frame (y down): points below this are dropped."),
+      ParamSpec::real("z_min", "Distance filter z min (depth)", d.zMin, 0, 20, 0.01, "m",
+                      "Nearest depth kept. The paper keeps the tree row nearest the camera (~1 m away) "
+                      "and gives no number."),
+      ParamSpec::real("z_max", "Distance filter z max (depth)", d.zMax, 0, 20, 0.01, "m",
+                      "Farthest depth kept: set it between the near row and the rows behind it, so apples "
+                      "of the other side and of other rows are not counted."),
+  };
+}
+
+ParamSpecList ColorFilterParams::specs() {
+  const ColorFilterParams c;
+  auto coeff = [](const char* key, const char* label, double def, const char* help) {
+    return ParamSpec::real(key, label, def, -2, 2, 0.005, "", help);
+  };
+  return {
+      coeff("color_c11", "d1 coefficient of r", c.c11, "Eq. (3): d1 = c11 r + c12 g + o1 (paper 0.09)."),
+      coeff("color_c12", "d1 coefficient of g", c.c12, "Eq. (3): d1 = c11 r + c12 g + o1 (paper -0.11)."),
+      coeff("color_c21", "d2 coefficient of r", c.c21, "Eq. (3): d2 = c21 r + c22 g + o2 (paper 0.12)."),
+      coeff("color_c22", "d2 coefficient of g", c.c22, "Eq. (3): d2 = c21 r + c22 g + o2 (paper -0.06)."),
+      coeff("color_o1", "d1 offset", c.o1, "Constant of d1; the paper's Eq. (3) has none (0)."),
+      coeff("color_o2", "d2 offset", c.o2, "Constant of d2; the paper's Eq. (3) has none (0)."),
+  };
+}
+
+bool ColorFilterParams::keep(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
+  const double s = static_cast<double>(r) + g + b;
+  if (s <= 0) return false;
+  // d_i > 0 with r = R/s, g = G/s is, multiplied by s > 0, c_i1 R + c_i2 G + o_i s > 0:
+  // no division per point.
+  return c11 * r + c12 * g + o1 * s > 0 && c21 * r + c22 * g + o2 * s > 0;
+}
+
+IndexList distanceFilter(const PointCloud& cloud, const DistanceFilterParams& p, const CancelToken& cancel) {
+  IndexList out;
+  const auto xMin = static_cast<float>(p.xMin), xMax = static_cast<float>(p.xMax);
+  const auto yMin = static_cast<float>(p.yMin), yMax = static_cast<float>(p.yMax);
+  const auto zMin = static_cast<float>(p.zMin), zMax = static_cast<float>(p.zMax);
+  const std::size_t n = cloud.size();
+  out.reserve(n / 4);
+  for (std::size_t i = 0; i < n; ++i) {
+    if ((i & 0xFFFFF) == 0) cancel.check();
+    const Eigen::Vector3f& q = cloud.points[i];
+    // NaN fails every comparison, so missing points drop out here.
+    if (q.z() >= zMin && q.z() <= zMax && q.x() >= xMin && q.x() <= xMax && q.y() >= yMin && q.y() <= yMax)
+      out.push_back(static_cast<std::uint32_t>(i));
+  }
+  return out;
+}
+
+IndexList colorFilter(const PointCloud& cloud, const IndexList& in, const ColorFilterParams& p,
+                      const CancelToken& cancel) {
+  if (!cloud.hasColor() || cloud.rgb.size() != cloud.size())
+    throw Error((cloud.source.empty() ? std::string("cloud") : cloud.source) +
+                ": the apple pipeline needs a coloured cloud (no rgb per point)");
+  const float a1 = static_cast<float>(p.c11 + p.o1), b1 = static_cast<float>(p.c12 + p.o1), e1 = static_cast<float>(p.o1);
+  const float a2 = static_cast<float>(p.c21 + p.o2), b2 = static_cast<float>(p.c22 + p.o2), e2 = static_cast<float>(p.o2);
+  IndexList out;
+  out.reserve(in.size() / 4);
+  for (std::size_t k = 0; k < in.size(); ++k) {
+    if ((k & 0xFFFFF) == 0) cancel.check();
+    const std::uint32_t c = cloud.rgb[in[k]];
+    const float r = static_cast<float>((c >> 16) & 0xFF), g = static_cast<float>((c >> 8) & 0xFF),
+                b = static_cast<float>(c & 0xFF);
+    // Same test as keep(), with o_i (R+G+B) folded into the coefficients.
+    if (r + g + b > 0 && a1 * r + b1 * g + e1 * b > 0 && a2 * r + b2 * g + e2 * b > 0) out.push_back(in[k]);
+  }
+  return out;
+}
+
+}  // namespace orchard::apples

@@ -1,0 +1,171 @@
+#include "apples/apple_pipeline.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "apples/apple_clustering.h"
+#include "apples/apple_filters.h"
+#include "apples/apple_sphere.h"
+#include "apples/apple_split.h"
+#include "framework/errors.h"
+#include "rgbd/rgbd_io.h"
+
+namespace orchard::apples {
+
+void AppleFrame::setRgbd(std::shared_ptr<const RgbdFrame> frame) {
+  if (!frame) throw Error("apple pipeline: no RGB-D frame");
+  cloud = std::make_shared<PointCloud>(rgbdToCloud(*frame));
+  intrinsics = frame->intrinsics;
+  rgbd = std::move(frame);
+  cache.inputChanged();
+}
+
+void AppleFrame::setCloud(std::shared_ptr<const PointCloud> c) {
+  cloud = std::move(c);
+  rgbd.reset();
+  intrinsics = cloud ? estimateIntrinsics(*cloud) : std::nullopt;
+  cache.inputChanged();
+}
+
+namespace {
+
+DistanceFilterParams distanceParams(const StageParams& v) {
+  DistanceFilterParams p;
+  p.xMin = v.real("x_min"), p.xMax = v.real("x_max");
+  p.yMin = v.real("y_min"), p.yMax = v.real("y_max");
+  p.zMin = v.real("z_min"), p.zMax = v.real("z_max");
+  return p;
+}
+
+ColorFilterParams colorParams(const StageParams& v) {
+  ColorFilterParams p;
+  p.c11 = v.real("color_c11"), p.c12 = v.real("color_c12");
+  p.c21 = v.real("color_c21"), p.c22 = v.real("color_c22");
+  p.o1 = v.real("color_o1"), p.o2 = v.real("color_o2");
+  return p;
+}
+
+ClusteringParams clusteringParams(const StageParams& v) {
+  ClusteringParams p;
+  p.tolerance = v.real("d_th");
+  p.minSize = static_cast<int>(v.integer("min_cluster"));
+  p.method = v.choice("cluster_method") == "kdtree" ? ClusterMethod::KdTree : ClusterMethod::Auto;
+  return p;
+}
+
+SplitParams splitParams(const StageParams& v) {
+  SplitParams p;
+  p.dMax = v.real("d_max");
+  p.fruitMin = v.real("fruit_min");
+  p.fruitMax = v.real("fruit_max");
+  p.houghVotes = v.real("hough_votes");
+  p.minCoverage = v.real("min_coverage");
+  p.houghDp = v.real("hough_dp");
+  p.separation = v.real("hough_separation");
+  p.minPiece = static_cast<int>(v.integer("min_cluster"));
+  if (p.fruitMin > p.fruitMax) throw ParamError("fruit_min must not exceed fruit_max");
+  return p;
+}
+
+SphereFitParams sphereParams(const StageParams& v) {
+  SphereFitParams p;
+  p.seed = static_cast<std::uint64_t>(v.integer("seed"));
+  p.iterations = static_cast<int>(v.integer("ransac_iterations"));
+  p.threshold = v.real("ransac_threshold");
+  p.refine = v.flag("sphere_refine");
+  p.radiusMin = 0.5 * v.real("fruit_min") * 0.5;
+  p.radiusMax = 0.5 * v.real("fruit_max");
+  return p;
+}
+
+const CameraIntrinsics* intrinsicsOf(const AppleFrame& f) { return f.intrinsics ? &*f.intrinsics : nullptr; }
+
+std::vector<StageDef<AppleFrame>> stages() {
+  std::vector<StageDef<AppleFrame>> s;
+  s.push_back({"distance", "1: Distance filter", DistanceFilterParams::specs(), [](StageContext& c, AppleFrame& f) {
+                 if (!f.cloud || f.cloud->empty()) throw Error("apple pipeline: the frame has no points");
+                 f.distanceKept = distanceFilter(*f.cloud, distanceParams(c.params), c.cancel);
+                 c.report.count("input points", static_cast<double>(f.cloud->size()));
+                 c.report.count("P_d points", static_cast<double>(f.distanceKept.size()));
+               }});
+  s.push_back({"colour", "2: Colour filter", ColorFilterParams::specs(), [](StageContext& c, AppleFrame& f) {
+                 f.colorKept = colorFilter(*f.cloud, f.distanceKept, colorParams(c.params), c.cancel);
+                 c.report.count("P_r points", static_cast<double>(f.colorKept.size()));
+               }});
+  s.push_back({"clusters", "3: Euclidean clustering", ClusteringParams::specs(), [](StageContext& c, AppleFrame& f) {
+                 f.clusters = euclideanClusters(*f.cloud, f.colorKept, clusteringParams(c.params), intrinsicsOf(f), c.cancel);
+                 c.report.count("clusters", static_cast<double>(f.clusters.size()));
+               }});
+  s.push_back({"hough", "4: Circular Hough split", SplitParams::specs(), [](StageContext& c, AppleFrame& f) {
+                 SplitResult r = splitClusters(*f.cloud, f.clusters, splitParams(c.params), intrinsicsOf(f), c.cancel);
+                 f.clusterDiameters = std::move(r.diameters);
+                 f.circles = std::move(r.circles);
+                 f.appleClusters = std::move(r.clusters);
+                 c.report.count("circles", static_cast<double>(f.circles.size()));
+                 c.report.count("apple clusters", static_cast<double>(f.appleClusters.size()));
+               }});
+  s.push_back({"ransac", "5: RANSAC spheres", SphereFitParams::specs(), [](StageContext& c, AppleFrame& f) {
+                 f.spheres = fitSpheres(*f.cloud, f.appleClusters, sphereParams(c.params), c.cancel);
+                 int valid = 0;
+                 for (const auto& sp : f.spheres) valid += sp.valid;
+                 c.report.count("spheres", valid);
+               }});
+  s.push_back({"merge", "6: Merge overlapping spheres", MergeParams::specs(), [](StageContext& c, AppleFrame& f) {
+                 MergeParams mp;
+                 mp.margin = c.params.real("merge_margin");
+                 mp.mergeSplitPieces = c.params.flag("merge_split_pieces");
+                 f.apples = mergeApples(*f.cloud, f.appleClusters, f.spheres, mp, sphereParams(c.params),
+                                        intrinsicsOf(f), c.cancel);
+                 c.report.count("apples", static_cast<double>(f.apples.size()));
+               }});
+  return s;
+}
+
+nlohmann::json nullable(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+const ApplePipeline& applePipeline() {
+  static const ApplePipeline pipeline("apples", stages());
+  return pipeline;
+}
+
+nlohmann::json appleResultsJson(const AppleFrame& f, const RunReport& report) {
+  nlohmann::json apples = nlohmann::json::array();
+  for (const auto& a : f.apples) {
+    nlohmann::json members = nlohmann::json::array();
+    for (int m : a.members) members.push_back(m);
+    apples.push_back({{"x", a.centre.x()}, {"y", a.centre.y()}, {"z", a.centre.z()}, {"diameter", a.diameter},
+                      {"u", nullable(a.u)}, {"v", nullable(a.v)}, {"inliers", a.inliers},
+                      {"points", a.indices.size()}, {"clusters", members}});
+  }
+  nlohmann::json circles = nlohmann::json::array();
+  for (const auto& c : f.circles)
+    circles.push_back({{"u", c.u}, {"v", c.v}, {"radius", c.radius}, {"cluster", c.cluster}, {"votes", c.votes},
+                       {"in_image", c.inImage}});
+  nlohmann::json stagesJ = nlohmann::json::array();
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& s : report.stages) {
+    nlohmann::json counts = nlohmann::json::object();
+    for (const auto& [k, v] : s.counts) counts[k] = v;
+    stagesJ.push_back({{"id", s.id}, {"label", s.label}, {"ms", s.ms}, {"reused", s.reused}, {"counts", counts}});
+    timings[s.id] = s.ms;
+  }
+  timings["total"] = report.totalMs();
+  nlohmann::json intr = nullptr;
+  if (f.intrinsics) {
+    const auto& k = *f.intrinsics;
+    intr = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width}, {"height", k.height},
+            {"estimated_from_cloud", !f.rgbd}};
+  }
+  return {{"apples", apples},
+          {"circles", circles},
+          {"counts",
+           {{"P_d", f.distanceKept.size()}, {"P_r", f.colorKept.size()}, {"clusters", f.clusters.size()},
+            {"apple_clusters", f.appleClusters.size()}, {"apples", f.apples.size()}}},
+          {"intrinsics", intr},
+          {"stages", stagesJ},
+          {"timings_ms", timings}};
+}
+
+}  // namespace orchard::apples
