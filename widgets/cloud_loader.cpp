@@ -30,8 +30,7 @@ void CloudLoader::load(const QString& path) {
     try {
       result->path = path;
       result->cloud = std::make_shared<const orchard::PointCloud>(orchard::loadCloud(path.toStdString()));
-      const QString truth = truthPathFor(path);
-      if (QFileInfo::exists(truth)) result->truth = orchard::loadFrameTruth(truth.toStdString());
+      result->truthPath = truthPathFor(path);
     } catch (const std::exception& e) {  // IoError names the file; anything else too
       *error = QString::fromStdString(e.what());
     }

@@ -1,6 +1,5 @@
 #pragma once
-// Loads a frame (point cloud plus its ground truth beside it) off the GUI
-// thread, so a 20-million-point file does not freeze the window. A newer
+// Loads a frame's point cloud off the GUI thread, so a 20-million-point file does not freeze the window. A newer
 // request or cancel() makes the running load's result be dropped (the readers
 // themselves cannot be interrupted, so the thread finishes in the background).
 #include <QObject>
@@ -16,7 +15,13 @@ namespace orchard::gui {
 struct LoadedFrame {
   QString path;
   std::shared_ptr<const orchard::PointCloud> cloud;
-  std::optional<orchard::FrameTruth> truth;  // NAME.truth.json beside the cloud
+  // Where the frame's annotations live (NAME.truth.json beside the cloud);
+  // the AnnotationDocument reads it, so a corrupt sidecar never stops the
+  // frame from loading. Empty for frames without a file.
+  QString truthPath;
+  // Truth that comes with the frame itself (synthetic scenes), used when no
+  // sidecar exists yet.
+  std::optional<orchard::FrameTruth> truth;
 };
 
 class CloudLoader : public QObject {

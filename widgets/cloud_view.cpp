@@ -5,6 +5,7 @@
 #include <QStackedLayout>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <pcl/point_types.h>
@@ -449,7 +450,45 @@ int CloudView::detectionAt(QPoint pos) const {
   return best;
 }
 
+std::optional<Eigen::Vector3d> CloudView::pointAt(QPoint pos) const {
+  if (!d_->gl || !d_->gl->glAvailable() || isPlaceholder() || d_->points.empty()) return std::nullopt;
+  vtkRenderer* ren = d_->renderer;
+  const int* size = d_->gl->renderWindow()->GetSize();
+  const double dpr = d_->gl->devicePixelRatioF();
+  // The ray under the pixel: the display point unprojected at the near and
+  // far planes.
+  const auto unproject = [&](double depth) {
+    ren->SetDisplayPoint(pos.x() * dpr, size[1] - pos.y() * dpr, depth);
+    ren->DisplayToWorld();
+    const double* w = ren->GetWorldPoint();
+    return Eigen::Vector3d(w[0] / w[3], w[1] / w[3], w[2] / w[3]);
+  };
+  const Eigen::Vector3d origin = unproject(0.0), dir = (unproject(1.0) - origin).normalized();
+  // The nearest drawn point within a few pixels of the ray (an angle that
+  // grows with the view angle per pixel), else where the ray meets the ground.
+  const double perPixel = ren->GetActiveCamera()->GetViewAngle() * M_PI / 180 / std::max(1, size[1]) * dpr;
+  const double tanTol = std::tan(kPickSlackPx * perPixel);
+  double bestT = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best;
+  for (const Eigen::Vector3f& pf : d_->points) {
+    const Eigen::Vector3d v = pf.cast<double>() - origin;
+    const double t = v.dot(dir);
+    if (t <= 0 || t >= bestT) continue;
+    if ((v - t * dir).norm() <= t * tanTol) bestT = t, best = pf.cast<double>();
+  }
+  if (std::isfinite(bestT)) return best;
+  if (std::abs(dir.z()) < 1e-9) return std::nullopt;
+  const double t = -origin.z() / dir.z();
+  if (t <= 0) return std::nullopt;
+  return origin + t * dir;
+}
+
 void CloudView::onClicked(QPoint pos) {
+  // Shift+click annotates: a trunk where the click meets the cloud.
+  if (QGuiApplication::keyboardModifiers() & Qt::ShiftModifier) {
+    if (const auto p = pointAt(pos)) emit annotateAt(p->x(), p->y());
+    return;
+  }
   const int index = detectionAt(pos);
   if (index < 0) return;
   highlight(index);

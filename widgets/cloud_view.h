@@ -10,6 +10,7 @@
 #include <QImage>
 #include <QWidget>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "annotation/frame_truth.h"
@@ -61,6 +62,9 @@ class CloudView : public QWidget {
   // The detection drawn nearest to `pos` (widget pixels), -1 if none is
   // within a few pixels of its cylinder or there is no 3D view.
   int detectionAt(QPoint pos) const;
+  // The drawn point under `pos` (ground frame), else the point where the
+  // view ray meets the ground plane; none without a 3D view.
+  std::optional<Eigen::Vector3d> pointAt(QPoint pos) const;
 
   // The view as shown (3D rendering or placeholder). Show the view first: a
   // GL widget that has never been shown has nothing to grab.
@@ -75,6 +79,8 @@ class CloudView : public QWidget {
  signals:
   // The user clicked near detection `index` (it is highlighted already).
   void detectionPicked(int index);
+  // Shift+click: the user asks for a ground-truth trunk at (x, y), ground frame.
+  void annotateAt(double x, double y);
 
  private:
   struct Impl;

@@ -3,7 +3,8 @@
 #include <QDir>
 #include <QFileInfo>
 
-#include "io/cloud_io.h"
+#include "annotation/dataset.h"
+#include "framework/errors.h"
 
 namespace orchard::gui {
 
@@ -13,19 +14,26 @@ FrameList::FrameList(QWidget* parent) : QListWidget(parent) {
   });
 }
 
-QStringList FrameList::cloudFilesIn(const QString& folder) {
-  QStringList patterns;
-  for (const auto& ext : orchard::supportedCloudExtensions()) patterns << "*" + QString::fromStdString(ext);
+QStringList FrameList::framesIn(const QString& datasetOrFolder, const QString& pipeline) {
   QStringList out;
-  for (const QFileInfo& f : QDir(folder).entryInfoList(patterns, QDir::Files, QDir::Name))
-    out << f.absoluteFilePath();
+  for (const auto& f : orchard::openDataset(datasetOrFolder.toStdString(), pipeline.toStdString()).frames)
+    out << QString::fromStdString(f.frame);
   return out;
 }
 
 void FrameList::addPaths(const QStringList& paths) {
   const bool wasEmpty = count() == 0;
   for (const QString& p : paths) {
-    const QStringList files = QFileInfo(p).isDir() ? cloudFilesIn(p) : QStringList{p};
+    // A folder or a dataset file means the same as on the command line.
+    QStringList files{p};
+    if (QFileInfo(p).isDir() || p.endsWith(".json", Qt::CaseInsensitive)) {
+      try {
+        files = framesIn(p, pipeline_);
+      } catch (const orchard::Error& e) {
+        emit error(QString::fromStdString(e.what()));
+        continue;
+      }
+    }
     for (const QString& f : files) {
       auto* it = new QListWidgetItem(QFileInfo(f).fileName(), this);
       it->setData(Qt::UserRole, QFileInfo(f).absoluteFilePath());
@@ -33,6 +41,20 @@ void FrameList::addPaths(const QStringList& paths) {
     }
   }
   if (wasEmpty && count() > 0) setCurrentRow(0);
+  emit framesChanged(this->paths());
+}
+
+QStringList FrameList::paths() const {
+  QStringList out;
+  for (int i = 0; i < count(); ++i) out << item(i)->data(Qt::UserRole).toString();
+  return out;
+}
+
+void FrameList::clearFrames() {
+  blockSignals(true);  // no frameChosen for the rows going away
+  clear();
+  blockSignals(false);
+  emit framesChanged({});
 }
 
 void FrameList::next() {

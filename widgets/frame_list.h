@@ -1,6 +1,6 @@
 #pragma once
-// The frames of a session: point-cloud files given on the command line, dropped,
-// opened or found in a folder. Next/previous with keys; choosing a frame emits
+// The frames of a session: files given on the command line, dropped, opened,
+// or listed by a folder or dataset file. Next/previous with keys; choosing a frame emits
 // its path (the main window loads it and re-runs the pipeline).
 #include <QListWidget>
 #include <QStringList>
@@ -17,10 +17,20 @@ class FrameList : public QListWidget {
   void next();
   void previous();
   QString currentPath() const;
-  static QStringList cloudFilesIn(const QString& folder);
+  QStringList paths() const;  // every frame, in list order
+  void clearFrames();
+  // The frames of a folder or dataset file (orchard::openDataset: the same
+  // rule as the CLI). Throws orchard::Error.
+  static QStringList framesIn(const QString& datasetOrFolder, const QString& pipeline);
+  void setPipeline(const QString& pipeline) { pipeline_ = pipeline; }
 
  signals:
   void frameChosen(const QString& path);
+  void framesChanged(const QStringList& paths);
+  void error(const QString& message);
+
+ private:
+  QString pipeline_ = "trunks";
 };
 
 }  // namespace orchard::gui

@@ -2,10 +2,16 @@
 // The GUI's single owner of parameter values. Widgets never keep values of
 // their own: they write through set() and redraw on changed(), so the panel,
 // the pipeline runner and any other view always agree on one ParamSet.
+// With an undo stack attached, every change (one value, a preset, a reset)
+// is an undoable step on it, next to the annotation edits.
 #include <QObject>
 #include <QString>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "framework/params.h"
+
+class QUndoStack;
 
 namespace orchard::gui {
 
@@ -32,6 +38,12 @@ class ParamModel : public QObject {
   // values). A bad file changes nothing: it is applied to a copy first.
   bool loadPreset(const QString& path);
   bool savePreset(const QString& path);
+  // A preset already parsed (sessions); same rules as loadPreset.
+  bool applyPresetJson(const nlohmann::json& preset, const QString& origin);
+
+  void setUndoStack(QUndoStack* stack);
+  // Replaces the values without an undo step: for the undo commands only.
+  void restore(const orchard::ParamSet& values);
 
  signals:
   void changed(const QString& key);
@@ -40,9 +52,12 @@ class ParamModel : public QObject {
  private:
   // Replaces the whole set and emits changed() for every key that differs.
   void replace(const orchard::ParamSet& next);
+  // Through the undo stack when there is one.
+  void change(const orchard::ParamSet& next, const QString& text, int key);
 
   orchard::ParamSet params_;
   QString pipelineName_;
+  QUndoStack* stack_ = nullptr;
 };
 
 }  // namespace orchard::gui

@@ -1,16 +1,21 @@
 #include "polar_view.h"
 
+#include <QGraphicsPathItem>
 #include <QGraphicsPixmapItem>
 #include <QGraphicsRectItem>
 #include <QGraphicsScene>
 #include <QGraphicsSimpleTextItem>
 #include <QPainter>
 #include <QStyleOptionGraphicsItem>
+#include <QMouseEvent>
+#include <QPainterPath>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "annotation_tool.h"
 
 namespace orchard::gui {
 namespace {
@@ -166,12 +171,25 @@ void PolarView::setSnapshot(TrunkSnapshotPtr snapshot) {
 
 void PolarView::setGroundTruth(const orchard::FrameTruth& truth) {
   truth_ = truth;
-  rebuild(false);
+  refreshTruth();
 }
 
 void PolarView::clearGroundTruth() {
   truth_.reset();
-  rebuild(false);
+  refreshTruth();
+}
+
+// Only the ground-truth items: an annotation drag redraws them on every mouse
+// move, and the coins and image need not follow.
+void PolarView::refreshTruth() {
+  auto& items = layerItems_[GroundTruth];
+  for (QGraphicsItem* item : items) {
+    scene_->removeItem(item);
+    delete item;
+  }
+  items.clear();
+  if (geometry()) addTruth();
+  applyLayerVisibility();
 }
 
 void PolarView::showLevel(int level) {
@@ -312,25 +330,124 @@ void PolarView::addRangeLines() {
 void PolarView::addTruth() {
   if (!truth_) return;
   const PolarGeometry& g = *geometry();
-  for (const auto& t : truth_->trunks) {
-    const double r = std::hypot(t.x, t.y), b = std::atan2(t.y, t.x) * 180 / M_PI;
-    const double row = g.rows - r / g.mu, col = (g.bearingMaxDeg - b) / g.thetaDeg;
-    if (row < 0 || row >= g.rows || col < 0 || col >= g.cols) continue;
+  const auto inside = [&g](QPointF p) { return p.y() >= 0 && p.y() < g.rows && p.x() >= 0 && p.x() < g.cols; };
+  for (std::size_t i = 0; i < truth_->trunks.size(); ++i) {
+    const auto& t = truth_->trunks[i];
+    const QPointF c = sceneAt(t.x, t.y);
+    if (!inside(c)) continue;
+    const double r = std::hypot(t.x, t.y);
     // The trunk's true footprint (its angular width shrinks with range), not
     // less than a visible dot on coarse images.
     const double rx = std::max(1.5, t.diameter / 2 / std::max(r, 0.1) * 180 / M_PI / g.thetaDeg);
     const double ry = std::max(1.5, t.diameter / 2 / g.mu);
-    auto* item = scene_->addEllipse(QRectF(col - rx, row - ry, 2 * rx, 2 * ry),
-                                    cosmetic(t.visible ? kTruth : kTruthHidden, 2));
-    item->setToolTip(QStringLiteral("Ground truth: x %1 m, y %2 m, diameter %3 m%4")
+    const bool selected = static_cast<int>(i) == selectedTruth_;
+    auto* item = scene_->addEllipse(QRectF(c.x() - rx, c.y() - ry, 2 * rx, 2 * ry),
+                                    cosmetic(selected ? QColor(255, 240, 60) : t.visible ? kTruth : kTruthHidden,
+                                             selected ? 3.5 : 2));
+    item->setToolTip(QStringLiteral("Ground truth %5: x %1 m, y %2 m, diameter %3 m%4")
                          .arg(t.x, 0, 'f', 2)
                          .arg(t.y, 0, 'f', 2)
                          .arg(t.diameter, 0, 'f', 2)
-                         .arg(t.visible ? QString() : QStringLiteral(" (not visible)")));
+                         .arg(t.visible ? QString() : QStringLiteral(" (not visible)"))
+                         .arg(i + 1));
     item->setZValue(6);
     item->setAcceptedMouseButtons(Qt::NoButton);
     layerItems_[GroundTruth].push_back(item);
   }
+  // Detections a reviewer marked as false positives: a red cross.
+  for (const auto& mark : truth_->rejected) {
+    const QPointF c = sceneAt(mark.position.x(), mark.position.y());
+    if (!inside(c)) continue;
+    auto* path = new QGraphicsPathItem;
+    QPainterPath cross;
+    cross.moveTo(c + QPointF(-2, -2));
+    cross.lineTo(c + QPointF(2, 2));
+    cross.moveTo(c + QPointF(-2, 2));
+    cross.lineTo(c + QPointF(2, -2));
+    path->setPath(cross);
+    path->setPen(cosmetic(QColor(255, 60, 60), 2));
+    path->setToolTip(QStringLiteral("Marked false positive"));
+    path->setZValue(6);
+    path->setAcceptedMouseButtons(Qt::NoButton);
+    scene_->addItem(path);
+    layerItems_[GroundTruth].push_back(path);
+  }
+}
+
+QPointF PolarView::sceneAt(double x, double y) const {
+  const PolarGeometry* g = geometry();
+  if (!g) return {-1, -1};
+  const double r = std::hypot(x, y), b = std::atan2(y, x) * 180 / M_PI;
+  return {(g->bearingMaxDeg - b) / g->thetaDeg, g->rows - r / g->mu};
+}
+
+QPointF PolarView::groundAt(QPointF p) const {
+  const PolarGeometry* g = geometry();
+  if (!g) return {};
+  const double r = (g->rows - p.y()) * g->mu, b = (g->bearingMaxDeg - p.x() * g->thetaDeg) * M_PI / 180;
+  return {r * std::cos(b), r * std::sin(b)};
+}
+
+double PolarView::toleranceAt(QPoint viewPos) const {
+  constexpr int kPx = 8;
+  const QPointF a = groundAt(mapToScene(viewPos));
+  const QPointF bx = groundAt(mapToScene(viewPos + QPoint(kPx, 0)));
+  const QPointF by = groundAt(mapToScene(viewPos + QPoint(0, kPx)));
+  // At least a trunk's size: on a zoomed-in view a few pixels are centimetres.
+  return std::max({0.25, std::hypot(bx.x() - a.x(), bx.y() - a.y()), std::hypot(by.x() - a.x(), by.y() - a.y())});
+}
+
+void PolarView::setAnnotationTool(AnnotationTool* tool) { tool_ = tool; }
+
+void PolarView::setSelectedTruth(int index) {
+  if (index == selectedTruth_) return;
+  selectedTruth_ = index;
+  refreshTruth();
+}
+
+void PolarView::centreOnGround(double x, double y) {
+  if (!geometry()) return;
+  centerOn(sceneAt(x, y));
+}
+
+void PolarView::mousePressEvent(QMouseEvent* event) {
+  if (tool_ && geometry() && event->button() == Qt::LeftButton) {
+    const QPointF g = groundAt(mapToScene(event->position().toPoint()));
+    if (tool_->press(g.x(), g.y(), toleranceAt(event->position().toPoint()))) {
+      event->accept();  // grabbed a trunk: no panning, no square selection
+      return;
+    }
+  }
+  QGraphicsView::mousePressEvent(event);
+}
+
+void PolarView::mouseMoveEvent(QMouseEvent* event) {
+  if (tool_ && tool_->dragging()) {
+    const QPointF g = groundAt(mapToScene(event->position().toPoint()));
+    tool_->drag(g.x(), g.y());
+    event->accept();
+    return;
+  }
+  QGraphicsView::mouseMoveEvent(event);
+}
+
+void PolarView::mouseReleaseEvent(QMouseEvent* event) {
+  if (tool_ && tool_->dragging()) {
+    tool_->release();
+    event->accept();
+    return;
+  }
+  QGraphicsView::mouseReleaseEvent(event);
+}
+
+void PolarView::mouseDoubleClickEvent(QMouseEvent* event) {
+  if (tool_ && geometry() && event->button() == Qt::LeftButton) {
+    const QPointF g = groundAt(mapToScene(event->position().toPoint()));
+    tool_->doubleClick(g.x(), g.y(), toleranceAt(event->position().toPoint()));
+    event->accept();
+    return;
+  }
+  QGraphicsView::mouseDoubleClickEvent(event);
 }
 
 void PolarView::setLayerVisible(Layer layer, bool visible) {

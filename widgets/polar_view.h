@@ -21,6 +21,8 @@ class QGraphicsPixmapItem;
 
 namespace orchard::gui {
 
+class AnnotationTool;
+
 class PolarView : public QGraphicsView {
   Q_OBJECT
 
@@ -77,12 +79,26 @@ class PolarView : public QGraphicsView {
   void zoomBy(double factor);
   void fitImage();
 
+  // Annotation: press-and-drag on a ground-truth trunk moves it, double-click
+  // adds one (or accepts the detection under the cursor). Null: view only.
+  void setAnnotationTool(AnnotationTool* tool);
+  void setSelectedTruth(int index);  // drawn highlighted
+  // Shown image pixels <-> ground frame (x forward, y left, m).
+  QPointF groundAt(QPointF scenePos) const;
+  QPointF sceneAt(double x, double y) const;
+  // Centres the view on a ground position (jump to a miss or false positive).
+  void centreOnGround(double x, double y);
+
  signals:
   void detectionSelected(int index);  // the user picked a candidate square; -1: cleared
   void visibleCoinCountChanged(int n);
 
  protected:
   void wheelEvent(QWheelEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
 
  private:
   void rebuild(bool refit);
@@ -91,9 +107,11 @@ class PolarView : public QGraphicsView {
   void addCandidates();
   void addRangeLines();
   void addTruth();
+  void refreshTruth();
   void applyLayerVisibility();
   void onSelectionChanged();
   const orchard::trunks::PolarGeometry* geometry() const;
+  double toleranceAt(QPoint viewPos) const;  // metres a few screen pixels span there
 
   QGraphicsScene* scene_;
   TrunkSnapshotPtr snapshot_;
@@ -106,6 +124,8 @@ class PolarView : public QGraphicsView {
   QVector<QGraphicsItem*> detections_;
   int visibleCoins_ = -1;
   int highlighted_ = -1;
+  int selectedTruth_ = -1;
+  AnnotationTool* tool_ = nullptr;
   bool quiet_ = false;  // true while the view itself changes the selection
   QTimer animation_;
 };

@@ -1,15 +1,18 @@
 #include "trunk_workbench.h"
 
-#include <QAction>
-#include <QFileDialog>
-#include <QMenu>
+#include <QFileInfo>
 #include <QSplitter>
+#include <QTabWidget>
+#include <QUndoView>
 
+#include "annotation_document.h"
+#include "annotation_tool.h"
 #include "cloud_view.h"
 #include "detection_table.h"
 #include "param_model.h"
 #include "polar_view.h"
 #include "selection_link.h"
+#include "top_down_view.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_pipeline.h"
 
@@ -18,15 +21,41 @@ namespace orchard::gui {
 TrunkWorkbench::TrunkWorkbench() {
   const auto& pipeline = trunks::trunkPipeline();
   model_ = new ParamModel(pipeline.defaultParams(), "trunks", this);
+  model_->setUndoStack(&undo_);
+  doc_ = new AnnotationDocument(&undo_, this);
+  tool_ = new AnnotationTool(doc_, this);
   polar_ = new PolarView;
+  topDown_ = new TopDownView;
   cloud_ = new CloudView;
   table_ = new DetectionTable;
+  views2d_ = new QTabWidget;
+  views2d_->addTab(polar_, tr("Polar images"));
+  views2d_->addTab(topDown_, tr("Top-down"));
   auto* split = new QSplitter(Qt::Horizontal);
-  split->addWidget(polar_);
+  split->addWidget(views2d_);
   split->addWidget(cloud_);
   split->setSizes({900, 600});  // the polar image is wide: bearing x range
   views_ = split;
-  new SelectionLink(polar_, table_, cloud_, this);  // one selection across the three views
+  details_ = new QTabWidget;
+  details_->addTab(table_, tr("Detections"));
+  auto* history = new QUndoView(&undo_);
+  history->setEmptyLabel(tr("<opened>"));
+  details_->addTab(history, tr("History"));
+  link_ = new SelectionLink(polar_, table_, cloud_, this);  // one selection across the three views
+  connect(link_, &SelectionLink::selectionChanged, topDown_, &TopDownView::highlightDetection);
+
+  // Annotation: the same gestures in the polar, top-down and 3D views.
+  polar_->setAnnotationTool(tool_);
+  topDown_->setAnnotationTool(tool_);
+  connect(cloud_, &CloudView::annotateAt, tool_, &AnnotationTool::addAt);
+  connect(doc_, &AnnotationDocument::changed, this, &TrunkWorkbench::showTruth);
+  connect(doc_, &AnnotationDocument::error, this, &TrunkWorkbench::failed);
+  connect(doc_, &AnnotationDocument::recovered, this, &TrunkWorkbench::failed);
+  connect(tool_, &AnnotationTool::selectionChanged, this, [this](int i) {
+    polar_->setSelectedTruth(i);
+    topDown_->setSelectedTruth(i);
+  });
+
   // Parameter edits re-run (debounced) from the stage that owns the key.
   connect(model_, &ParamModel::changed, this, [this] { runner_.requestRun(model_->params()); });
   connect(model_, &ParamModel::error, this, &TrunkWorkbench::failed);
@@ -37,58 +66,14 @@ TrunkWorkbench::TrunkWorkbench() {
 // The views are handed to the window, which parents (and deletes) them; the
 // ones it did not take are ours.
 TrunkWorkbench::~TrunkWorkbench() {
+  doc_->commit();
   if (!views_->parent()) delete views_;
-  if (!table_->parent()) delete table_;
+  if (!details_->parent()) delete details_;
 }
 
 std::vector<ParamGroup> TrunkWorkbench::paramGroups() const { return paramGroupsOf(trunks::trunkPipeline()); }
 
-QWidget* TrunkWorkbench::detailView() { return table_; }
-
-void TrunkWorkbench::populateViewMenu(QMenu* view) {
-  for (int level = 0; level < 4; ++level)
-    view->addAction(tr("Polar image I_%1").arg(level + 1), QKeySequence(Qt::Key_1 + level), this,
-                    [this, level] { if (level < polar_->levelCount()) polar_->showLevel(level); });
-  view->addAction(tr("&Density map"), QKeySequence(Qt::Key_D), polar_, &PolarView::showDensity);
-  view->addAction(tr("&Animate coins"), QKeySequence(Qt::Key_A), this, [this] { polar_->startCoinAnimation(); });
-  // Step through the coins one by one (for demos), or show them all again.
-  view->addAction(tr("Next c&oin"), QKeySequence(Qt::Key_Period), this, [this] {
-    polar_->stopCoinAnimation();
-    const int shown = polar_->visibleCoinCount();
-    polar_->setVisibleCoinCount(shown >= polar_->coinCount() ? 1 : shown + 1);
-  });
-  view->addAction(tr("All coins"), QKeySequence(Qt::Key_Comma), this, [this] {
-    polar_->stopCoinAnimation();
-    polar_->setVisibleCoinCount(-1);
-  });
-  QMenu* layers = view->addMenu(tr("Polar &layers"));
-  const QStringList names = {tr("Coin starts"), tr("Drops"), tr("Entrances"), tr("Exploration"), tr("Ejected"),
-                             tr("Stuck"), tr("I_1 candidates"), tr("Candidates"), tr("5 / 10 m lines"),
-                             tr("Ground truth")};
-  for (int l = 0; l < PolarView::LayerCount; ++l) {
-    QAction* a = layers->addAction(names.value(l));
-    a->setCheckable(true);
-    a->setChecked(polar_->layerVisible(static_cast<PolarView::Layer>(l)));
-    connect(a, &QAction::toggled, this, [this, l](bool on) { polar_->setLayerVisible(static_cast<PolarView::Layer>(l), on); });
-  }
-  QMenu* colour = view->addMenu(tr("3D &colour"));
-  colour->addAction(tr("By &height"), this, [this] { cloud_->setColorMode(CloudView::ColorMode::Height); });
-  colour->addAction(tr("By &stage (ground inliers)"), this, [this] { cloud_->setColorMode(CloudView::ColorMode::Stage); });
-  colour->addAction(tr("By &RGB"), this, [this] { cloud_->setColorMode(CloudView::ColorMode::Rgb); });
-  QMenu* camera = view->addMenu(tr("3D ca&mera"));
-  camera->addAction(tr("&Top"), QKeySequence(Qt::Key_T), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Top); });
-  camera->addAction(tr("&Side"), QKeySequence(Qt::Key_S), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Side); });
-  camera->addAction(tr("Se&nsor"), QKeySequence(Qt::Key_V), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Sensor); });
-  for (double size : {1.0, 2.0, 4.0})
-    view->addAction(tr("3D point size %1").arg(size), this, [this, size] { cloud_->setPointSize(size); });
-  view->addSeparator();
-  const auto save = [this](const QImage& image) {
-    const QString p = QFileDialog::getSaveFileName(nullptr, tr("Save as PNG"), {}, tr("PNG images (*.png)"));
-    if (!p.isEmpty() && !image.save(p, "PNG")) emit failed(tr("cannot write %1").arg(p));
-  };
-  view->addAction(tr("Save &polar view as PNG..."), this, [this, save] { save(polar_->grab().toImage()); });
-  view->addAction(tr("Save 3D &view as PNG..."), this, [this, save] { save(cloud_->grabImage()); });
-}
+QWidget* TrunkWorkbench::detailView() { return details_; }
 
 LoadedFrame TrunkWorkbench::demoFrame() {
   OrchardSceneOptions o;
@@ -103,10 +88,22 @@ LoadedFrame TrunkWorkbench::demoFrame() {
 }
 
 void TrunkWorkbench::setFrame(const LoadedFrame& f) {
-  if (f.truth) polar_->setGroundTruth(*f.truth), cloud_->setGroundTruth(*f.truth);
-  else polar_->clearGroundTruth(), cloud_->setGroundTruth({});
+  framePath_ = f.path;
+  tool_->selectTruth(-1);
+  doc_->open(QFileInfo::exists(f.path) ? f.path : QString(), f.truthPath, f.truth);  // commits the previous frame
   runner_.setFrame(f.cloud);
   runner_.runNow(model_->params());
+}
+
+bool TrunkWorkbench::commitAnnotations() { return doc_->commit(); }
+
+void TrunkWorkbench::setFrames(const QStringList& paths) { frames_ = paths; }
+
+void TrunkWorkbench::showTruth() {
+  const orchard::FrameTruth& t = doc_->truth();
+  polar_->setGroundTruth(t);
+  topDown_->setGroundTruth(t);
+  cloud_->setGroundTruth(t);
 }
 
 void TrunkWorkbench::setDemoMode(bool on) {
@@ -117,7 +114,10 @@ void TrunkWorkbench::setDemoMode(bool on) {
 void TrunkWorkbench::demoTick() { polar_->startCoinAnimation(); }
 
 void TrunkWorkbench::showRun(TrunkSnapshotPtr s, const orchard::RunReport& report) {
+  snapshot_ = s;
+  tool_->setDetections(s->selection.detections);
   polar_->setSnapshot(s);
+  topDown_->setSnapshot(s);
   if (!fitted_) {
     polar_->showLevel(polar_->levelCount() - 1);  // I_N: where the candidates are
     polar_->fitImage();

@@ -2,14 +2,22 @@
 // The trunk pipeline in the workbench: polar view and 3D view side by side,
 // the detections table below, one selection shared by the three, and the
 // pipeline re-run in a worker thread on every parameter change.
+#include <QUndoStack>
+
 #include "pipeline_runner.h"
 #include "workbench.h"
 
+class QTabWidget;
+
 namespace orchard::gui {
 
+class AnnotationDocument;
+class AnnotationTool;
 class CloudView;
 class DetectionTable;
 class PolarView;
+class SelectionLink;
+class TopDownView;
 
 class TrunkWorkbench : public PipelineWorkbench {
   Q_OBJECT
@@ -28,22 +36,49 @@ class TrunkWorkbench : public PipelineWorkbench {
   void setFrame(const LoadedFrame& frame) override;
   void setDemoMode(bool on) override;
   void demoTick() override;
+  void populateAnnotateMenu(QMenu* menu) override;
+  void populateExportMenu(QMenu* menu) override;
+  QUndoStack* undoStack() override { return &undo_; }
+  bool commitAnnotations() override;
+  void setFrames(const QStringList& paths) override;
+  nlohmann::json viewState() const override;
+  void restoreViewState(const nlohmann::json& state) override;
 
   // For tests and screenshots.
   PolarView* polarView() const { return polar_; }
   CloudView* cloudView() const { return cloud_; }
   DetectionTable* table() const { return table_; }
+  TopDownView* topDownView() const { return topDown_; }
   TrunkRunner& runner() { return runner_; }
+  AnnotationDocument* annotations() const { return doc_; }
+  AnnotationTool* annotationTool() const { return tool_; }
+  SelectionLink* selection() const { return link_; }
+  TrunkSnapshotPtr lastSnapshot() const { return snapshot_; }
+  // Exports (menu entries call these after asking for a file name).
+  bool exportTruth(const QString& path);
+  bool exportMetrics(const QString& path);
 
  private:
   void showRun(TrunkSnapshotPtr snapshot, const orchard::RunReport& report);
+  void showTruth();
+  nlohmann::json provenance() const;
 
+  QUndoStack undo_;  // before model_ and doc_, which push onto it
   ParamModel* model_ = nullptr;
   TrunkRunner runner_;
-  QWidget* views_ = nullptr;  // owns polar_ and cloud_ (a splitter)
+  QWidget* views_ = nullptr;  // owns the polar, top-down and 3D views (a splitter)
+  QTabWidget* views2d_ = nullptr;
   PolarView* polar_ = nullptr;
+  TopDownView* topDown_ = nullptr;
   CloudView* cloud_ = nullptr;
   DetectionTable* table_ = nullptr;
+  QTabWidget* details_ = nullptr;  // detections, history (and metrics, sweeps)
+  SelectionLink* link_ = nullptr;
+  AnnotationDocument* doc_ = nullptr;
+  AnnotationTool* tool_ = nullptr;
+  TrunkSnapshotPtr snapshot_;
+  QString framePath_;
+  QStringList frames_;
   bool fitted_ = false;
 };
 

@@ -6,13 +6,16 @@
 // workbench.cpp lists them.
 #include <QObject>
 #include <QString>
+#include <QStringList>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <vector>
 
 #include "cloud_loader.h"
 #include "param_panel.h"
 
 class QMenu;
+class QUndoStack;
 class QWidget;
 
 namespace orchard::gui {
@@ -35,6 +38,20 @@ class PipelineWorkbench : public QObject {
   virtual void setFrame(const LoadedFrame& frame) = 0;  // runs the pipeline on it
   virtual void setDemoMode(bool on) = 0;
   virtual void demoTick() = 0;  // once per demo-mode frame change
+
+  // Annotation and review: the menu entries (with their shortcuts), the one
+  // undo stack holding annotation edits and parameter changes, exports.
+  virtual void populateAnnotateMenu(QMenu* menu) = 0;
+  virtual void populateExportMenu(QMenu* menu) = 0;
+  virtual QUndoStack* undoStack() = 0;
+  // Writes pending annotations to their sidecars (frame change, session
+  // save, close); false when a write failed (the autosave still has them).
+  virtual bool commitAnnotations() = 0;
+  // All frames of the session, for dataset-wide metrics and sweeps.
+  virtual void setFrames(const QStringList& paths) = 0;
+  // What a session file keeps of the views (levels, layers, zoom...).
+  virtual nlohmann::json viewState() const = 0;
+  virtual void restoreViewState(const nlohmann::json& state) = 0;
 
  signals:
   void runFinished(const QString& status);  // status line (stage times and counts)

@@ -17,7 +17,12 @@
 #include <QTimer>
 #include <cstdio>
 
+#include <QUndoStack>
+#include <nlohmann/json.hpp>
+
+#include "annotation/session.h"
 #include "cloud_loader.h"
+#include "framework/errors.h"
 #include "frame_list.h"
 #include "param_model.h"
 #include "param_panel.h"
@@ -70,6 +75,8 @@ MainWindow::MainWindow(const QStringList& files, const QString& screenshot)
     reportError(m);
   });
   connect(frames_, &FrameList::frameChosen, this, &MainWindow::loadFrame);
+  connect(frames_, &FrameList::framesChanged, this, [this](const QStringList& p) { active().setFrames(p); });
+  connect(frames_, &FrameList::error, this, &MainWindow::reportError);
 
   demoTimer_ = new QTimer(this);
   demoTimer_->setInterval(8000);
@@ -84,7 +91,8 @@ MainWindow::MainWindow(const QStringList& files, const QString& screenshot)
   QSettings settings;
   restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());
-  if (files.isEmpty()) showFrame(active().demoFrame());
+  if (files.size() == 1 && files[0].endsWith(".orchardlab")) openSession(files[0]);
+  else if (files.isEmpty()) showFrame(active().demoFrame());
   else frames_->addPaths(files);
 }
 
@@ -96,10 +104,22 @@ void MainWindow::buildMenus() {
     frames_->addPaths(QFileDialog::getOpenFileNames(this, tr("Open point clouds"), {},
                                                     tr("Point clouds (*.pcd *.ply *.xyz *.txt *.csv *.las)")));
   });
-  file->addAction(tr("Open &folder..."), this, [this] {
-    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open a folder of frames"));
+  file->addAction(tr("Open &folder or dataset..."), this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open a folder of frames (or a dataset)"));
     if (!dir.isEmpty()) frames_->addPaths({dir});
   });
+  file->addSeparator();
+  file->addAction(tr("Open s&ession..."), this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open session"), {}, tr("Sessions (*.orchardlab)"));
+    if (!p.isEmpty()) openSession(p);
+  });
+  file->addAction(tr("Save session &as..."), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this, [this] {
+    QString p = QFileDialog::getSaveFileName(this, tr("Save session"), {}, tr("Sessions (*.orchardlab)"));
+    if (p.isEmpty()) return;
+    if (!p.endsWith(".orchardlab")) p += ".orchardlab";
+    saveSession(p);
+  });
+  exportMenu_ = file->addMenu(tr("&Export"));
   QMenu* recent = file->addMenu(tr("&Recent"));
   connect(recent, &QMenu::aboutToShow, this, [this, recent] {
     recent->clear();
@@ -111,6 +131,11 @@ void MainWindow::buildMenus() {
   file->addAction(tr("Save &main view as PNG..."), this, [this] { saveScreenshot(mains_->currentWidget()); });
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+
+  // Undo/redo act on the active pipeline's stack: annotation edits and
+  // parameter changes in one history.
+  editMenu_ = menuBar()->addMenu(tr("&Edit"));
+  annotateMenu_ = menuBar()->addMenu(tr("&Annotate"));
 
   QMenu* pipelines = menuBar()->addMenu(tr("P&ipeline"));
   for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i)
@@ -140,7 +165,68 @@ void MainWindow::activate(int index) {
   viewMenu_->addAction(tr("Demo &mode"), QKeySequence(Qt::Key_F11), this, &MainWindow::toggleDemoMode);
   viewMenu_->addSeparator();
   active().populateViewMenu(viewMenu_);
+  rebuildPipelineMenus();
+  frames_->setPipeline(active().name());
   setWindowTitle("OrchardLab - " + active().title());
+}
+
+void MainWindow::rebuildPipelineMenus() {
+  editMenu_->clear();
+  QAction* undo = active().undoStack()->createUndoAction(editMenu_, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = active().undoStack()->createRedoAction(editMenu_, tr("&Redo"));
+  redo->setShortcuts({QKeySequence::Redo, QKeySequence(Qt::CTRL | Qt::Key_Y)});
+  editMenu_->addAction(undo);
+  editMenu_->addAction(redo);
+  annotateMenu_->clear();
+  active().populateAnnotateMenu(annotateMenu_);
+  exportMenu_->clear();
+  active().populateExportMenu(exportMenu_);
+}
+
+bool MainWindow::saveSession(const QString& path) {
+  if (!active().commitAnnotations()) return false;
+  orchard::Session s;
+  s.pipeline = active().name().toStdString();
+  for (const QString& f : frames_->paths()) s.frames.push_back(f.toStdString());
+  s.current = std::max(0, frames_->currentRow());
+  s.params = active().model()->params().toJson(s.pipeline);
+  s.view = {{"workbench", active().viewState()}};
+  try {
+    orchard::saveSession(s, path.toStdString());
+  } catch (const orchard::Error& e) {
+    reportError(QString::fromStdString(e.what()));
+    return false;
+  }
+  statusBar()->showMessage(tr("Session saved to %1").arg(path), 5000);
+  return true;
+}
+
+bool MainWindow::openSession(const QString& path) {
+  orchard::Session s;
+  try {
+    s = orchard::loadSession(path.toStdString());
+  } catch (const orchard::Error& e) {
+    reportError(QString::fromStdString(e.what()));
+    return false;
+  }
+  int index = -1;
+  for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i)
+    if (workbenches_[static_cast<std::size_t>(i)]->name().toStdString() == s.pipeline) index = i;
+  if (index < 0) {
+    reportError(tr("%1: pipeline \"%2\" is not available").arg(path, QString::fromStdString(s.pipeline)));
+    return false;
+  }
+  active().commitAnnotations();
+  activate(index);
+  active().model()->applyPresetJson(s.params, QFileInfo(path).fileName());
+  active().restoreViewState(s.view.value("workbench", nlohmann::json::object()));
+  frames_->clearFrames();
+  QStringList files;
+  for (const auto& f : s.frames) files << QString::fromStdString(f);
+  frames_->addPaths(files);
+  if (s.current < frames_->count()) frames_->setCurrentRow(s.current);
+  return true;
 }
 
 void MainWindow::loadFrame(const QString& path) {
@@ -206,6 +292,7 @@ void MainWindow::reportError(const QString& message) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  for (auto& wb : workbenches_) wb->commitAnnotations();
   QSettings settings;
   settings.setValue("window/geometry", saveGeometry());
   settings.setValue("window/state", saveState());

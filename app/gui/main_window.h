@@ -47,6 +47,13 @@ class MainWindow : public QMainWindow {
   void toggleDemoMode();
   void addRecent(const QString& path);
   void reportError(const QString& message);
+  void rebuildPipelineMenus();
+ public:
+  // Sessions (*.orchardlab): frames, parameters, view state; annotations are
+  // committed to their sidecars. false (and a message) on error.
+  bool saveSession(const QString& path);
+  bool openSession(const QString& path);
+ private:
 
   std::vector<std::unique_ptr<PipelineWorkbench>> workbenches_;
   int active_ = 0;
@@ -54,6 +61,9 @@ class MainWindow : public QMainWindow {
   QStackedWidget* mains_ = nullptr;    // one main view per pipeline
   QStackedWidget* details_ = nullptr;  // one detail view per pipeline
   QMenu* viewMenu_ = nullptr;
+  QMenu* editMenu_ = nullptr;
+  QMenu* annotateMenu_ = nullptr;
+  QMenu* exportMenu_ = nullptr;
   FrameList* frames_ = nullptr;
   QLabel* status_ = nullptr;
   QTimer* demoTimer_ = nullptr;

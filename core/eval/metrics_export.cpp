@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "annotation/frame_truth.h"
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
 #include "framework/provenance.h"
@@ -185,6 +186,19 @@ std::string metricsHtml(const MetricsExport& m) {
           "img{max-width:100%}</style></head><body>\n"
        << markdownToHtml(metricsMarkdown(m)) << "</body></html>\n";
   return html.str();
+}
+
+void exportFrameTruth(const FrameTruth& truth, const nlohmann::json& provenance, const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext == "csv") {
+    writeFileAtomically(path, csvProvenanceHeader(provenance) + frameTruthCsv(truth));
+  } else if (ext == "json") {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(frameTruthToJson(truth, path));
+    j["provenance"] = provenance;  // ignored by the loader: the file still loads as ground truth
+    writeFileAtomically(path, j.dump(2) + "\n");
+  } else {
+    throw Error(path + ": ground truth is exported as .json or .csv");
+  }
 }
 
 void writeMetrics(const MetricsExport& m, const std::string& path) {

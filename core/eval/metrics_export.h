@@ -43,6 +43,12 @@ std::string metricsHtml(const MetricsExport& m);      // self-contained page (im
 // By extension: .json .csv .md .html (atomic). Throws orchard::Error for others.
 void writeMetrics(const MetricsExport& m, const std::string& path);
 
+// Ground truth as an export: .json (the sidecar format, which loads back,
+// plus a "provenance" object) or .csv (frameTruthCsv with "# " provenance
+// lines). Atomic; orchard::Error for other extensions.
+struct FrameTruth;
+void exportFrameTruth(const FrameTruth& truth, const nlohmann::json& provenance, const std::string& path);
+
 // "# key: value" lines for CSV files (readers skip them with comment='#').
 std::string csvProvenanceHeader(const nlohmann::json& provenance);
 

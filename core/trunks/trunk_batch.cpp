@@ -6,12 +6,14 @@
 
 namespace orchard::trunks {
 
-std::vector<DetectedTrunk> acceptedTrunks(const TrunkFrame& frame) {
+std::vector<DetectedTrunk> acceptedTrunks(const std::vector<TrunkDetection>& detections) {
   std::vector<DetectedTrunk> out;
-  for (const auto& d : frame.selection.detections)
+  for (const auto& d : detections)
     if (d.accepted) out.push_back({d.x, d.y});
   return out;
 }
+
+std::vector<DetectedTrunk> acceptedTrunks(const TrunkFrame& frame) { return acceptedTrunks(frame.selection.detections); }
 
 namespace {
 

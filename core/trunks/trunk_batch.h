@@ -34,6 +34,7 @@ struct TrunkBatchResult {
 
 // Accepted detections, for scoring.
 std::vector<DetectedTrunk> acceptedTrunks(const TrunkFrame& frame);
+std::vector<DetectedTrunk> acceptedTrunks(const std::vector<TrunkDetection>& detections);
 
 // repeat >= 1 runs the whole pipeline that many times per frame (cache cleared
 // each time) and reports each stage's median time.

@@ -1,7 +1,9 @@
-// Frames load off the GUI thread: the result (with the ground truth beside the
+// Frames load off the GUI thread: the result (naming the sidecar beside the
 // cloud) arrives by signal, a bad file gives a message naming it, and a
 // cancelled or superseded load delivers nothing.
 #include <gtest/gtest.h>
+
+#include <QDir>
 
 #include "test_app.h"
 
@@ -34,7 +36,7 @@ QString writeCloud(const std::string& name, bool withTruth) {
 
 }  // namespace
 
-TEST(CloudLoader, LoadsCloudAndGroundTruthBesideItInTheBackground) {
+TEST(CloudLoader, LoadsCloudInTheBackgroundAndNamesItsSidecar) {
   ensureApp();
   CloudLoader loader;
   QSignalSpy loaded(&loader, &CloudLoader::loaded);
@@ -43,9 +45,21 @@ TEST(CloudLoader, LoadsCloudAndGroundTruthBesideItInTheBackground) {
   const auto frame = loaded.at(0).at(0).value<LoadedFrame>();
   ASSERT_TRUE(frame.cloud);
   EXPECT_EQ(frame.cloud->size(), 4u);
-  ASSERT_TRUE(frame.truth.has_value());
-  EXPECT_EQ(frame.truth->trunks.size(), 1u);
+  EXPECT_EQ(QDir::cleanPath(frame.truthPath),
+            QDir::cleanPath(QString::fromStdString(::testing::TempDir() + "/loader_ok.truth.json")));
+  EXPECT_FALSE(frame.truth.has_value());  // the annotation document reads the sidecar
   EXPECT_FALSE(loader.busy());
+}
+
+TEST(CloudLoader, CorruptSidecarDoesNotStopTheFrame) {
+  ensureApp();
+  CloudLoader loader;
+  QSignalSpy loaded(&loader, &CloudLoader::loaded);
+  const QString cloud = writeCloud("loader_corrupt_truth", false);
+  std::ofstream(::testing::TempDir() + "/loader_corrupt_truth.truth.json") << "{ not json";
+  loader.load(cloud);
+  ASSERT_TRUE(loaded.wait(10000));
+  EXPECT_EQ(loaded.at(0).at(0).value<LoadedFrame>().cloud->size(), 4u);
 }
 
 TEST(CloudLoader, BadFileFailsWithItsName) {
