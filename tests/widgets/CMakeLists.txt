@@ -21,6 +21,11 @@ list(REMOVE_ITEM ORCHARD_WIDGET_UNIT_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/test_clo
 if(ORCHARD_WIDGET_UNIT_TESTS)
   add_executable(orchard_widgets_tests ${ORCHARD_WIDGET_UNIT_TESTS})
   target_link_libraries(orchard_widgets_tests PRIVATE orchard_widgets Qt6::Test GTest::gtest_main orchard_warnings)
+  if(TARGET orchardlab-cli)
+    # The annotation round trip checks the GUI's exports with the CLI's eval.
+    target_compile_definitions(orchard_widgets_tests PRIVATE ORCHARD_CLI="$<TARGET_FILE:orchardlab-cli>")
+    add_dependencies(orchard_widgets_tests orchardlab-cli)
+  endif()
   gtest_discover_tests(orchard_widgets_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "widgets" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
