@@ -32,6 +32,8 @@ Dataset datasetFromArgs(const std::vector<std::string>& args, const std::vector<
                         const std::string& pipeline);
 
 void addTrunkCommands(CLI::App& app);
+void addAppleCommands(CLI::App& app);  // `apples run`; printAppleParams serves `params apples`
+void printAppleParams(bool asJson);
 void addDatasetCommands(CLI::App& app);
 void addToolCommands(CLI::App& app);
 void addSynthAppleCommands(CLI::App& app);  // needs addToolCommands first (adds under `synth`)

@@ -93,9 +93,10 @@ void addTrunkCommands(CLI::App& app) {
   auto* params = app.add_subcommand("params", "Print a pipeline's parameters (key, default, range, unit)");
   auto pipelineName = std::make_shared<std::string>("trunks");
   auto asJson = std::make_shared<bool>(false);
-  params->add_option("pipeline", *pipelineName, "Pipeline")->check(CLI::IsMember({"trunks"}));
+  params->add_option("pipeline", *pipelineName, "Pipeline")->check(CLI::IsMember({"trunks", "apples"}));
   params->add_flag("--json", *asJson, "Print the defaults as a JSON preset");
   params->callback([pipelineName, asJson] {
+    if (*pipelineName == "apples") return printAppleParams(*asJson);
     const ParamSet p = trunks::trunkPipeline().defaultParams();
     if (*asJson) std::cout << p.toJson(*pipelineName).dump(2) << "\n";
     else {

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", orchard::orchardVersion() + " (" + orchard::orchardGitCommit() + ")");
   orchard::cli::addTrunkCommands(app);
+  orchard::cli::addAppleCommands(app);
   orchard::cli::addToolCommands(app);
   orchard::cli::addSynthAppleCommands(app);  // after addToolCommands: adds `synth apples`
   orchard::cli::addDatasetCommands(app);

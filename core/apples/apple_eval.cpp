@@ -200,7 +200,7 @@ std::string appleEvaluationMarkdown(const AppleEvaluation& e, const std::string&
   md << "| Errors (mm) | | Δx | Δy | Δz | Δd |\n|---|---|---|---|---|---|\n";
   for (const auto& g : e.groups) {
     if (g.truePositives == 0 && g.name != "All") continue;
-    const std::string n = "N = " + std::to_string(g.dd.size()) + (g.dx.size() != g.dd.size() ? "/" + std::to_string(g.dx.size()) : "");
+    const std::string n = "N = " + std::to_string(std::max(g.dd.size(), g.dx.size()));
     md << "| " << g.name << " (" << n << ") | μ | " << fixed(1000 * mean(g.dx), "%.1f") << " | "
        << fixed(1000 * mean(g.dy), "%.1f") << " | " << fixed(1000 * mean(g.dz), "%.1f") << " | "
        << fixed(1000 * mean(g.dd), "%.1f") << " |\n";
