@@ -43,6 +43,7 @@ class TruthEdit : public QUndoCommand {
 
 constexpr int kMoveMergeId = 0x7a11;      // drags of one trunk
 constexpr int kDiameterMergeId = 0x7a12;  // repeated +/- on one trunk
+constexpr int kAppleDiameterMergeId = 0x7a13;
 
 double dist(double ax, double ay, double bx, double by) { return std::hypot(ax - bx, ay - by); }
 
@@ -189,10 +190,51 @@ bool AnnotationDocument::acceptDetection(double x, double y, double diameter) {
 }
 
 bool AnnotationDocument::markFalsePositive(double x, double y) {
-  if (rejectedAt(x, y, 1e-6) >= 0) return true;  // already marked
+  return markFalsePositive("trunk", Eigen::Vector3d(x, y, 0));
+}
+
+bool AnnotationDocument::markFalsePositive(const std::string& object, const Eigen::Vector3d& p) {
+  for (const auto& r : truth_.rejected)
+    if (r.object == object && (r.position - p).norm() < 1e-6) return true;  // already marked
   orchard::FrameTruth t = truth_;
-  t.rejected.push_back({"trunk", Eigen::Vector3d(x, y, 0)});
-  return edit(t, tr("Mark false positive at (%1, %2)").arg(x, 0, 'f', 2).arg(y, 0, 'f', 2));
+  t.rejected.push_back({object, p});
+  return edit(t, tr("Mark %1 false positive at (%2, %3, %4)")
+                     .arg(QString::fromStdString(object))
+                     .arg(p.x(), 0, 'f', 3)
+                     .arg(p.y(), 0, 'f', 3)
+                     .arg(p.z(), 0, 'f', 3));
+}
+
+bool AnnotationDocument::addApple(const orchard::AppleTruth& apple) {
+  orchard::FrameTruth t = truth_;
+  t.apples.push_back(apple);
+  return edit(t, tr("Add apple, diameter %1 mm").arg(apple.diameter * 1000, 0, 'f', 0));
+}
+
+bool AnnotationDocument::acceptApple(const orchard::AppleTruth& apple) {
+  orchard::FrameTruth t = truth_;
+  for (auto it = t.rejected.begin(); it != t.rejected.end(); ++it)
+    if (it->object == "apple" && (it->position - apple.centre).norm() < 1e-6) {
+      t.rejected.erase(it);
+      break;
+    }
+  t.apples.push_back(apple);
+  return edit(t, tr("Accept apple detection, diameter %1 mm").arg(apple.diameter * 1000, 0, 'f', 0));
+}
+
+bool AnnotationDocument::setAppleDiameter(int index, double diameter) {
+  if (index < 0 || index >= static_cast<int>(truth_.apples.size()) || !(diameter >= 0)) return false;
+  orchard::FrameTruth t = truth_;
+  t.apples[static_cast<std::size_t>(index)].diameter = diameter;
+  return edit(t, tr("Apple %1 diameter %2 mm").arg(index + 1).arg(diameter * 1000, 0, 'f', 0), kAppleDiameterMergeId,
+              index);
+}
+
+bool AnnotationDocument::deleteApple(int index) {
+  if (index < 0 || index >= static_cast<int>(truth_.apples.size())) return false;
+  orchard::FrameTruth t = truth_;
+  t.apples.erase(t.apples.begin() + index);
+  return edit(t, tr("Delete apple %1").arg(index + 1));
 }
 
 bool AnnotationDocument::replaceTruth(const orchard::FrameTruth& truth, const QString& what) {

@@ -67,7 +67,15 @@ class AnnotationDocument : public QObject {
   // mark at that place removed).
   bool acceptDetection(double x, double y, double diameter);
   // A detection marked as a false positive (kept in the sidecar's "rejected").
-  bool markFalsePositive(double x, double y);
+  bool markFalsePositive(double x, double y);  // a trunk detection
+  bool markFalsePositive(const std::string& object, const Eigen::Vector3d& position);
+
+  // Apples (camera frame). acceptApple also removes a rejection mark at the
+  // apple's centre.
+  bool addApple(const orchard::AppleTruth& apple);
+  bool acceptApple(const orchard::AppleTruth& apple);
+  bool setAppleDiameter(int index, double diameter);  // consecutive changes of one apple merge
+  bool deleteApple(int index);
   // The whole truth replaced (imports, "annotate from detections").
   bool replaceTruth(const orchard::FrameTruth& truth, const QString& what);
 
