@@ -9,7 +9,9 @@
 #include "apples/apple_eval.h"
 #include "apples/apple_inputs.h"
 #include "apples/apple_overlay.h"
+#include "apples/apple_dataset.h"
 #include "cli_common.h"
+#include "eval/metrics_export.h"
 #include "framework/errors.h"
 #include "framework/provenance.h"
 
@@ -34,14 +36,6 @@ const std::string& perFrame(const std::vector<std::string>& v, std::size_t i, co
     throw Error(std::string(option) + " is given " + std::to_string(v.size()) + " times for " + std::to_string(frames) +
                 " frames; give one per frame, in order");
   return v[i];
-}
-
-void writeMetrics(const std::string& path, const apples::AppleEvaluation& e) {
-  const std::string ext = extensionOf(path);
-  if (ext == "md") writeOutput(path, apples::appleEvaluationMarkdown(e, "Apple detection performance"));
-  else if (ext == "csv") writeOutput(path, apples::appleEvaluationCsv(e));
-  else if (ext == "json") writeOutput(path, apples::appleEvaluationJson(e));
-  else throw Error(path + ": --metrics writes .md, .csv or .json");
 }
 
 void runApples(const AppleRunOptions& o) {
@@ -96,11 +90,12 @@ void runApples(const AppleRunOptions& o) {
   j["pipeline"] = "apples";
   j["params"] = params.toJson("apples")["params"];
   j["seed"] = params.integer("seed");
-  j["provenance"] = provenanceJson(files);
+  j["provenance"] = exportProvenance(files, params, "apples");
   if (!o.out.empty()) writeOutput(o.out, j.dump(2) + "\n");
   if (!o.metrics.empty() && !result.total)
     throw Error("--metrics needs ground truth (--gt, a .truth.json or GRAP annotations beside each frame)");
-  for (const auto& m : o.metrics) writeMetrics(m, *result.total);
+  for (const auto& m : o.metrics)
+    writeMetrics(apples::appleMetricsExport(result, "Apple detection performance", j["provenance"]), m);
 }
 
 }  // namespace
@@ -137,7 +132,7 @@ void addAppleCommands(CLI::App& app) {
   run->add_option("--gt", o->truths, "Ground-truth sidecar (.truth.json), one per frame");
   run->add_flag("--no-gt", o->noTruth, "Do not look for ground truth beside the frames");
   run->add_option("--out", o->out, "Results JSON (apples, circles, timings_ms per stage, evaluation); - for stdout");
-  run->add_option("--metrics", o->metrics, "Write the evaluation (.md, .csv or .json); repeatable");
+  run->add_option("--metrics", o->metrics, "Write the evaluation (.md, .html, .csv or .json, with provenance); repeatable");
   run->add_option("--repeat", o->repeat, "Run the whole pipeline N times per frame; report median times")
       ->check(CLI::Range(1, 100000));
   run->add_option("--dump-dir", o->dumpDir, "Write each frame's colour image with circles, apples and boxes as PNG");

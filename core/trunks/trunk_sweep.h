@@ -11,16 +11,12 @@
 #include "eval/trunk_eval.h"
 #include "framework/cancel.h"
 #include "framework/params.h"
+#include "framework/sweep_range.h"
 #include "trunks/trunk_batch.h"
 
 namespace orchard::trunks {
 
-struct SweepRange {
-  double from = 0, to = 0, step = 1;
-  // "A:B:STEP" (STEP > 0, A <= B); throws ParamError naming the text.
-  static SweepRange parse(const std::string& text);
-  std::vector<double> values() const;  // A, A+STEP, ... <= B (at most 10,000)
-};
+using orchard::SweepRange;
 
 struct SweepPoint {
   double value = 0;

@@ -131,3 +131,45 @@ TEST(CliApples, ErrorsExitTwoWithOneLineNamingTheFileOrKey) {
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
 }
 #endif
+
+#ifdef ORCHARD_CLI
+// `eval` and `sweep` take apple datasets too: a folder of synthetic trees
+// (colour, depth, intrinsics and sidecar per frame, as `synth apples` writes).
+TEST(CliApples, EvalAndSweepOverAnAppleFolder) {
+  const std::string dir = ::testing::TempDir() + "/cli_apples_dataset";
+  std::filesystem::remove_all(dir);
+  for (int seed : {1, 2})
+    ASSERT_EQ(appleCli("synth apples --seed " + std::to_string(seed) + " --name tree" + std::to_string(seed) +
+                       " --out " + dir).status, 0);
+  const std::string json = dir + "_metrics.json";
+  AppleCliRun r = appleCli("eval " + dir + " --pipeline apples --metrics " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2 of 2 frames annotated"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("True positive (TPR)"), std::string::npos) << r.output;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["provenance"]["pipeline"], "apples");
+  EXPECT_EQ(j["frames"].size(), 2u);
+  EXPECT_GT(j["total"]["groups"].back()["true_positives"].get<int>(), 10) << j["total"].dump();
+
+  const std::string csv = dir + "_sweep.csv";
+  r = appleCli("sweep " + dir + " --pipeline apples --param min_cluster --range 100:900:400 --out " + csv);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream c(csv);
+  std::string line;
+  std::vector<std::string> rows;
+  while (std::getline(c, line))
+    if (!line.empty() && line[0] != '#') rows.push_back(line);
+  ASSERT_EQ(rows.size(), 4u);  // header + 3 values
+  EXPECT_EQ(rows[0].rfind("min_cluster,tpr,fpr", 0), 0u);
+  // A larger minimum cluster can only lose apples.
+  const auto tp = [](const std::string& row) {
+    std::stringstream ss(row);
+    std::string cell;
+    for (int i = 0; i < 4; ++i) std::getline(ss, cell, ',');
+    return std::stoi(cell);
+  };
+  EXPECT_GE(tp(rows[1]), tp(rows[3]));
+  EXPECT_NE(appleCli("sweep " + dir + " --pipeline apples --param no_such --range 1:2:1").status, 0);
+}
+#endif
