@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sys/wait.h>
 
