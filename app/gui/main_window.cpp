@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "annotation/session.h"
+#include "session_io.h"
 #include "cloud_loader.h"
 #include "framework/errors.h"
 #include "frame_list.h"
@@ -185,15 +186,8 @@ void MainWindow::rebuildPipelineMenus() {
 }
 
 bool MainWindow::saveSession(const QString& path) {
-  if (!active().commitAnnotations()) return false;
-  orchard::Session s;
-  s.pipeline = active().name().toStdString();
-  for (const QString& f : frames_->paths()) s.frames.push_back(f.toStdString());
-  s.current = std::max(0, frames_->currentRow());
-  s.params = active().model()->params().toJson(s.pipeline);
-  s.view = {{"workbench", active().viewState()}};
   try {
-    orchard::saveSession(s, path.toStdString());
+    orchard::saveSession(captureSession(active(), *frames_), path.toStdString());
   } catch (const orchard::Error& e) {
     reportError(QString::fromStdString(e.what()));
     return false;
@@ -203,29 +197,19 @@ bool MainWindow::saveSession(const QString& path) {
 }
 
 bool MainWindow::openSession(const QString& path) {
-  orchard::Session s;
   try {
-    s = orchard::loadSession(path.toStdString());
+    const orchard::Session s = orchard::loadSession(path.toStdString());
+    int index = -1;
+    for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i)
+      if (workbenches_[static_cast<std::size_t>(i)]->name().toStdString() == s.pipeline) index = i;
+    if (index < 0) throw orchard::IoError(path.toStdString(), "pipeline \"" + s.pipeline + "\" is not available");
+    active().commitAnnotations();
+    activate(index);
+    applySession(s, active(), *frames_);
   } catch (const orchard::Error& e) {
     reportError(QString::fromStdString(e.what()));
     return false;
   }
-  int index = -1;
-  for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i)
-    if (workbenches_[static_cast<std::size_t>(i)]->name().toStdString() == s.pipeline) index = i;
-  if (index < 0) {
-    reportError(tr("%1: pipeline \"%2\" is not available").arg(path, QString::fromStdString(s.pipeline)));
-    return false;
-  }
-  active().commitAnnotations();
-  activate(index);
-  active().model()->applyPresetJson(s.params, QFileInfo(path).fileName());
-  active().restoreViewState(s.view.value("workbench", nlohmann::json::object()));
-  frames_->clearFrames();
-  QStringList files;
-  for (const auto& f : s.frames) files << QString::fromStdString(f);
-  frames_->addPaths(files);
-  if (s.current < frames_->count()) frames_->setCurrentRow(s.current);
   return true;
 }
 
