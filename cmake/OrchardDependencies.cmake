@@ -44,7 +44,12 @@ endfunction()
 # The GUI: Qt6 widgets and VTK's OpenGL renderer, never VTK's Qt module (built
 # for Qt5 on Debian) -- widgets/vtk_gl_widget.cpp bridges the two instead.
 if(ORCHARD_BUILD_GUI)
-  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGLWidgets Test)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGLWidgets Charts Test)
+  # Debian's Qt6Charts 6.4 links the versionless Qt:: targets, which we do
+  # not create (see above): point them at the Qt6:: ones.
+  get_target_property(_charts_links Qt6::Charts INTERFACE_LINK_LIBRARIES)
+  string(REGEX REPLACE "(^|;)Qt::" "\\1Qt6::" _charts_links "${_charts_links}")
+  set_target_properties(Qt6::Charts PROPERTIES INTERFACE_LINK_LIBRARIES "${_charts_links}")
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel CommonMath CommonTransforms
     FiltersSources RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle)

@@ -12,7 +12,7 @@ file(GLOB ORCHARD_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}
 add_library(orchard_widgets STATIC ${ORCHARD_WIDGETS_SOURCES})
 target_include_directories(orchard_widgets PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(orchard_widgets
-  PUBLIC orchard_core Qt6::Widgets Qt6::OpenGLWidgets
+  PUBLIC orchard_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   PRIVATE pcl_visualization pcl_common ${ORCHARD_VTK_LIBRARIES} orchard_warnings)
 # PCL's imported targets carry no include directories; keep its (and VTK's)
 # headers out of our warnings.
