@@ -8,6 +8,7 @@
 #include "annotation_document.h"
 #include "annotation_tool.h"
 #include "cloud_view.h"
+#include "metrics_panel.h"
 #include "detection_table.h"
 #include "param_model.h"
 #include "polar_view.h"
@@ -41,6 +42,7 @@ TrunkWorkbench::TrunkWorkbench() {
   auto* history = new QUndoView(&undo_);
   history->setEmptyLabel(tr("<opened>"));
   details_->addTab(history, tr("History"));
+  wireScoring();
   link_ = new SelectionLink(polar_, table_, cloud_, this);  // one selection across the three views
   connect(link_, &SelectionLink::selectionChanged, topDown_, &TopDownView::highlightDetection);
 
@@ -90,6 +92,7 @@ LoadedFrame TrunkWorkbench::demoFrame() {
 void TrunkWorkbench::setFrame(const LoadedFrame& f) {
   framePath_ = f.path;
   tool_->selectTruth(-1);
+  metrics_->resetFrameBaseline();
   doc_->open(QFileInfo::exists(f.path) ? f.path : QString(), f.truthPath, f.truth);  // commits the previous frame
   runner_.setFrame(f.cloud);
   runner_.runNow(model_->params());
@@ -97,7 +100,6 @@ void TrunkWorkbench::setFrame(const LoadedFrame& f) {
 
 bool TrunkWorkbench::commitAnnotations() { return doc_->commit(); }
 
-void TrunkWorkbench::setFrames(const QStringList& paths) { frames_ = paths; }
 
 void TrunkWorkbench::showTruth() {
   const orchard::FrameTruth& t = doc_->truth();
@@ -126,6 +128,7 @@ void TrunkWorkbench::showRun(TrunkSnapshotPtr s, const orchard::RunReport& repor
   cloud_->setCloud(*s->cloud, s->groundFromInput, s->groundIndices);
   cloud_->setDetections(s->selection.detections);
   table_->setDetections(s->selection.detections);
+  scoreFrame();
   // Like the paper's Table III: each stage's time, then the counts.
   QStringList parts;
   int trees = 0;

@@ -5,6 +5,7 @@
 #include <QUndoStack>
 
 #include "pipeline_runner.h"
+#include "trunks/trunk_batch.h"
 #include "workbench.h"
 
 class QTabWidget;
@@ -14,7 +15,11 @@ namespace orchard::gui {
 class AnnotationDocument;
 class AnnotationTool;
 class CloudView;
+class DatasetScorer;
 class DetectionTable;
+class MetricsPanel;
+class SweepPanel;
+struct DatasetScore;
 class PolarView;
 class SelectionLink;
 class TopDownView;
@@ -54,6 +59,10 @@ class TrunkWorkbench : public PipelineWorkbench {
   AnnotationTool* annotationTool() const { return tool_; }
   SelectionLink* selection() const { return link_; }
   TrunkSnapshotPtr lastSnapshot() const { return snapshot_; }
+  MetricsPanel* metricsPanel() const { return metrics_; }
+  SweepPanel* sweepPanel() const { return sweep_; }
+  DatasetScorer* scorer() const { return scorer_; }
+  int datasetFrameCount() const { return static_cast<int>(datasetPaths_.size()); }
   // Exports (menu entries call these after asking for a file name).
   bool exportTruth(const QString& path);
   bool exportMetrics(const QString& path);
@@ -62,6 +71,14 @@ class TrunkWorkbench : public PipelineWorkbench {
   void showRun(TrunkSnapshotPtr snapshot, const orchard::RunReport& report);
   void showTruth();
   nlohmann::json provenance() const;
+  // trunk_workbench_scoring.cpp: live metrics of the frame and the dataset.
+  void wireScoring();
+  void loadDataset(const QStringList& paths);
+  void useDataset(quint64 generation, std::vector<trunks::TrunkBatchInput> inputs, QStringList paths);
+  void scoreFrame();
+  void showDatasetScore(const DatasetScore& score);
+  void jumpTo(double x, double y, bool missed, int index);
+  int currentDatasetIndex() const;
 
   QUndoStack undo_;  // before model_ and doc_, which push onto it
   ParamModel* model_ = nullptr;
@@ -79,6 +96,12 @@ class TrunkWorkbench : public PipelineWorkbench {
   TrunkSnapshotPtr snapshot_;
   QString framePath_;
   QStringList frames_;
+  MetricsPanel* metrics_ = nullptr;
+  SweepPanel* sweep_ = nullptr;
+  DatasetScorer* scorer_ = nullptr;
+  QStringList datasetPaths_;     // frames the scorer holds, in its order
+  quint64 datasetGeneration_ = 0;
+  bool baselinePending_ = false;  // coalesces the changed() of one preset into one baseline
   bool fitted_ = false;
 };
 

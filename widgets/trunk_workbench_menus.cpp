@@ -2,6 +2,8 @@
 // display are in trunk_workbench.cpp).
 #include <QAction>
 #include <QFileDialog>
+#include <QDir>
+#include <QFile>
 #include <QFileInfo>
 #include <QMenu>
 #include <QTabWidget>
@@ -10,12 +12,15 @@
 #include "annotation_document.h"
 #include "annotation_tool.h"
 #include "cloud_view.h"
+#include "dataset_scorer.h"
 #include "eval/metrics_export.h"
 #include "eval/trunk_eval.h"
 #include "framework/errors.h"
+#include "framework/provenance.h"
 #include "param_model.h"
 #include "polar_view.h"
 #include "selection_link.h"
+#include "sweep_panel.h"
 #include "top_down_view.h"
 #include "trunk_workbench.h"
 #include "trunks/trunk_batch.h"
@@ -132,11 +137,33 @@ bool TrunkWorkbench::exportMetrics(const QString& path) {
   m.title = tr("Tree detection performance").toStdString();
   m.provenance = provenance();
   const auto eval = orchard::evaluateTrunks(trunks::acceptedTrunks(snapshot_->selection.detections), doc_->truth());
-  m.total = orchard::evaluationText(eval);
-  const std::string frame = QFileInfo(framePath_).fileName().toStdString();
-  m.frames.emplace_back(frame.empty() ? "frame" : frame, m.total);
-  // Annotated screenshots beside the report, linked by relative path.
+  const auto& score = scorer_->lastScore();
+  if (score && score->total && score->params.specs().size() == model_->params().specs().size()) {
+    // The dataset, scored at the current parameters, with each frame's table.
+    m.total = orchard::evaluationText(*score->total);
+    for (std::size_t i = 0; i < score->perFrame.size() && i < static_cast<std::size_t>(datasetPaths_.size()); ++i)
+      if (score->perFrame[i])
+        m.frames.emplace_back(QFileInfo(datasetPaths_[static_cast<int>(i)]).fileName().toStdString(),
+                              orchard::evaluationText(*score->perFrame[i]));
+    for (const QString& f : datasetPaths_) m.provenance["inputs"].push_back({{"file", f.toStdString()},
+                                                                          {"fnv1a64", orchard::fileHash(f.toStdString())}});
+  } else {
+    m.total = orchard::evaluationText(eval);
+    const std::string frame = QFileInfo(framePath_).fileName().toStdString();
+    m.frames.emplace_back(frame.empty() ? "frame" : frame, m.total);
+  }
+  // Annotated screenshots and plots beside the report, linked by relative path.
   const QFileInfo info(path);
+  if (!sweep_->points().empty()) {
+    const QStringList charts = sweep_->saveCharts(info.absolutePath());
+    for (const QString& c : charts)
+      m.figures.emplace_back(tr("Sweep of %1").arg(sweep_->sweptKey()).toStdString(), QFileInfo(c).fileName().toStdString());
+    const QString csv = info.completeBaseName() + "_sweep.csv";
+    QFile out(info.dir().filePath(csv));
+    if (out.open(QIODevice::WriteOnly | QIODevice::Truncate)) out.write(sweep_->csv().toUtf8());
+    m.sections.emplace_back(tr("Sweep").toStdString(),
+                            tr("Values of %1 and their scores: %2").arg(sweep_->sweptKey(), csv).toStdString());
+  }
   const auto figure = [&](const QString& caption, const QString& suffix, const QImage& image) {
     const QString name = info.completeBaseName() + suffix;
     if (!image.isNull() && image.save(info.dir().filePath(name), "PNG"))
