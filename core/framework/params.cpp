@@ -250,13 +250,26 @@ void ParamSet::savePreset(const std::string& path, const std::string& pipeline) 
 }
 
 std::string ParamSet::table() const {
-  std::ostringstream out;
-  out << std::left << std::setw(28) << "key" << std::setw(12) << "value" << std::setw(8)
-      << "unit" << std::setw(26) << "range" << "label\n";
+  // Columns as wide as their longest entry (units like "x circumference"
+  // would otherwise run into the range), two spaces apart.
+  std::size_t w[4] = {3, 5, 4, 5};
   for (std::size_t i = 0; i < specs_->size(); ++i) {
     const ParamSpec& s = (*specs_)[i];
-    out << std::left << std::setw(28) << s.key << std::setw(12) << s.format(values_[i])
-        << std::setw(8) << s.unit << std::setw(26) << s.rangeText() << s.label << "\n";
+    w[0] = std::max(w[0], s.key.size());
+    w[1] = std::max(w[1], s.format(values_[i]).size());
+    w[2] = std::max(w[2], s.unit.size());
+    w[3] = std::max(w[3], s.rangeText().size());
+  }
+  std::ostringstream out;
+  const auto row = [&](const std::string& a, const std::string& b, const std::string& c, const std::string& d,
+                       const std::string& label) {
+    out << std::left << std::setw(static_cast<int>(w[0] + 2)) << a << std::setw(static_cast<int>(w[1] + 2)) << b
+        << std::setw(static_cast<int>(w[2] + 2)) << c << std::setw(static_cast<int>(w[3] + 2)) << d << label << "\n";
+  };
+  row("key", "value", "unit", "range", "label");
+  for (std::size_t i = 0; i < specs_->size(); ++i) {
+    const ParamSpec& s = (*specs_)[i];
+    row(s.key, s.format(values_[i]), s.unit, s.rangeText(), s.label);
   }
   return out.str();
 }

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "framework/builtin_presets.h"
 #include "framework/errors.h"
@@ -107,4 +108,21 @@ TEST(Params, BuiltinPaperPresetAppliesByShortName) {
 TEST(Params, DuplicateKeysAreRejected) {
   EXPECT_THROW(ParamSet({ParamSpec::real("a", "A", 1, 0, 2, 1, "", ""), ParamSpec::real("a", "A", 1, 0, 2, 1, "", "")}),
                ParamError);
+}
+
+// `params` prints aligned columns whatever the units' lengths: each row's
+// range starts where the header's "range" does.
+TEST(Params, TableColumnsLineUpWithLongUnits) {
+  ParamSet p({ParamSpec::real("a", "A", 1, 0, 2, 0.1, "x circumference", "help"),
+              ParamSpec::integer("much_longer_key", "B", 3, 1, 1000000, "points", "help")});
+  std::istringstream in(p.table());
+  std::string header, row1, row2;
+  std::getline(in, header);
+  std::getline(in, row1);
+  std::getline(in, row2);
+  const auto col = header.find("range");
+  ASSERT_NE(col, std::string::npos);
+  EXPECT_EQ(row1.find("[0, 2]"), col) << p.table();
+  EXPECT_EQ(row2.find("[1, 1000000]"), col) << p.table();
+  EXPECT_EQ(row1.find("x circumference"), header.find("unit"));
 }
