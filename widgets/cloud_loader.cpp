@@ -5,10 +5,40 @@
 #include <QPointer>
 #include <QThread>
 
+#include "apples/apple_inputs.h"
 #include "framework/errors.h"
 #include "io/cloud_io.h"
+#include "rgbd/rgbd_io.h"
 
 namespace orchard::gui {
+
+namespace {
+
+// A colour image is an RGB-D frame: its depth and intrinsics by the naming
+// rule. Truth that is not a sidecar (GRAP annotations) becomes the fallback
+// truth; a truth file that does not load never stops the frame from loading
+// (the annotation document reports a bad sidecar itself).
+void loadImageFrame(const QString& path, LoadedFrame& out) {
+  orchard::apples::AppleInputFiles files;
+  files.frame = path.toStdString();
+  orchard::apples::AppleBatchInput in;
+  try {
+    in = orchard::apples::loadAppleInput(files);
+  } catch (const std::exception&) {
+    files.findTruth = false;
+    in = orchard::apples::loadAppleInput(files);  // a frame that does not load throws from here
+  }
+  out.rgbd = in.frame.rgbd;
+  out.cloud = in.frame.cloud;
+  if (!out.cloud && out.rgbd) out.cloud = std::make_shared<const orchard::PointCloud>(orchard::rgbdToCloud(*out.rgbd));
+  if (in.truth) {
+    orchard::FrameTruth t;
+    t.apples = *in.truth;
+    out.truth = t;
+  }
+}
+
+}  // namespace
 
 CloudLoader::CloudLoader(QObject* parent) : QObject(parent) { qRegisterMetaType<LoadedFrame>(); }
 
@@ -29,7 +59,8 @@ void CloudLoader::load(const QString& path) {
   QThread* thread = QThread::create([path, result, error] {
     try {
       result->path = path;
-      result->cloud = std::make_shared<const orchard::PointCloud>(orchard::loadCloud(path.toStdString()));
+      if (orchard::isImagePath(path.toStdString())) loadImageFrame(path, *result);
+      else result->cloud = std::make_shared<const orchard::PointCloud>(orchard::loadCloud(path.toStdString()));
       result->truthPath = truthPathFor(path);
     } catch (const std::exception& e) {  // IoError names the file; anything else too
       *error = QString::fromStdString(e.what());

@@ -9,6 +9,7 @@
 
 #include "annotation/frame_truth.h"
 #include "framework/cloud.h"
+#include "rgbd/rgbd_frame.h"
 
 namespace orchard::gui {
 
@@ -22,6 +23,10 @@ struct LoadedFrame {
   // Truth that comes with the frame itself (synthetic scenes), used when no
   // sidecar exists yet.
   std::optional<orchard::FrameTruth> truth;
+  // A colour image opened as an RGB-D frame (depth and intrinsics found by
+  // the core's naming rule, apples/apple_inputs.h); `cloud` is then its
+  // organized camera-frame cloud. Null for point-cloud files.
+  std::shared_ptr<const orchard::RgbdFrame> rgbd;
 };
 
 class CloudLoader : public QObject {

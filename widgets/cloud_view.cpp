@@ -39,6 +39,7 @@ const std::string kCloudId = "cloud";
 std::string detectionId(int i) { return "detection_" + std::to_string(i); }
 std::string truthId(int i) { return "truth_" + std::to_string(i); }
 std::string truthStemId(int i) { return "truth_stem_" + std::to_string(i); }
+std::string sphereId(int i) { return "sphere_" + std::to_string(i); }
 
 std::uint32_t packRgb(int r, int g, int b) {
   return (static_cast<std::uint32_t>(r) << 16) | (static_cast<std::uint32_t>(g) << 8) | static_cast<std::uint32_t>(b);
@@ -75,6 +76,12 @@ struct CloudView::Impl {
   int shownDetections = 0;
   FrameTruth truth;
   int shownTruth = 0;
+  std::vector<std::uint32_t> source;  // per drawn point: its index in the cloud given to setCloud
+  std::size_t inputSize = 0;          // points of that cloud, finite or not
+  std::vector<std::uint32_t> custom;  // setPointColors, per drawn point; empty: the colour mode
+  Eigen::Isometry3f fromInput = Eigen::Isometry3f::Identity();
+  std::vector<CloudView::SphereMark> spheres;
+  int shownSpheres = 0;
 
   ColorMode mode = ColorMode::Height;
   double pointSize = 2;
@@ -82,6 +89,7 @@ struct CloudView::Impl {
   bool cameraPlaced = false;
 
   std::vector<std::uint32_t> colors() const {
+    if (!custom.empty() && custom.size() == points.size()) return custom;
     std::vector<std::uint32_t> out(points.size());
     if (mode == ColorMode::Rgb && rgb.size() == points.size()) return rgb;
     if (mode == ColorMode::Stage) {
@@ -175,7 +183,8 @@ void CloudView::updatePlaceholderText() {
                                .arg(d_->points.size())
                                .arg(d_->detections.size())
                                .arg(accepted)
-                               .arg(d_->truth.trunks.size()));
+                               .arg(d_->truth.trunks.size()) +
+                           (d_->spheres.empty() ? QString() : tr("\n%1 spheres").arg(d_->spheres.size())));
 }
 
 void CloudView::requestRender() {
@@ -200,6 +209,10 @@ void CloudView::setCloud(const PointCloud& cloud, const Eigen::Isometry3f& groun
   d_->points.clear();
   d_->isGround.clear();
   d_->rgb.clear();
+  d_->source.clear();
+  d_->custom.clear();
+  d_->fromInput = groundFromInput;
+  d_->inputSize = cloud.size();
   d_->points.reserve(cloud.size());
   d_->isGround.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -207,6 +220,7 @@ void CloudView::setCloud(const PointCloud& cloud, const Eigen::Isometry3f& groun
     if (!p.allFinite()) continue;
     d_->points.push_back(groundFromInput * p);
     d_->isGround.push_back(inGround[i]);
+    d_->source.push_back(static_cast<std::uint32_t>(i));
     if (colored) d_->rgb.push_back(cloud.rgb[i]);
   }
   d_->sensor = groundFromInput.translation();
@@ -322,9 +336,54 @@ void CloudView::clear() {
   d_->points.clear();
   d_->isGround.clear();
   d_->rgb.clear();
+  d_->source.clear();
+  d_->custom.clear();
+  d_->inputSize = 0;
   rebuildCloud();
   setDetections({});
   setGroundTruth({});
+  setSpheres({});
+}
+
+void CloudView::setPointColors(const std::vector<std::uint32_t>& colors) {
+  std::vector<std::uint32_t> drawn;
+  if (!colors.empty()) {
+    // Only the finite points are drawn: pick their colours by source index.
+    if (colors.size() != d_->inputSize) return;
+    drawn.reserve(d_->source.size());
+    for (std::uint32_t i : d_->source) drawn.push_back(colors[i]);
+  }
+  d_->custom = std::move(drawn);
+  rebuildColors();
+}
+
+bool CloudView::hasPointColors() const { return !d_->custom.empty(); }
+
+void CloudView::setSpheres(const std::vector<SphereMark>& spheres) {
+  d_->spheres = spheres;
+  rebuildSpheres();
+  updatePlaceholderText();
+  requestRender();
+}
+
+std::size_t CloudView::sphereCount() const { return d_->spheres.size(); }
+
+void CloudView::rebuildSpheres() {
+  if (!d_->viz) return;
+  for (int i = 0; i < d_->shownSpheres; ++i) d_->viz->removeShape(sphereId(i));
+  d_->shownSpheres = 0;
+  for (const SphereMark& s : d_->spheres) {
+    const Eigen::Vector3f c = d_->fromInput * s.centre.cast<float>();
+    if (!c.allFinite() || !(s.radius > 0)) continue;
+    const std::string id = sphereId(d_->shownSpheres++);
+    d_->viz->addSphere(pcl::PointXYZ(c.x(), c.y(), c.z()), s.radius, s.color.redF(), s.color.greenF(),
+                       s.color.blueF(), id);
+    if (s.wireframe)
+      d_->viz->setShapeRenderingProperties(pcl::visualization::PCL_VISUALIZER_REPRESENTATION,
+                                           pcl::visualization::PCL_VISUALIZER_REPRESENTATION_WIREFRAME, id);
+    if (s.opacity < 1)
+      d_->viz->setShapeRenderingProperties(pcl::visualization::PCL_VISUALIZER_OPACITY, std::clamp(s.opacity, 0.0, 1.0), id);
+  }
 }
 
 void CloudView::setColorMode(ColorMode mode) {

@@ -7,6 +7,7 @@
 // platform, a display without GLX) the view shows a placeholder with the
 // frame's counts instead, and every setter still works. PCL and VTK types
 // stay in cloud_view.cpp.
+#include <QColor>
 #include <QImage>
 #include <QWidget>
 #include <memory>
@@ -47,6 +48,23 @@ class CloudView : public QWidget {
   void setDetections(const std::vector<trunks::TrunkDetection>& detections);
   void setGroundTruth(const FrameTruth& truth);
   void clear();
+
+  // Generic drawing for pipelines other than trunks (the apple workbench).
+  // Per-point colours (0xRRGGBB), one per point of the cloud last given to
+  // setCloud, in its order; they replace the colour mode until cleared (an
+  // empty list) or a new cloud is set. A list of another length is ignored.
+  void setPointColors(const std::vector<std::uint32_t>& colors);
+  bool hasPointColors() const;
+  struct SphereMark {
+    Eigen::Vector3d centre{0, 0, 0};  // the cloud's own frame (setCloud's groundFromInput is applied)
+    double radius = 0;
+    QColor color = Qt::green;
+    bool wireframe = false;  // e.g. ground truth around a solid detection
+    double opacity = 1;      // < 1: the points inside show through
+  };
+  // Replaces the spheres drawn.
+  void setSpheres(const std::vector<SphereMark>& spheres);
+  std::size_t sphereCount() const;
 
   void setColorMode(ColorMode mode);
   ColorMode colorMode() const;
@@ -92,6 +110,7 @@ class CloudView : public QWidget {
   void rebuildColors();
   void rebuildDetections();
   void rebuildTruth();
+  void rebuildSpheres();
   void applyHighlight(int previous);
   void updatePlaceholderText();
   void requestRender();
