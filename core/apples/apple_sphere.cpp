@@ -27,7 +27,9 @@ ParamSpecList MergeParams::specs() {
   const MergeParams m;
   return {
       ParamSpec::real("merge_margin", "Merge margin", m.margin, -0.05, 0.1, 0.001, "m",
-                      "Two clusters are one apple when r_i + r_j - |c_i - c_j| exceeds this (paper: 0)."),
+                      "Two clusters are one apple when r_i + r_j - |c_i - c_j| exceeds this (paper: 0). Spheres of "
+                      "touching fruit overlap by 0 up to the fit's noise; those of two pieces of one fruit by "
+                      "about a diameter."),
       ParamSpec::boolean("merge_split_pieces", "Merge pieces of a split cluster", m.mergeSplitPieces,
                          "Also apply the overlap rule to pieces the Hough transform separated (off: they are "
                          "touching fruits, whose spheres touch too)."),

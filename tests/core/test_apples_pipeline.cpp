@@ -68,9 +68,11 @@ TEST(ApplePipeline, FindsTheApplesOfASyntheticFrame) {
   EXPECT_EQ(e.falsePositives, 0) << appleEvaluationMarkdown(e, "");
   for (double dd : e.all().dd) EXPECT_LT(std::fabs(dd), 0.006);
   for (double dz : e.all().dz) EXPECT_LT(std::fabs(dz), 0.006);
-  // The literal merge rule joins the two pieces again (their spheres overlap by 4 mm).
+  // The literal merge rule (every pair, no margin) joins the two pieces again
+  // (their spheres overlap by 4 mm).
   ParamSet literal = params;
   literal.set("merge_split_pieces", true);
+  literal.set("merge_margin", 0.0);
   applePipeline().run(literal, f);
   EXPECT_EQ(f.apples.size(), 5u);
   applePipeline().run(params, f);
@@ -99,7 +101,7 @@ TEST(ApplePipeline, SeedCacheAndResultsJson) {
   EXPECT_EQ(applePipeline().stageOf("color_c11"), 1);
   // Same seed, same apples.
   params.set("seed", 1);
-  params.set("merge_margin", 0);
+  params.set("merge_margin", applePipeline().defaultParams().real("merge_margin"));
   AppleFrame g;
   g.setRgbd(f.rgbd);
   applePipeline().run(params, g);
