@@ -1,6 +1,7 @@
 // The pipelines the workbench window offers (this file also gives moc the
 // interface). A new pipeline adds its
 // workbench here; the window itself does not change.
+#include "apple_workbench.h"
 #include "trunk_workbench.h"
 #include "workbench.h"
 
@@ -9,6 +10,7 @@ namespace orchard::gui {
 std::vector<std::unique_ptr<PipelineWorkbench>> makeWorkbenches() {
   std::vector<std::unique_ptr<PipelineWorkbench>> out;
   out.push_back(std::make_unique<TrunkWorkbench>());
+  out.push_back(std::make_unique<AppleWorkbench>());
   return out;
 }
 
