@@ -237,6 +237,13 @@ bool AnnotationDocument::deleteApple(int index) {
   return edit(t, tr("Delete apple %1").arg(index + 1));
 }
 
+bool AnnotationDocument::setExhaustive(bool exhaustive) {
+  if (truth_.exhaustive == exhaustive) return true;
+  orchard::FrameTruth t = truth_;
+  t.exhaustive = exhaustive;
+  return edit(t, exhaustive ? tr("Ground truth labels every object") : tr("Ground truth labels only some objects"));
+}
+
 bool AnnotationDocument::replaceTruth(const orchard::FrameTruth& truth, const QString& what) {
   orchard::FrameTruth t = truth;
   t.frame = truth_.frame;

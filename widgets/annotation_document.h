@@ -76,6 +76,8 @@ class AnnotationDocument : public QObject {
   bool acceptApple(const orchard::AppleTruth& apple);
   bool setAppleDiameter(int index, double diameter);  // consecutive changes of one apple merge
   bool deleteApple(int index);
+  // Whether the truth labels every object of the frame (FPR defined).
+  bool setExhaustive(bool exhaustive);
   // The whole truth replaced (imports, "annotate from detections").
   bool replaceTruth(const orchard::FrameTruth& truth, const QString& what);
 

@@ -252,7 +252,7 @@ std::string AppleWorkbench::evaluationMarkdown(std::string* csv, nlohmann::json*
   std::vector<apples::DetectedApple> detected;
   for (const auto& a : snapshot_->apples) detected.push_back({a.centre, a.diameter, a.u, a.v});
   apples::AppleEvalOptions o;
-  o.exhaustiveTruth = exhaustive_;
+  o.exhaustiveTruth = doc_->truth().exhaustive;
   const apples::AppleEvaluation e = apples::evaluateApples(detected, doc_->truth().apples, o);  // throws on NaN
   if (csv) *csv = apples::appleEvaluationCsv(e);
   if (json) *json = nlohmann::json::parse(apples::appleEvaluationJson(e));
@@ -274,7 +274,7 @@ void AppleWorkbench::showMetrics() {
   if (doc_->truth().apples.empty())
     text += tr("\n\nThis frame has no ground truth: double-click a fruit to add an apple, or select a detection "
                "and press G to accept it.");
-  if (!exhaustive_) text += tr("\n\nThe truth labels only some fruits: unmatched detections are unlabelled, FPR undefined.");
+  if (!doc_->truth().exhaustive) text += tr("\n\nThe truth labels only some fruits: unmatched detections are unlabelled, FPR undefined.");
   metrics_->setMarkdown(text);
 }
 
@@ -301,10 +301,7 @@ void AppleWorkbench::setDefaultDiameter(double metres) {
   if (std::isfinite(metres) && metres > 0) defaultDiameter_ = metres;
 }
 
-void AppleWorkbench::setTruthExhaustive(bool on) {
-  exhaustive_ = on;
-  showMetrics();
-}
+void AppleWorkbench::setTruthExhaustive(bool on) { doc_->setExhaustive(on); }  // undoable; showTruth re-scores
 
 void AppleWorkbench::setStageColours(bool on) {
   stageColours_ = on;

@@ -106,7 +106,6 @@ class AppleWorkbench : public PipelineWorkbench {
   QStringList frames_;
   int selectedTruth_ = -1, selectedDetection_ = -1;
   double defaultDiameter_ = 0.075;  // m: a typical dessert apple (the paper's fruit: 60-90 mm)
-  bool exhaustive_ = true;
   bool stageColours_ = true;
   bool haveFrame_ = false;
   bool syncing_ = false;  // the table is being filled or selected by us

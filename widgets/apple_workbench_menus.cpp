@@ -4,6 +4,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
+#include <QSignalBlocker>
 #include <QTabWidget>
 #include <nlohmann/json.hpp>
 
@@ -72,8 +73,14 @@ void AppleWorkbench::populateAnnotateMenu(QMenu* menu) {
   }
   QAction* exhaustive = menu->addAction(tr("Ground truth labels &every fruit (FPR defined)"));
   exhaustive->setCheckable(true);
-  exhaustive->setChecked(exhaustive_);
+  // The flag is part of the frame's ground truth (its sidecar), so the check
+  // box follows the document: undo, frame changes, GRAP imports.
+  exhaustive->setChecked(doc_->truth().exhaustive);
   connect(exhaustive, &QAction::toggled, this, &AppleWorkbench::setTruthExhaustive);
+  connect(doc_, &AnnotationDocument::changed, exhaustive, [this, exhaustive] {
+    const QSignalBlocker quiet(exhaustive);
+    exhaustive->setChecked(doc_->truth().exhaustive);
+  });
   menu->addAction(tr("Accept all &detections"), QKeySequence(Qt::CTRL | Qt::Key_G), this, [this] {
     if (!snapshot_) return;
     orchard::FrameTruth t = doc_->truth();
@@ -162,7 +169,6 @@ nlohmann::json AppleWorkbench::viewState() const {
           {"zoom", image_->zoom()},
           {"stage_colours", stageColours_},
           {"default_diameter", defaultDiameter_},
-          {"truth_exhaustive", exhaustive_},
           {"details_tab", details_->currentIndex()}};
 }
 
@@ -176,7 +182,6 @@ void AppleWorkbench::restoreViewState(const nlohmann::json& s) {
   if (s.contains("zoom") && s["zoom"].is_number()) image_->setZoom(s["zoom"].get<double>());
   if (s.contains("stage_colours") && s["stage_colours"].is_boolean()) setStageColours(s["stage_colours"].get<bool>());
   if (s.contains("default_diameter") && s["default_diameter"].is_number()) setDefaultDiameter(s["default_diameter"].get<double>());
-  if (s.contains("truth_exhaustive") && s["truth_exhaustive"].is_boolean()) setTruthExhaustive(s["truth_exhaustive"].get<bool>());
   if (s.contains("details_tab") && s["details_tab"].is_number_integer()) details_->setCurrentIndex(s["details_tab"].get<int>());
 }
 

@@ -34,6 +34,7 @@ void loadImageFrame(const QString& path, LoadedFrame& out) {
   if (in.truth) {
     orchard::FrameTruth t;
     t.apples = *in.truth;
+    t.exhaustive = in.truthExhaustive;
     out.truth = t;
   }
 }

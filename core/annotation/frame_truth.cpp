@@ -87,7 +87,7 @@ bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
 }  // namespace
 
 bool FrameTruth::operator==(const FrameTruth& o) const {
-  if (frame != o.frame || source != o.source || trunks.size() != o.trunks.size() ||
+  if (frame != o.frame || source != o.source || exhaustive != o.exhaustive || trunks.size() != o.trunks.size() ||
       apples.size() != o.apples.size() || rejected.size() != o.rejected.size())
     return false;
   for (std::size_t i = 0; i < trunks.size(); ++i) {
@@ -124,6 +124,7 @@ FrameTruth frameTruthFromJson(const std::string& text, const std::string& origin
     const std::string kind = root.string("kind", kKind);
     if (kind != kKind) root.fail("kind", "expected \"" + std::string(kKind) + "\", got \"" + kind + "\"");
     truth.frame = root.string("frame", "");
+    truth.exhaustive = root.boolean("exhaustive", true);
   }
   truth.trunks = readList<TrunkTruth>(root, "trunks", readTrunk);
   truth.apples = readList<AppleTruth>(root, "apples", readApple);
@@ -139,6 +140,7 @@ std::string frameTruthToJson(const FrameTruth& truth, const std::string& origin)
   root["kind"] = kKind;
   root["frame"] = truth.frame;
   root["source"] = truth.source;
+  root["exhaustive"] = truth.exhaustive;
   auto trunks = ordered_json::array();
   for (std::size_t i = 0; i < truth.trunks.size(); ++i) {
     const TrunkTruth& t = truth.trunks[i];

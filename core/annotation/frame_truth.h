@@ -4,6 +4,7 @@
 //   {"schema_version": 2, "kind": "orchardlab-frame-truth",
 //    "frame": "scene.pcd",                  file name of the frame, relative to the sidecar
 //    "source": "...",                       what produced it (generator and seed, annotator...)
+//    "exhaustive": true,                    false: only some objects are labelled
 //    "trunks": [{"x", "y", "diameter", "visible"}],       ground frame, m
 //    "apples": [{"id", "kind", "centre": [x, y, z], "centre_known", "diameter",
 //                "visibility": "full"|"partial"|"unknown", "box": [u0, v0, u1, v1]}],
@@ -44,6 +45,9 @@ struct FrameTruth {
   std::vector<TrunkTruth> trunks;
   AppleTruthList apples;
   std::vector<RejectedDetection> rejected;
+  // false: only some objects are labelled (the GRAP recordings label 26 of
+  // a tree's apples), so an unmatched detection is "unlabelled", not false.
+  bool exhaustive = true;
   bool operator==(const FrameTruth& other) const;
 };
 

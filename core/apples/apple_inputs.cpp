@@ -42,14 +42,18 @@ AppleBatchInput loadAppleInput(const AppleInputFiles& in, std::vector<std::strin
   }
 
   if (!in.truth.empty()) {
-    out.truth = loadFrameTruth(in.truth).apples;
+    const FrameTruth t = loadFrameTruth(in.truth);
+    out.truth = t.apples;
+    out.truthExhaustive = t.exhaustive;
     note(in.truth);
     return out;
   }
   if (!in.findTruth) return out;
   const std::string sidecar = sidecarPathFor(in.frame);
   if (fs::is_regular_file(sidecar)) {
-    out.truth = loadFrameTruth(sidecar).apples;
+    const FrameTruth t = loadFrameTruth(sidecar);
+    out.truth = t.apples;
+    out.truthExhaustive = t.exhaustive;
     note(sidecar);
     return out;
   }

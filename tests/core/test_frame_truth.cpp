@@ -93,6 +93,7 @@ FrameTruth fullTruth() {
   b.visibility = AppleVisibility::Full;
   t.apples = {a, b};
   t.rejected = {{"trunk", {3.0, 1.0 / 7.0, 0}}, {"apple", {0.1, 0.2, 1.3}}};
+  t.exhaustive = false;  // only some fruit labelled, as in the GRAP frames
   return t;
 }
 
@@ -242,6 +243,10 @@ TEST_F(TruthFiles, SchemaTwoRoundTripIsExactForEveryObjectType) {
   EXPECT_EQ(readFile(path("u.truth.json")), readFile(path("t.truth.json")));
   FrameTruth changed = in;
   changed.apples[0].box->v1 = 81;
+  EXPECT_FALSE(changed == in);
+  EXPECT_FALSE(out.exhaustive);
+  changed = in;
+  changed.exhaustive = true;
   EXPECT_FALSE(changed == in);
 }
 

@@ -392,3 +392,28 @@ TEST(AppleWorkbench, ColourImagesOpenAsRgbdFramesByTheNamingRule) {
   ASSERT_TRUE(failed.wait(30000));
   EXPECT_TRUE(failed.at(0).at(0).toString().contains("tree"));
 }
+
+// "The truth labels every fruit" is part of the frame's ground truth: the
+// menu's check box edits the document (one undo step) and follows it back,
+// and the metrics stop counting false positives when it is off.
+TEST(AppleWorkbench, TruthCompletenessIsAnUndoableAnnotation) {
+  ensureApp();
+  AppleWorkbench wb;
+  openDemo(wb);
+  QMenu menu;
+  wb.populateAnnotateMenu(&menu);
+  QAction* every = nullptr;
+  for (QAction* a : menu.actions())
+    if (a->isCheckable() && a->text().contains("every")) every = a;
+  ASSERT_NE(every, nullptr);
+  AnnotationDocument* doc = wb.annotations();
+  ASSERT_TRUE(doc->truth().exhaustive);
+  EXPECT_TRUE(every->isChecked());
+  const int before = wb.undoStack()->count();
+  every->setChecked(false);
+  EXPECT_FALSE(doc->truth().exhaustive);
+  EXPECT_EQ(wb.undoStack()->count(), before + 1);
+  wb.undoStack()->undo();
+  EXPECT_TRUE(doc->truth().exhaustive);
+  EXPECT_TRUE(every->isChecked());  // the check box follows the document
+}
