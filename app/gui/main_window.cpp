@@ -101,9 +101,11 @@ MainWindow::~MainWindow() = default;
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("&Open clouds..."), QKeySequence::Open, this, [this] {
-    frames_->addPaths(QFileDialog::getOpenFileNames(this, tr("Open point clouds"), {},
-                                                    tr("Point clouds (*.pcd *.ply *.xyz *.txt *.csv *.las)")));
+  file->addAction(tr("&Open frames..."), QKeySequence::Open, this, [this] {
+    frames_->addPaths(QFileDialog::getOpenFileNames(
+        this, tr("Open frames"), {},
+        tr("Frames (*.pcd *.ply *.xyz *.txt *.csv *.las *.png *.jpg *.jpeg *.tif *.tiff);;"
+           "Point clouds (*.pcd *.ply *.xyz *.txt *.csv *.las);;Colour images of RGB-D frames (*.png *.jpg *.jpeg *.tif *.tiff)")));
   });
   file->addAction(tr("Open &folder or dataset..."), this, [this] {
     const QString dir = QFileDialog::getExistingDirectory(this, tr("Open a folder of frames (or a dataset)"));
@@ -156,6 +158,7 @@ void MainWindow::buildMenus() {
 }
 
 void MainWindow::activate(int index) {
+  if (index != active_) active().commitAnnotations();
   active_ = index;
   panels_->setCurrentIndex(index);
   mains_->setCurrentIndex(index);
@@ -169,6 +172,12 @@ void MainWindow::activate(int index) {
   rebuildPipelineMenus();
   frames_->setPipeline(active().name());
   setWindowTitle("OrchardLab - " + active().title());
+  // The open frame goes to the pipeline now shown (each keeps its own
+  // parameters, annotations and cache).
+  if (!frames_->currentPath().isEmpty() && loader_) {
+    active().setFrames(frames_->paths());
+    loadFrame(frames_->currentPath());
+  }
 }
 
 void MainWindow::rebuildPipelineMenus() {
