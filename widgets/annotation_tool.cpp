@@ -1,5 +1,7 @@
 #include "annotation_tool.h"
 
+#include <QMouseEvent>
+#include <QWidget>
 #include <algorithm>
 #include <cmath>
 
@@ -12,6 +14,40 @@ AnnotationTool::AnnotationTool(AnnotationDocument* document, QObject* parent) : 
   connect(doc_, &AnnotationDocument::changed, this, [this] {
     if (selected_ >= static_cast<int>(doc_->truth().trunks.size())) selectTruth(-1);
   });
+}
+
+void AnnotationTool::attach(QWidget* viewport, GroundMapping mapping) {
+  views_.insert(viewport, std::move(mapping));
+  viewport->installEventFilter(this);
+  connect(viewport, &QObject::destroyed, this, [this, viewport] { views_.remove(viewport); });
+}
+
+bool AnnotationTool::eventFilter(QObject* watched, QEvent* event) {
+  const auto it = views_.constFind(watched);
+  if (it == views_.constEnd()) return false;
+  const auto type = event->type();
+  if (type != QEvent::MouseButtonPress && type != QEvent::MouseMove && type != QEvent::MouseButtonRelease &&
+      type != QEvent::MouseButtonDblClick)
+    return false;
+  auto* e = static_cast<QMouseEvent*>(event);
+  const QPoint pos = e->position().toPoint();
+  const QPointF g = it->ground(pos);
+  switch (type) {
+    case QEvent::MouseButtonPress:
+      return e->button() == Qt::LeftButton && press(g.x(), g.y(), it->tolerance(pos));
+    case QEvent::MouseMove:
+      if (!dragging_) return false;
+      drag(g.x(), g.y());
+      return true;
+    case QEvent::MouseButtonRelease:
+      if (!dragging_) return false;
+      release();
+      return true;
+    default:  // double-click
+      if (e->button() != Qt::LeftButton) return false;
+      doubleClick(g.x(), g.y(), it->tolerance(pos));
+      return true;
+  }
 }
 
 void AnnotationTool::setDetections(const std::vector<orchard::trunks::TrunkDetection>& detections) {

@@ -4,7 +4,10 @@
 // calls these, so "press on a trunk and drag moves it", "double-click adds
 // one", Delete, +/- and the accept/reject keys behave the same everywhere.
 // All edits go through the AnnotationDocument (undoable, autosaved).
+#include <QHash>
 #include <QObject>
+#include <QPointF>
+#include <functional>
 #include <vector>
 
 #include "trunks/trunk_types.h"
@@ -13,12 +16,24 @@ namespace orchard::gui {
 
 class AnnotationDocument;
 
+// How a view maps its viewport pixels to the ground frame, and how many
+// metres a few pixels span there (the grab tolerance).
+struct GroundMapping {
+  std::function<QPointF(QPoint)> ground;
+  std::function<double(QPoint)> tolerance;
+};
+
 class AnnotationTool : public QObject {
   Q_OBJECT
 
  public:
   explicit AnnotationTool(AnnotationDocument* document, QObject* parent = nullptr);
   AnnotationDocument* document() const { return doc_; }
+
+  // Gives a view the gestures below: its viewport's mouse events go through
+  // the tool first (press on a trunk + drag moves it, double-click adds or
+  // accepts); what the tool does not take (panning, selecting) reaches the view.
+  void attach(QWidget* viewport, GroundMapping mapping);
 
   // The current run's detections (for accept / reject and double-click).
   void setDetections(const std::vector<orchard::trunks::TrunkDetection>& detections);
@@ -52,6 +67,8 @@ class AnnotationTool : public QObject {
 
  private:
   int detectionAt(double x, double y, double tolerance) const;
+  bool eventFilter(QObject* watched, QEvent* event) override;
+  QHash<QObject*, GroundMapping> views_;
 
   AnnotationDocument* doc_;
   std::vector<orchard::trunks::TrunkDetection> detections_;

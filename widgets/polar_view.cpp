@@ -7,7 +7,6 @@
 #include <QGraphicsSimpleTextItem>
 #include <QPainter>
 #include <QStyleOptionGraphicsItem>
-#include <QMouseEvent>
 #include <QPainterPath>
 #include <QWheelEvent>
 #include <algorithm>
@@ -397,7 +396,11 @@ double PolarView::toleranceAt(QPoint viewPos) const {
   return std::max({0.25, std::hypot(bx.x() - a.x(), bx.y() - a.y()), std::hypot(by.x() - a.x(), by.y() - a.y())});
 }
 
-void PolarView::setAnnotationTool(AnnotationTool* tool) { tool_ = tool; }
+void PolarView::setAnnotationTool(AnnotationTool* tool) {
+  if (!tool) return;
+  tool->attach(viewport(), {[this](QPoint p) { return groundAt(mapToScene(p)); },
+                            [this](QPoint p) { return geometry() ? toleranceAt(p) : 0.0; }});
+}
 
 void PolarView::setSelectedTruth(int index) {
   if (index == selectedTruth_) return;
@@ -408,46 +411,6 @@ void PolarView::setSelectedTruth(int index) {
 void PolarView::centreOnGround(double x, double y) {
   if (!geometry()) return;
   centerOn(sceneAt(x, y));
-}
-
-void PolarView::mousePressEvent(QMouseEvent* event) {
-  if (tool_ && geometry() && event->button() == Qt::LeftButton) {
-    const QPointF g = groundAt(mapToScene(event->position().toPoint()));
-    if (tool_->press(g.x(), g.y(), toleranceAt(event->position().toPoint()))) {
-      event->accept();  // grabbed a trunk: no panning, no square selection
-      return;
-    }
-  }
-  QGraphicsView::mousePressEvent(event);
-}
-
-void PolarView::mouseMoveEvent(QMouseEvent* event) {
-  if (tool_ && tool_->dragging()) {
-    const QPointF g = groundAt(mapToScene(event->position().toPoint()));
-    tool_->drag(g.x(), g.y());
-    event->accept();
-    return;
-  }
-  QGraphicsView::mouseMoveEvent(event);
-}
-
-void PolarView::mouseReleaseEvent(QMouseEvent* event) {
-  if (tool_ && tool_->dragging()) {
-    tool_->release();
-    event->accept();
-    return;
-  }
-  QGraphicsView::mouseReleaseEvent(event);
-}
-
-void PolarView::mouseDoubleClickEvent(QMouseEvent* event) {
-  if (tool_ && geometry() && event->button() == Qt::LeftButton) {
-    const QPointF g = groundAt(mapToScene(event->position().toPoint()));
-    tool_->doubleClick(g.x(), g.y(), toleranceAt(event->position().toPoint()));
-    event->accept();
-    return;
-  }
-  QGraphicsView::mouseDoubleClickEvent(event);
 }
 
 void PolarView::setLayerVisible(Layer layer, bool visible) {

@@ -80,7 +80,7 @@ class PolarView : public QGraphicsView {
   void fitImage();
 
   // Annotation: press-and-drag on a ground-truth trunk moves it, double-click
-  // adds one (or accepts the detection under the cursor). Null: view only.
+  // adds one (or accepts the detection under the cursor). Without: view only.
   void setAnnotationTool(AnnotationTool* tool);
   void setSelectedTruth(int index);  // drawn highlighted
   // Shown image pixels <-> ground frame (x forward, y left, m).
@@ -95,10 +95,6 @@ class PolarView : public QGraphicsView {
 
  protected:
   void wheelEvent(QWheelEvent* event) override;
-  void mousePressEvent(QMouseEvent* event) override;
-  void mouseMoveEvent(QMouseEvent* event) override;
-  void mouseReleaseEvent(QMouseEvent* event) override;
-  void mouseDoubleClickEvent(QMouseEvent* event) override;
 
  private:
   void rebuild(bool refit);
@@ -125,7 +121,6 @@ class PolarView : public QGraphicsView {
   int visibleCoins_ = -1;
   int highlighted_ = -1;
   int selectedTruth_ = -1;
-  AnnotationTool* tool_ = nullptr;
   bool quiet_ = false;  // true while the view itself changes the selection
   QTimer animation_;
 };

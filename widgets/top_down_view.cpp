@@ -3,7 +3,6 @@
 #include <QGraphicsEllipseItem>
 #include <QGraphicsPixmapItem>
 #include <QGraphicsScene>
-#include <QMouseEvent>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -51,7 +50,11 @@ void TopDownView::setGroundTruth(const orchard::FrameTruth& truth) {
   addTruth();
 }
 
-void TopDownView::setAnnotationTool(AnnotationTool* tool) { tool_ = tool; }
+void TopDownView::setAnnotationTool(AnnotationTool* tool) {
+  if (!tool) return;
+  tool->attach(viewport(), {[this](QPoint p) { return groundAt(mapToScene(p)); },
+                            [this](QPoint p) { return toleranceAt(p); }});
+}
 
 void TopDownView::setSelectedTruth(int index) {
   selectedTruth_ = index;
@@ -179,46 +182,6 @@ void TopDownView::wheelEvent(QWheelEvent* event) {
   const double next = std::clamp(transform().m11() * f, 2.0, 2000.0);
   scale(next / transform().m11(), next / transform().m11());
   event->accept();
-}
-
-void TopDownView::mousePressEvent(QMouseEvent* event) {
-  if (tool_ && event->button() == Qt::LeftButton) {
-    const QPointF g = groundAt(mapToScene(event->position().toPoint()));
-    if (tool_->press(g.x(), g.y(), toleranceAt(event->position().toPoint()))) {
-      event->accept();
-      return;
-    }
-  }
-  QGraphicsView::mousePressEvent(event);
-}
-
-void TopDownView::mouseMoveEvent(QMouseEvent* event) {
-  if (tool_ && tool_->dragging()) {
-    const QPointF g = groundAt(mapToScene(event->position().toPoint()));
-    tool_->drag(g.x(), g.y());
-    event->accept();
-    return;
-  }
-  QGraphicsView::mouseMoveEvent(event);
-}
-
-void TopDownView::mouseReleaseEvent(QMouseEvent* event) {
-  if (tool_ && tool_->dragging()) {
-    tool_->release();
-    event->accept();
-    return;
-  }
-  QGraphicsView::mouseReleaseEvent(event);
-}
-
-void TopDownView::mouseDoubleClickEvent(QMouseEvent* event) {
-  if (tool_ && event->button() == Qt::LeftButton) {
-    const QPointF g = groundAt(mapToScene(event->position().toPoint()));
-    tool_->doubleClick(g.x(), g.y(), toleranceAt(event->position().toPoint()));
-    event->accept();
-    return;
-  }
-  QGraphicsView::mouseDoubleClickEvent(event);
 }
 
 }  // namespace orchard::gui

@@ -36,10 +36,6 @@ class TopDownView : public QGraphicsView {
 
  protected:
   void wheelEvent(QWheelEvent* event) override;
-  void mousePressEvent(QMouseEvent* event) override;
-  void mouseMoveEvent(QMouseEvent* event) override;
-  void mouseReleaseEvent(QMouseEvent* event) override;
-  void mouseDoubleClickEvent(QMouseEvent* event) override;
 
  private:
   void rebuild();
@@ -51,7 +47,6 @@ class TopDownView : public QGraphicsView {
   QGraphicsScene* scene_;
   TrunkSnapshotPtr snapshot_;
   std::optional<orchard::FrameTruth> truth_;
-  AnnotationTool* tool_ = nullptr;
   int selectedTruth_ = -1;
   int highlighted_ = -1;
   int truthItems_ = 0;

@@ -25,6 +25,7 @@
 #include "eval/trunk_eval.h"
 #include "io/cloud_io.h"
 #include "polar_view.h"
+#include "top_down_view.h"
 #include "synth/orchard_scene.h"
 #include "trunk_workbench.h"
 #include "trunks/trunk_batch.h"
@@ -260,4 +261,34 @@ TEST(AnnotationWorkbench, ScriptedRoundTripScoresLikeTheSyntheticTruth) {
   EXPECT_EQ(measured(ja["total"]), measured(jb["total"]));
   EXPECT_EQ(ja["total"]["bands"].back()["true_positives"], reference.bands.back().truePositives);
 #endif
+}
+
+// The top-down view shares the gestures: double-click adds at true scale,
+// a drag moves.
+TEST(AnnotationWorkbench, TopDownViewAddsAndMovesTrunksAtTrueScale) {
+  ensureApp();
+  const Scene scene = writeScene("annot_topdown", 5);
+  TrunkWorkbench wb;
+  wb.mainView()->resize(1200, 600);
+  wb.mainView()->show();
+  open(wb, scene);
+  TopDownView* view = wb.topDownView();
+  view->fitInView(QRectF(-6, -8, 12, 8), Qt::KeepAspectRatio);
+  QTest::qWait(20);
+  const QPoint at = view->mapFromScene(TopDownView::sceneAt(3.0, 1.0));
+  QTest::mouseDClick(view->viewport(), Qt::LeftButton, {}, at);
+  AnnotationDocument* doc = wb.annotations();
+  ASSERT_EQ(doc->truth().trunks.size(), 1u);
+  EXPECT_NEAR(doc->truth().trunks[0].x, 3.0, 0.05);
+  EXPECT_NEAR(doc->truth().trunks[0].y, 1.0, 0.05);
+  const QPoint to = view->mapFromScene(TopDownView::sceneAt(3.5, 0.2));
+  QTest::mousePress(view->viewport(), Qt::LeftButton, {}, at);
+  QMouseEvent move(QEvent::MouseMove, QPointF(to), view->viewport()->mapToGlobal(QPointF(to)), Qt::NoButton,
+                   Qt::LeftButton, {});
+  QApplication::sendEvent(view->viewport(), &move);
+  QTest::mouseRelease(view->viewport(), Qt::LeftButton, {}, to);
+  EXPECT_NEAR(doc->truth().trunks[0].x, 3.5, 0.05);
+  EXPECT_NEAR(doc->truth().trunks[0].y, 0.2, 0.05);
+  EXPECT_EQ(wb.undoStack()->count(), 2);
+  EXPECT_EQ(view->truthItemCount(), 1);
 }
