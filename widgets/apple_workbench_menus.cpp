@@ -15,6 +15,7 @@
 #include "eval/metrics_export.h"
 #include "framework/errors.h"
 #include "param_model.h"
+#include "workbench_exports.h"
 
 namespace orchard::gui {
 
@@ -104,31 +105,18 @@ void AppleWorkbench::populateAnnotateMenu(QMenu* menu) {
 }
 
 void AppleWorkbench::populateExportMenu(QMenu* menu) {
-  menu->addAction(tr("&Ground truth (JSON or CSV)..."), this, [this] {
-    const QString p = QFileDialog::getSaveFileName(nullptr, tr("Export ground truth"), {}, tr("Ground truth (*.json *.csv)"));
-    if (!p.isEmpty()) exportTruth(p);
-  });
-  menu->addAction(tr("&Metrics report (HTML, Markdown, JSON or CSV)..."), this, [this] {
-    const QString p = QFileDialog::getSaveFileName(nullptr, tr("Export metrics"), {}, tr("Reports (*.html *.md *.json *.csv)"));
-    if (!p.isEmpty()) exportMetrics(p);
-  });
+  addExportActions(menu, this, [this](const QString& p) { return exportTruth(p); },
+                   [this](const QString& p) { return exportMetrics(p); });
 }
 
 nlohmann::json AppleWorkbench::provenance() const {
-  std::vector<std::string> inputs;
-  for (const QString& f : {framePath_, doc_->sidecarPath()})
-    if (!f.isEmpty() && QFileInfo::exists(f)) inputs.push_back(f.toStdString());
-  return orchard::exportProvenance(inputs, model_->params(), "apples");
+  return frameProvenance(framePath_, *doc_, model_->params(), "apples");
 }
 
 bool AppleWorkbench::exportTruth(const QString& path) {
-  try {
-    orchard::exportFrameTruth(doc_->truth(), provenance(), path.toStdString());
-  } catch (const std::exception& e) {
-    emit failed(QString::fromStdString(e.what()));
-    return false;
-  }
-  return true;
+  const QString error = exportTruthFile(*doc_, provenance(), path);
+  if (!error.isEmpty()) emit failed(error);
+  return error.isEmpty();
 }
 
 bool AppleWorkbench::exportMetrics(const QString& path) {
@@ -144,16 +132,10 @@ bool AppleWorkbench::exportMetrics(const QString& path) {
     const std::string frame = QFileInfo(framePath_).fileName().toStdString();
     m.frames.emplace_back(frame.empty() ? "frame" : frame, m.total);
     // The annotated image beside the report, linked by relative path.
-    const QFileInfo info(path);
-    const QString name = info.completeBaseName() + "_image.png";
-    if (image_->grab().toImage().save(info.dir().filePath(name), "PNG"))
-      m.figures.emplace_back(tr("Colour image with filtered pixels, Hough circles, detections (green) and ground "
-                                "truth (blue)").toStdString(), name.toStdString());
-    if (!cloud_->isPlaceholder()) {
-      const QString name3d = info.completeBaseName() + "_3d.png";
-      if (cloud_->grabImage().save(info.dir().filePath(name3d), "PNG"))
-        m.figures.emplace_back(tr("3D view coloured by stage with the fitted spheres").toStdString(), name3d.toStdString());
-    }
+    addFigure(m, path, tr("Colour image with filtered pixels, Hough circles, detections (green) and ground truth (blue)"),
+              "_image.png", image_->grab().toImage());
+    if (!cloud_->isPlaceholder())
+      addFigure(m, path, tr("3D view coloured by stage with the fitted spheres"), "_3d.png", cloud_->grabImage());
     orchard::writeMetrics(m, path.toStdString());
   } catch (const std::exception& e) {
     emit failed(QString::fromStdString(e.what()));

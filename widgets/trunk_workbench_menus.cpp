@@ -24,6 +24,7 @@
 #include "top_down_view.h"
 #include "trunk_workbench.h"
 #include "trunks/trunk_batch.h"
+#include "workbench_exports.h"
 
 namespace orchard::gui {
 
@@ -99,33 +100,18 @@ void TrunkWorkbench::populateAnnotateMenu(QMenu* menu) {
 }
 
 void TrunkWorkbench::populateExportMenu(QMenu* menu) {
-  menu->addAction(tr("&Ground truth (JSON or CSV)..."), this, [this] {
-    const QString p = QFileDialog::getSaveFileName(nullptr, tr("Export ground truth"), {},
-                                                   tr("Ground truth (*.json *.csv)"));
-    if (!p.isEmpty()) exportTruth(p);
-  });
-  menu->addAction(tr("&Metrics report (HTML, Markdown, JSON or CSV)..."), this, [this] {
-    const QString p = QFileDialog::getSaveFileName(nullptr, tr("Export metrics"), {},
-                                                   tr("Reports (*.html *.md *.json *.csv)"));
-    if (!p.isEmpty()) exportMetrics(p);
-  });
+  addExportActions(menu, this, [this](const QString& p) { return exportTruth(p); },
+                   [this](const QString& p) { return exportMetrics(p); });
 }
 
 nlohmann::json TrunkWorkbench::provenance() const {
-  std::vector<std::string> inputs;
-  for (const QString& f : {framePath_, doc_->sidecarPath()})
-    if (!f.isEmpty() && QFileInfo::exists(f)) inputs.push_back(f.toStdString());
-  return orchard::exportProvenance(inputs, model_->params(), "trunks");
+  return frameProvenance(framePath_, *doc_, model_->params(), "trunks");
 }
 
 bool TrunkWorkbench::exportTruth(const QString& path) {
-  try {
-    orchard::exportFrameTruth(doc_->truth(), provenance(), path.toStdString());
-  } catch (const orchard::Error& e) {
-    emit failed(QString::fromStdString(e.what()));
-    return false;
-  }
-  return true;
+  const QString error = exportTruthFile(*doc_, provenance(), path);
+  if (!error.isEmpty()) emit failed(error);
+  return error.isEmpty();
 }
 
 bool TrunkWorkbench::exportMetrics(const QString& path) {
@@ -164,14 +150,9 @@ bool TrunkWorkbench::exportMetrics(const QString& path) {
     m.sections.emplace_back(tr("Sweep").toStdString(),
                             tr("Values of %1 and their scores: %2").arg(sweep_->sweptKey(), csv).toStdString());
   }
-  const auto figure = [&](const QString& caption, const QString& suffix, const QImage& image) {
-    const QString name = info.completeBaseName() + suffix;
-    if (!image.isNull() && image.save(info.dir().filePath(name), "PNG"))
-      m.figures.emplace_back(caption.toStdString(), name.toStdString());
-  };
-  figure(tr("Polar image with coins, candidates and ground truth"), "_polar.png", polar_->grab().toImage());
-  figure(tr("Top-down view with detections and ground truth"), "_topdown.png", topDown_->grab().toImage());
-  if (!cloud_->isPlaceholder()) figure(tr("3D view"), "_3d.png", cloud_->grabImage());
+  addFigure(m, path, tr("Polar image with coins, candidates and ground truth"), "_polar.png", polar_->grab().toImage());
+  addFigure(m, path, tr("Top-down view with detections and ground truth"), "_topdown.png", topDown_->grab().toImage());
+  if (!cloud_->isPlaceholder()) addFigure(m, path, tr("3D view"), "_3d.png", cloud_->grabImage());
   try {
     orchard::writeMetrics(m, path.toStdString());
   } catch (const orchard::Error& e) {

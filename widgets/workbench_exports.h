@@ -1,0 +1,40 @@
+#pragma once
+// What every workbench's File > Export does the same way: the two menu
+// entries, the provenance of the open frame, the ground-truth file, and
+// screenshots saved beside a metrics report.
+#include <QImage>
+#include <QString>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "eval/metrics_export.h"
+#include "framework/params.h"
+
+class QMenu;
+class QObject;
+
+namespace orchard::gui {
+
+class AnnotationDocument;
+
+// "Ground truth (JSON or CSV)..." and "Metrics report (...)...": each asks for
+// a file name and calls its function with it.
+void addExportActions(QMenu* menu, QObject* context, const std::function<bool(const QString&)>& exportTruth,
+                      const std::function<bool(const QString&)>& exportMetrics);
+
+// exportProvenance of the open frame and its sidecar (those that exist).
+nlohmann::json frameProvenance(const QString& framePath, const AnnotationDocument& doc, const orchard::ParamSet& params,
+                               const std::string& pipeline);
+
+// The document's truth as JSON (loads back) or CSV with provenance. Returns
+// the error message, empty on success.
+QString exportTruthFile(const AnnotationDocument& doc, const nlohmann::json& provenance, const QString& path);
+
+// Saves `image` as REPORT_STEM + suffix beside the report and lists it as a
+// figure (path relative to the report); nothing when the image is empty or
+// cannot be written.
+void addFigure(orchard::MetricsExport& m, const QString& reportPath, const QString& caption, const QString& suffix,
+               const QImage& image);
+
+}  // namespace orchard::gui
