@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "framework/rng.h"
+#include "synth/smooth_field.h"
 
 namespace orchard {
 
@@ -24,31 +25,6 @@ enum : std::uint64_t { kTextureStream = 21, kColourNoiseStream = 22, kDepthStrea
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Hit codes in the z-buffer besides primitive indices.
 constexpr int kHitNone = -1, kHitGround = -2, kHitBack = -3;
-
-// Smooth unit-variance noise over the image: normals on a coarse lattice,
-// interpolated bilinearly and renormalised by the weights' norm so every pixel
-// has variance 1 (as in sensor_effects.cpp).
-class SmoothField {
- public:
-  SmoothField(int w, int h, int step, Rng rng) : step_(step), gw_(w / step + 2), gh_(h / step + 2) {
-    nodes_.resize(static_cast<std::size_t>(gw_) * gh_);
-    for (double& n : nodes_) n = rng.normal();
-  }
-  double at(int u, int v) const {
-    const double fx = (u + 0.5) / step_, fy = (v + 0.5) / step_;
-    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-    const double ax = fx - ix, ay = fy - iy;
-    const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-    const double* r0 = &nodes_[static_cast<std::size_t>(iy) * gw_ + ix];
-    const double* r1 = r0 + gw_;
-    const double s = w[0] * r0[0] + w[1] * r0[1] + w[2] * r1[0] + w[3] * r1[1];
-    return s / std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + w[3] * w[3]);
-  }
-
- private:
-  int step_, gw_, gh_;
-  std::vector<double> nodes_;
-};
 
 struct Camera {
   CameraIntrinsics K;

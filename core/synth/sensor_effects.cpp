@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "framework/rng.h"
+#include "synth/smooth_field.h"
 
 namespace orchard::synth {
 
@@ -21,33 +22,6 @@ enum : std::uint64_t {
   kDropStream = 3,
   kBlobStream = 4,
   kFieldStream = 5
-};
-
-// Smooth unit-variance noise over the image: normals on a coarse lattice,
-// interpolated bilinearly and divided by the interpolation's own standard
-// deviation (sqrt of the summed squared weights) so every pixel has variance 1.
-class SmoothField {
- public:
-  SmoothField(int w, int h, Rng rng) : step_(std::max(4, w / 64)) {
-    gw_ = w / step_ + 2;
-    gh_ = h / step_ + 2;
-    nodes_.resize(static_cast<std::size_t>(gw_) * gh_);
-    for (double& n : nodes_) n = rng.normal();
-  }
-  double at(int u, int v) const {
-    const double fx = (u + 0.5) / step_, fy = (v + 0.5) / step_;
-    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-    const double ax = fx - ix, ay = fy - iy;
-    const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-    const double* r0 = &nodes_[static_cast<std::size_t>(iy) * gw_ + ix];
-    const double* r1 = r0 + gw_;
-    const double s = w[0] * r0[0] + w[1] * r0[1] + w[2] * r1[0] + w[3] * r1[1];
-    return s / std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + w[3] * w[3]);
-  }
-
- private:
-  int step_, gw_ = 0, gh_ = 0;
-  std::vector<double> nodes_;
 };
 
 }  // namespace
@@ -120,7 +94,7 @@ void applyStereoEffects(RangeImage& img, const VirtualCamera& cam, std::uint64_t
     }
   }
 
-  const SmoothField field(W, H, Rng::stream(seed, kFieldStream));
+  const SmoothField field(W, H, std::max(4, W / 64), Rng::stream(seed, kFieldStream));
   const double rho = std::clamp(cam.correlatedNoise, 0.0, 1.0);
   const double white = std::sqrt(1 - rho), smooth = std::sqrt(rho);
   for (int v = 0; v < H; ++v) {
