@@ -22,12 +22,6 @@ namespace {
 
 nlohmann::json evaluationObject(const AppleEvaluation& e) { return nlohmann::json::parse(appleEvaluationJson(e)); }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 }  // namespace
 
 nlohmann::json AppleBatchResult::toJson() const {
@@ -51,22 +45,10 @@ AppleBatchResult runAppleBatch(const std::vector<AppleBatchInput>& inputs, const
   for (const auto& in : inputs) {
     AppleFrame frame;
     in.frame.applyTo(frame);
-    std::vector<RunReport> runs;
-    for (int r = 0; r < std::max(1, repeat); ++r) {
-      frame.cache.inputChanged();
-      runs.push_back(pipeline.run(params, frame, cancel));
-    }
-    RunReport summary = runs.back();
-    for (std::size_t s = 0; s < summary.stages.size(); ++s) {
-      std::vector<double> ms;
-      for (const auto& run : runs) ms.push_back(run.stages[s].ms);
-      summary.stages[s].ms = median(ms);
-    }
-    std::vector<double> totals;
-    for (const auto& run : runs) totals.push_back(run.totalMs());
-    AppleFrameOutcome outcome{in.name, appleResultsJson(frame, summary), std::nullopt};
-    outcome.results["timings_ms"]["total"] = median(totals);  // median of totals, not sum of medians
-    outcome.results["repeat"] = std::max(1, repeat);
+    const RepeatedRun timed = pipeline.runRepeated(params, frame, repeat, cancel);
+    AppleFrameOutcome outcome{in.name, appleResultsJson(frame, timed.report), std::nullopt};
+    outcome.results["timings_ms"]["total"] = timed.medianTotalMs;
+    outcome.results["repeat"] = timed.repeat;
     if (in.truth) {
       AppleEvalOptions o = evalOptions;
       o.exhaustiveTruth = evalOptions.exhaustiveTruth && in.truthExhaustive;

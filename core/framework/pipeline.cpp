@@ -1,6 +1,8 @@
 #include "framework/pipeline.h"
 
+#include <algorithm>
 #include <cstring>
+#include <limits>
 
 #include "framework/errors.h"
 
@@ -21,6 +23,13 @@ std::uint64_t hashCombine(std::uint64_t seed, std::uint64_t value) {
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
+}
+
+double medianOf(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::uint64_t hashDouble(double v) {

@@ -79,6 +79,16 @@ struct RunReport {
 
 std::uint64_t hashCombine(std::uint64_t seed, std::uint64_t value);
 std::uint64_t hashDouble(double v);
+double medianOf(std::vector<double> values);  // NaN when empty
+
+// Timing a pipeline: the last of several whole runs, with each stage's time
+// replaced by its median over the runs, and the median of the runs' totals
+// (not the sum of the medians).
+struct RepeatedRun {
+  RunReport report;
+  double medianTotalMs = 0;
+  int repeat = 1;
+};
 
 template <class Frame>
 class Pipeline {
@@ -96,6 +106,27 @@ class Pipeline {
   const std::vector<StageDef<Frame>>& stages() const { return stages_; }
   const ParamSpecList& paramSpecs() const { return specs_; }
   ParamSet defaultParams() const { return ParamSet(specs_); }
+
+  // Runs the whole pipeline `repeat` (>= 1) times, each from scratch.
+  RepeatedRun runRepeated(const ParamSet& params, Frame& frame, int repeat, const CancelToken& cancel = {}) const {
+    RepeatedRun out;
+    out.repeat = repeat < 1 ? 1 : repeat;
+    std::vector<RunReport> runs;
+    for (int r = 0; r < out.repeat; ++r) {
+      frame.cache.inputChanged();
+      runs.push_back(run(params, frame, cancel));
+    }
+    out.report = runs.back();
+    std::vector<double> totals;
+    for (const auto& r : runs) totals.push_back(r.totalMs());
+    for (std::size_t s = 0; s < out.report.stages.size(); ++s) {
+      std::vector<double> ms;
+      for (const auto& r : runs) ms.push_back(r.stages[s].ms);
+      out.report.stages[s].ms = medianOf(ms);
+    }
+    out.medianTotalMs = medianOf(totals);
+    return out;
+  }
 
   // Index of the stage that owns a parameter (the first stage a change re-runs).
   int stageOf(const std::string& key) const {

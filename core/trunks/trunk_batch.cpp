@@ -19,12 +19,6 @@ namespace {
 
 nlohmann::json evaluationObject(const TrunkEvaluation& e) { return nlohmann::json::parse(evaluationJson(e)); }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 }  // namespace
 
 nlohmann::json TrunkBatchResult::toJson() const {
@@ -47,22 +41,10 @@ TrunkBatchResult runTrunkBatch(const std::vector<TrunkBatchInput>& inputs, const
   for (const auto& in : inputs) {
     TrunkFrame frame;
     frame.setCloud(in.cloud);
-    std::vector<RunReport> runs;
-    for (int r = 0; r < std::max(1, repeat); ++r) {
-      frame.cache.inputChanged();
-      runs.push_back(pipeline.run(params, frame, cancel));
-    }
-    RunReport summary = runs.back();
-    for (std::size_t s = 0; s < summary.stages.size(); ++s) {
-      std::vector<double> ms;
-      for (const auto& run : runs) ms.push_back(run.stages[s].ms);
-      summary.stages[s].ms = median(ms);
-    }
-    std::vector<double> totals;
-    for (const auto& run : runs) totals.push_back(run.totalMs());
-    TrunkFrameOutcome outcome{in.name, trunkResultsJson(frame, summary), std::nullopt};
-    outcome.results["timings_ms"]["total"] = median(totals);  // median of totals, not sum of medians
-    outcome.results["repeat"] = std::max(1, repeat);
+    const RepeatedRun timed = pipeline.runRepeated(params, frame, repeat, cancel);
+    TrunkFrameOutcome outcome{in.name, trunkResultsJson(frame, timed.report), std::nullopt};
+    outcome.results["timings_ms"]["total"] = timed.medianTotalMs;
+    outcome.results["repeat"] = timed.repeat;
     if (in.truth) {
       outcome.evaluation = evaluateTrunks(acceptedTrunks(frame), *in.truth, evalOptions);
       if (out.total) out.total->accumulate(*outcome.evaluation);

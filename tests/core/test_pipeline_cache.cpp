@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "framework/errors.h"
 #include "framework/pipeline.h"
 
@@ -91,4 +93,24 @@ TEST(PipelineCache, StageCannotReadADownstreamParameter) {
                           {"b", "B", {ParamSpec::integer("pb", "pb", 1, 0, 9, "", "h")}, [](StageContext&, F&) {}}});
   F f;
   EXPECT_THROW(bad.run(bad.defaultParams(), f), ParamError);
+}
+
+// Timing runs (`--repeat`, benchmarks' batches): every repeat runs every
+// stage from scratch, and the report carries medians.
+TEST(PipelineCache, RepeatedRunsRecomputeEverythingAndReportMedians) {
+  const auto pipeline = makePipeline();
+  const ParamSet p = pipeline.defaultParams();
+  CountingFrame f;
+  pipeline.run(p, f);  // a warm cache must not be reused by timing runs
+  const RepeatedRun r = pipeline.runRepeated(p, f, 3);
+  EXPECT_EQ(r.repeat, 3);
+  EXPECT_EQ(f.runsA, 4);
+  EXPECT_EQ(f.runsC, 4);
+  EXPECT_EQ(r.report.firstRecomputed, 0);
+  ASSERT_EQ(r.report.stages.size(), 3u);
+  EXPECT_GE(r.medianTotalMs, 0.0);
+  EXPECT_EQ(pipeline.runRepeated(p, f, 0).repeat, 1);  // at least once
+  EXPECT_DOUBLE_EQ(medianOf({3, 1, 2}), 2);
+  EXPECT_DOUBLE_EQ(medianOf({4, 1, 2, 3}), 2.5);
+  EXPECT_TRUE(std::isnan(medianOf({})));
 }
