@@ -1,6 +1,8 @@
 // The CLI binary end to end: synthesize, run, evaluate, and fail clearly.
 #include <gtest/gtest.h>
 
+#include "../cli_run.h"
+
 #include <algorithm>
 #include <array>
 #include <sys/wait.h>
@@ -13,20 +15,8 @@
 #ifdef ORCHARD_CLI
 namespace {
 
-struct CliRun {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-CliRun cli(const std::string& args) {
-  const std::string cmd = std::string(ORCHARD_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using orchard::testing::CliRun;
+CliRun cli(const std::string& args) { return orchard::testing::runCli(ORCHARD_CLI, args); }
 
 std::string tmp(const std::string& name) { return ::testing::TempDir() + "/cli_" + name; }
 

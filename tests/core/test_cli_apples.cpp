@@ -11,25 +11,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sys/wait.h>
 
+#include "../cli_run.h"
 #include "apple_scene.h"
 
 #ifdef ORCHARD_CLI
 namespace {
 
-struct AppleCliRun {
-  int status;
-  std::string output;
-};
-
-AppleCliRun appleCli(const std::string& args) {
-  const std::string cmd = std::string(ORCHARD_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using AppleCliRun = orchard::testing::CliRun;
+AppleCliRun appleCli(const std::string& args) { return orchard::testing::runCli(ORCHARD_CLI, args); }
 
 // DIR/scene_C.png, scene_D_depth_u16.png, intrinsics.json, scene_C.truth.json.
 std::string writeFrame(const std::string& name) {

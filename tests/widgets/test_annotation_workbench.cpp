@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "test_app.h"
+#include "../cli_run.h"
 
 #include <QAction>
 #include <QFile>
@@ -84,13 +85,9 @@ QAction* actionFor(QMenu& menu, const QKeySequence& key) {
 
 #ifdef ORCHARD_CLI
 std::string cli(const std::string& args, int* status) {
-  FILE* pipe = popen((std::string(ORCHARD_CLI) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int st = pipe ? pclose(pipe) : -1;
-  *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return out;
+  const auto run = orchard::testing::runCli(ORCHARD_CLI, args);
+  *status = run.status;
+  return run.output;
 }
 #endif
 

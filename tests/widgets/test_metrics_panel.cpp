@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "test_app.h"
+#include "test_scenes.h"
 
 #include <QListWidget>
 #include <QSignalSpy>
@@ -29,22 +30,7 @@ using orchard::gui::testing::ensureApp;
 
 constexpr int kTimeoutMs = 120000;
 
-const std::vector<trunks::TrunkBatchInput>& dataset() {
-  static const auto inputs = [] {
-    std::vector<trunks::TrunkBatchInput> v;
-    for (std::uint64_t seed : {3u, 4u}) {
-      OrchardSceneOptions o;
-      o.seed = seed;
-      o.camera.width = 640;
-      o.camera.height = 360;
-      SyntheticFrame f = renderOrchard(o);
-      v.push_back(
-          {"seed" + std::to_string(seed), std::make_shared<const PointCloud>(std::move(f.cloud)), f.truth});
-    }
-    return v;
-  }();
-  return inputs;
-}
+const std::vector<trunks::TrunkBatchInput>& dataset() { return orchard::gui::testing::smallDataset(); }
 
 int totalRow(const MetricsPanel& p, Section s) { return p.bandCount(s) - 1; }
 
