@@ -46,11 +46,7 @@ constexpr double kRejectedMatch = 0.01;  // m, as the image view
 
 }  // namespace
 
-AppleWorkbench::AppleWorkbench() {
-  const auto& pipeline = apples::applePipeline();
-  model_ = new ParamModel(pipeline.defaultParams(), "apples", this);
-  model_->setUndoStack(&undo_);
-  doc_ = new AnnotationDocument(&undo_, this);
+AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(apples::applePipeline().defaultParams(), "apples") {
   image_ = new AppleImageView;
   cloud_ = new CloudView;
   auto* split = new QSplitter(Qt::Horizontal);
@@ -86,17 +82,13 @@ AppleWorkbench::AppleWorkbench() {
   connect(image_, &AppleImageView::detectionSelected, this, &AppleWorkbench::selectDetection);
   connect(image_, &AppleImageView::addRequested, this, &AppleWorkbench::addAppleAt);
   connect(doc_, &AnnotationDocument::changed, this, &AppleWorkbench::showTruth);
-  connect(doc_, &AnnotationDocument::error, this, &AppleWorkbench::failed);
-  connect(doc_, &AnnotationDocument::recovered, this, &AppleWorkbench::failed);
   connect(model_, &ParamModel::changed, this, [this] { runner_.requestRun(model_->params()); });
-  connect(model_, &ParamModel::error, this, &AppleWorkbench::failed);
   connect(&runner_, &AppleRunner::finished, this, &AppleWorkbench::showRun);
   connect(&runner_, &AppleRunner::failed, this, &AppleWorkbench::failed);
 }
 
 // The window parents (and deletes) the views it took; the others are ours.
 AppleWorkbench::~AppleWorkbench() {
-  doc_->commit();
   if (!views_->parent()) delete views_;
   if (!details_->parent()) delete details_;
 }
@@ -132,10 +124,9 @@ LoadedFrame AppleWorkbench::demoFrame() {
 
 void AppleWorkbench::setFrame(const LoadedFrame& f) {
   haveFrame_ = true;
-  framePath_ = f.path;
   selectedTruth_ = selectedDetection_ = -1;
   image_->setSelectedTruth(-1);
-  doc_->open(QFileInfo::exists(f.path) ? f.path : QString(), f.truthPath, f.truth);  // commits the previous frame
+  openAnnotations(f);  // commits the previous frame
   if (f.rgbd) runner_.setRgbd(f.rgbd);
   else if (f.cloud) runner_.setCloud(f.cloud);
   else {
@@ -145,7 +136,6 @@ void AppleWorkbench::setFrame(const LoadedFrame& f) {
   runner_.runNow(model_->params());
 }
 
-bool AppleWorkbench::commitAnnotations() { return doc_->commit(); }
 
 void AppleWorkbench::showRun(AppleSnapshotPtr s) {
   snapshot_ = s;

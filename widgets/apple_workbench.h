@@ -10,7 +10,7 @@
 #include <QUndoStack>
 
 #include "apple_runner.h"
-#include "workbench.h"
+#include "annotated_workbench.h"
 
 class QTabWidget;
 class QTableWidget;
@@ -22,7 +22,7 @@ class AnnotationDocument;
 class AppleImageView;
 class CloudView;
 
-class AppleWorkbench : public PipelineWorkbench {
+class AppleWorkbench : public AnnotatedWorkbench {
   Q_OBJECT
 
  public:
@@ -30,7 +30,6 @@ class AppleWorkbench : public PipelineWorkbench {
   ~AppleWorkbench() override;
   QString name() const override { return "apples"; }
   QString title() const override { return tr("Red and bicoloured apples in RGB-D (Biosystems Eng. 2016)"); }
-  ParamModel* model() override { return model_; }
   std::vector<ParamGroup> paramGroups() const override;
   QWidget* mainView() override { return views_; }
   QWidget* detailView() override;
@@ -40,9 +39,6 @@ class AppleWorkbench : public PipelineWorkbench {
   void setDemoMode(bool) override {}
   void demoTick() override {}
   void populateAnnotateMenu(QMenu* menu) override;
-  void populateExportMenu(QMenu* menu) override;
-  QUndoStack* undoStack() override { return &undo_; }
-  bool commitAnnotations() override;
   void setFrames(const QStringList& paths) override { frames_ = paths; }
   nlohmann::json viewState() const override;
   void restoreViewState(const nlohmann::json& state) override;
@@ -74,10 +70,8 @@ class AppleWorkbench : public PipelineWorkbench {
   QTableWidget* table() const { return table_; }
   QTextBrowser* metricsView() const { return metrics_; }
   AppleRunner& runner() { return runner_; }
-  AnnotationDocument* annotations() const { return doc_; }
   AppleSnapshotPtr lastSnapshot() const { return snapshot_; }
-  bool exportTruth(const QString& path);
-  bool exportMetrics(const QString& path);
+  bool exportMetrics(const QString& path) override;
 
  private:
   void showRun(AppleSnapshotPtr snapshot);
@@ -86,12 +80,9 @@ class AppleWorkbench : public PipelineWorkbench {
   void showCloud();
   void showSpheres();
   void fillTable();
-  nlohmann::json provenance() const;
   std::string evaluationMarkdown(std::string* csv, nlohmann::json* json) const;
   bool eventFilter(QObject* watched, QEvent* event) override;
 
-  QUndoStack undo_;  // before model_ and doc_, which push onto it
-  ParamModel* model_ = nullptr;
   AppleRunner runner_;
   QWidget* views_ = nullptr;  // splitter: image | 3D; the window parents it
   AppleImageView* image_ = nullptr;
@@ -99,11 +90,8 @@ class AppleWorkbench : public PipelineWorkbench {
   QTabWidget* details_ = nullptr;
   QTableWidget* table_ = nullptr;
   QTextBrowser* metrics_ = nullptr;
-  AnnotationDocument* doc_ = nullptr;
   AppleSnapshotPtr snapshot_;
   std::shared_ptr<const orchard::PointCloud> shownCloud_;  // the one the 3D view has
-  QString framePath_;
-  QStringList frames_;
   int selectedTruth_ = -1, selectedDetection_ = -1;
   double defaultDiameter_ = 0.075;  // m: a typical dessert apple (the paper's fruit: 60-90 mm)
   bool stageColours_ = true;

@@ -97,26 +97,8 @@ void AppleWorkbench::populateAnnotateMenu(QMenu* menu) {
     }
     doc_->replaceTruth(t, tr("Accept all apple detections"));
   });
-  menu->addSeparator();
-  menu->addAction(tr("&Save annotations"), QKeySequence::Save, this, [this] { doc_->commit(); });
-  QAction* help = menu->addAction(tr("Image: double-click a fruit to add an apple (centre from the depth); click an "
-                                     "apple or a detection to select it; drag to pan, wheel to zoom"));
-  help->setEnabled(false);
-}
-
-void AppleWorkbench::populateExportMenu(QMenu* menu) {
-  addExportActions(menu, this, [this](const QString& p) { return exportTruth(p); },
-                   [this](const QString& p) { return exportMetrics(p); });
-}
-
-nlohmann::json AppleWorkbench::provenance() const {
-  return frameProvenance(framePath_, *doc_, model_->params(), "apples");
-}
-
-bool AppleWorkbench::exportTruth(const QString& path) {
-  const QString error = exportTruthFile(*doc_, provenance(), path);
-  if (!error.isEmpty()) emit failed(error);
-  return error.isEmpty();
+  addSaveAndHelp(menu, tr("Image: double-click a fruit to add an apple (centre from the depth); click an apple or a "
+                          "detection to select it; drag to pan, wheel to zoom"));
 }
 
 bool AppleWorkbench::exportMetrics(const QString& path) {

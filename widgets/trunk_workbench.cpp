@@ -19,11 +19,7 @@
 
 namespace orchard::gui {
 
-TrunkWorkbench::TrunkWorkbench() {
-  const auto& pipeline = trunks::trunkPipeline();
-  model_ = new ParamModel(pipeline.defaultParams(), "trunks", this);
-  model_->setUndoStack(&undo_);
-  doc_ = new AnnotationDocument(&undo_, this);
+TrunkWorkbench::TrunkWorkbench() : AnnotatedWorkbench(trunks::trunkPipeline().defaultParams(), "trunks") {
   tool_ = new AnnotationTool(doc_, this);
   polar_ = new PolarView;
   topDown_ = new TopDownView;
@@ -51,8 +47,6 @@ TrunkWorkbench::TrunkWorkbench() {
   topDown_->setAnnotationTool(tool_);
   connect(cloud_, &CloudView::annotateAt, tool_, &AnnotationTool::addAt);
   connect(doc_, &AnnotationDocument::changed, this, &TrunkWorkbench::showTruth);
-  connect(doc_, &AnnotationDocument::error, this, &TrunkWorkbench::failed);
-  connect(doc_, &AnnotationDocument::recovered, this, &TrunkWorkbench::failed);
   connect(tool_, &AnnotationTool::selectionChanged, this, [this](int i) {
     polar_->setSelectedTruth(i);
     topDown_->setSelectedTruth(i);
@@ -60,7 +54,6 @@ TrunkWorkbench::TrunkWorkbench() {
 
   // Parameter edits re-run (debounced) from the stage that owns the key.
   connect(model_, &ParamModel::changed, this, [this] { runner_.requestRun(model_->params()); });
-  connect(model_, &ParamModel::error, this, &TrunkWorkbench::failed);
   connect(&runner_, &TrunkRunner::finished, this, &TrunkWorkbench::showRun);
   connect(&runner_, &TrunkRunner::failed, this, &TrunkWorkbench::failed);
 }
@@ -68,7 +61,6 @@ TrunkWorkbench::TrunkWorkbench() {
 // The views are handed to the window, which parents (and deletes) them; the
 // ones it did not take are ours.
 TrunkWorkbench::~TrunkWorkbench() {
-  doc_->commit();
   if (!views_->parent()) delete views_;
   if (!details_->parent()) delete details_;
 }
@@ -90,15 +82,13 @@ LoadedFrame TrunkWorkbench::demoFrame() {
 }
 
 void TrunkWorkbench::setFrame(const LoadedFrame& f) {
-  framePath_ = f.path;
   tool_->selectTruth(-1);
   metrics_->resetFrameBaseline();
-  doc_->open(QFileInfo::exists(f.path) ? f.path : QString(), f.truthPath, f.truth);  // commits the previous frame
+  openAnnotations(f);  // commits the previous frame
   runner_.setFrame(f.cloud);
   runner_.runNow(model_->params());
 }
 
-bool TrunkWorkbench::commitAnnotations() { return doc_->commit(); }
 
 
 void TrunkWorkbench::showTruth() {

@@ -6,7 +6,7 @@
 
 #include "pipeline_runner.h"
 #include "trunks/trunk_batch.h"
-#include "workbench.h"
+#include "annotated_workbench.h"
 
 class QTabWidget;
 
@@ -24,7 +24,7 @@ class PolarView;
 class SelectionLink;
 class TopDownView;
 
-class TrunkWorkbench : public PipelineWorkbench {
+class TrunkWorkbench : public AnnotatedWorkbench {
   Q_OBJECT
 
  public:
@@ -32,7 +32,6 @@ class TrunkWorkbench : public PipelineWorkbench {
   ~TrunkWorkbench() override;
   QString name() const override { return "trunks"; }
   QString title() const override { return tr("Trunks from shadows (Durand-Petiteville et al., RA-L 2018)"); }
-  ParamModel* model() override { return model_; }
   std::vector<ParamGroup> paramGroups() const override;
   QWidget* mainView() override { return views_; }
   QWidget* detailView() override;
@@ -42,9 +41,6 @@ class TrunkWorkbench : public PipelineWorkbench {
   void setDemoMode(bool on) override;
   void demoTick() override;
   void populateAnnotateMenu(QMenu* menu) override;
-  void populateExportMenu(QMenu* menu) override;
-  QUndoStack* undoStack() override { return &undo_; }
-  bool commitAnnotations() override;
   void setFrames(const QStringList& paths) override;
   nlohmann::json viewState() const override;
   void restoreViewState(const nlohmann::json& state) override;
@@ -55,7 +51,6 @@ class TrunkWorkbench : public PipelineWorkbench {
   DetectionTable* table() const { return table_; }
   TopDownView* topDownView() const { return topDown_; }
   TrunkRunner& runner() { return runner_; }
-  AnnotationDocument* annotations() const { return doc_; }
   AnnotationTool* annotationTool() const { return tool_; }
   SelectionLink* selection() const { return link_; }
   TrunkSnapshotPtr lastSnapshot() const { return snapshot_; }
@@ -63,14 +58,11 @@ class TrunkWorkbench : public PipelineWorkbench {
   SweepPanel* sweepPanel() const { return sweep_; }
   DatasetScorer* scorer() const { return scorer_; }
   int datasetFrameCount() const { return static_cast<int>(datasetPaths_.size()); }
-  // Exports (menu entries call these after asking for a file name).
-  bool exportTruth(const QString& path);
-  bool exportMetrics(const QString& path);
+  bool exportMetrics(const QString& path) override;
 
  private:
   void showRun(TrunkSnapshotPtr snapshot, const orchard::RunReport& report);
   void showTruth();
-  nlohmann::json provenance() const;
   // trunk_workbench_scoring.cpp: live metrics of the frame and the dataset.
   void wireScoring();
   void loadDataset(const QStringList& paths);
@@ -80,8 +72,6 @@ class TrunkWorkbench : public PipelineWorkbench {
   void jumpTo(double x, double y, bool missed, int index);
   int currentDatasetIndex() const;
 
-  QUndoStack undo_;  // before model_ and doc_, which push onto it
-  ParamModel* model_ = nullptr;
   TrunkRunner runner_;
   QWidget* views_ = nullptr;  // owns the polar, top-down and 3D views (a splitter)
   QTabWidget* views2d_ = nullptr;
@@ -91,11 +81,8 @@ class TrunkWorkbench : public PipelineWorkbench {
   DetectionTable* table_ = nullptr;
   QTabWidget* details_ = nullptr;  // detections, history (and metrics, sweeps)
   SelectionLink* link_ = nullptr;
-  AnnotationDocument* doc_ = nullptr;
   AnnotationTool* tool_ = nullptr;
   TrunkSnapshotPtr snapshot_;
-  QString framePath_;
-  QStringList frames_;
   MetricsPanel* metrics_ = nullptr;
   SweepPanel* sweep_ = nullptr;
   DatasetScorer* scorer_ = nullptr;

@@ -92,26 +92,8 @@ void TrunkWorkbench::populateAnnotateMenu(QMenu* menu) {
         t.trunks.push_back({d.x, d.y, d.diameter > 0 ? d.diameter : tool_->defaultDiameter(), true});
     doc_->replaceTruth(t, tr("Accept all accepted detections"));
   });
-  menu->addSeparator();
-  menu->addAction(tr("&Save annotations"), QKeySequence::Save, this, [this] { doc_->commit(); });
-  QAction* help = menu->addAction(tr("Double-click: add a trunk, or accept the detection there; drag a trunk to "
-                                     "move it; Shift+click in 3D: add a trunk"));
-  help->setEnabled(false);
-}
-
-void TrunkWorkbench::populateExportMenu(QMenu* menu) {
-  addExportActions(menu, this, [this](const QString& p) { return exportTruth(p); },
-                   [this](const QString& p) { return exportMetrics(p); });
-}
-
-nlohmann::json TrunkWorkbench::provenance() const {
-  return frameProvenance(framePath_, *doc_, model_->params(), "trunks");
-}
-
-bool TrunkWorkbench::exportTruth(const QString& path) {
-  const QString error = exportTruthFile(*doc_, provenance(), path);
-  if (!error.isEmpty()) emit failed(error);
-  return error.isEmpty();
+  addSaveAndHelp(menu, tr("Double-click: add a trunk, or accept the detection there; drag a trunk to move it; "
+                          "Shift+click in 3D: add a trunk"));
 }
 
 bool TrunkWorkbench::exportMetrics(const QString& path) {
