@@ -6,7 +6,7 @@
 
 #include "annotation_document.h"
 #include "param_model.h"
-#include "workbench_exports.h"
+#include "workbench_actions.h"
 
 namespace orchard::gui {
 

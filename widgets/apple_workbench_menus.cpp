@@ -1,7 +1,6 @@
 // The apple workbench's menus, exports and view state (the views, the run
 // display and the annotation edits are in apple_workbench.cpp).
 #include <QAction>
-#include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
 #include <QSignalBlocker>
@@ -15,7 +14,7 @@
 #include "eval/metrics_export.h"
 #include "framework/errors.h"
 #include "param_model.h"
-#include "workbench_exports.h"
+#include "workbench_actions.h"
 
 namespace orchard::gui {
 
@@ -36,19 +35,11 @@ void AppleWorkbench::populateViewMenu(QMenu* view) {
   QMenu* colour = view->addMenu(tr("3D &colour"));
   colour->addAction(tr("By &stage (all, P_d, P_r, clusters)"), this, [this] { setStageColours(true); });
   colour->addAction(tr("By &RGB"), this, [this] { setStageColours(false); });
-  QMenu* camera = view->addMenu(tr("3D ca&mera"));
-  camera->addAction(tr("Se&nsor"), QKeySequence(Qt::Key_V), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Sensor); });
-  camera->addAction(tr("&Top"), QKeySequence(Qt::Key_T), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Top); });
-  camera->addAction(tr("&Side"), QKeySequence(Qt::Key_S), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Side); });
-  for (double size : {1.0, 2.0, 4.0})
-    view->addAction(tr("3D point size %1").arg(size), this, [this, size] { cloud_->setPointSize(size); });
+  addCloudViewActions(view, cloud_, this);
   view->addSeparator();
-  const auto save = [this](const QImage& image) {
-    const QString p = QFileDialog::getSaveFileName(nullptr, tr("Save as PNG"), {}, tr("PNG images (*.png)"));
-    if (!p.isEmpty() && !image.save(p, "PNG")) emit failed(tr("cannot write %1").arg(p));
-  };
-  view->addAction(tr("Save &image view as PNG..."), this, [this, save] { save(image_->grab().toImage()); });
-  view->addAction(tr("Save 3D &view as PNG..."), this, [this, save] { save(cloud_->grabImage()); });
+  const auto error = [this](const QString& m) { emit failed(m); };
+  addSaveImageAction(view, tr("Save &image view as PNG..."), this, [this] { return image_->grab().toImage(); }, error);
+  addSaveImageAction(view, tr("Save 3D &view as PNG..."), this, [this] { return cloud_->grabImage(); }, error);
 }
 
 void AppleWorkbench::populateAnnotateMenu(QMenu* menu) {

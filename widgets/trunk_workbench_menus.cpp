@@ -1,7 +1,6 @@
 // The trunk workbench's menus, exports and view state (the views and the run
 // display are in trunk_workbench.cpp).
 #include <QAction>
-#include <QFileDialog>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -24,7 +23,7 @@
 #include "top_down_view.h"
 #include "trunk_workbench.h"
 #include "trunks/trunk_batch.h"
-#include "workbench_exports.h"
+#include "workbench_actions.h"
 
 namespace orchard::gui {
 
@@ -58,19 +57,12 @@ void TrunkWorkbench::populateViewMenu(QMenu* view) {
   colour->addAction(tr("By &height"), this, [this] { cloud_->setColorMode(CloudView::ColorMode::Height); });
   colour->addAction(tr("By &stage (ground inliers)"), this, [this] { cloud_->setColorMode(CloudView::ColorMode::Stage); });
   colour->addAction(tr("By &RGB"), this, [this] { cloud_->setColorMode(CloudView::ColorMode::Rgb); });
-  QMenu* camera = view->addMenu(tr("3D ca&mera"));
-  camera->addAction(tr("&Top"), QKeySequence(Qt::Key_T), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Top); });
-  camera->addAction(tr("&Side"), QKeySequence(Qt::Key_S), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Side); });
-  camera->addAction(tr("Se&nsor"), QKeySequence(Qt::Key_V), this, [this] { cloud_->setCameraPreset(CloudView::CameraPreset::Sensor); });
-  for (double size : {1.0, 2.0, 4.0})
-    view->addAction(tr("3D point size %1").arg(size), this, [this, size] { cloud_->setPointSize(size); });
+  addCloudViewActions(view, cloud_, this);
   view->addSeparator();
-  const auto save = [this](const QImage& image) {
-    const QString p = QFileDialog::getSaveFileName(nullptr, tr("Save as PNG"), {}, tr("PNG images (*.png)"));
-    if (!p.isEmpty() && !image.save(p, "PNG")) emit failed(tr("cannot write %1").arg(p));
-  };
-  view->addAction(tr("Save &polar view as PNG..."), this, [this, save] { save(polar_->grab().toImage()); });
-  view->addAction(tr("Save 3D &view as PNG..."), this, [this, save] { save(cloud_->grabImage()); });
+  const auto error = [this](const QString& m) { emit failed(m); };
+  addSaveImageAction(view, tr("Save &polar view as PNG..."), this, [this] { return polar_->grab().toImage(); }, error);
+  addSaveImageAction(view, tr("Save &top-down view as PNG..."), this, [this] { return topDown_->grab().toImage(); }, error);
+  addSaveImageAction(view, tr("Save 3D &view as PNG..."), this, [this] { return cloud_->grabImage(); }, error);
 }
 
 void TrunkWorkbench::populateAnnotateMenu(QMenu* menu) {

@@ -143,29 +143,20 @@ nlohmann::json appleResultsJson(const AppleFrame& f, const RunReport& report) {
   for (const auto& c : f.circles)
     circles.push_back({{"u", c.u}, {"v", c.v}, {"radius", c.radius}, {"cluster", c.cluster}, {"votes", c.votes},
                        {"in_image", c.inImage}});
-  nlohmann::json stagesJ = nlohmann::json::array();
-  nlohmann::json timings = nlohmann::json::object();
-  for (const auto& s : report.stages) {
-    nlohmann::json counts = nlohmann::json::object();
-    for (const auto& [k, v] : s.counts) counts[k] = v;
-    stagesJ.push_back({{"id", s.id}, {"label", s.label}, {"ms", s.ms}, {"reused", s.reused}, {"counts", counts}});
-    timings[s.id] = s.ms;
-  }
-  timings["total"] = report.totalMs();
   nlohmann::json intr = nullptr;
   if (f.intrinsics) {
     const auto& k = *f.intrinsics;
     intr = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width}, {"height", k.height},
             {"estimated_from_cloud", !f.rgbd}};
   }
-  return {{"apples", apples},
-          {"circles", circles},
-          {"counts",
-           {{"P_d", f.distanceKept.size()}, {"P_r", f.colorKept.size()}, {"clusters", f.clusters.size()},
-            {"apple_clusters", f.appleClusters.size()}, {"apples", f.apples.size()}}},
-          {"intrinsics", intr},
-          {"stages", stagesJ},
-          {"timings_ms", timings}};
+  nlohmann::json out = {{"apples", apples},
+                        {"circles", circles},
+                        {"counts",
+                         {{"P_d", f.distanceKept.size()}, {"P_r", f.colorKept.size()}, {"clusters", f.clusters.size()},
+                          {"apple_clusters", f.appleClusters.size()}, {"apples", f.apples.size()}}},
+                        {"intrinsics", intr}};
+  addRunReportJson(report, out);
+  return out;
 }
 
 }  // namespace orchard::apples

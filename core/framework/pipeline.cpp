@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 #include "framework/errors.h"
 
@@ -23,6 +24,20 @@ std::uint64_t hashCombine(std::uint64_t seed, std::uint64_t value) {
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
+}
+
+void addRunReportJson(const RunReport& report, nlohmann::json& results) {
+  nlohmann::json stages = nlohmann::json::array();
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& s : report.stages) {
+    nlohmann::json counts = nlohmann::json::object();
+    for (const auto& [k, v] : s.counts) counts[k] = v;
+    stages.push_back({{"id", s.id}, {"label", s.label}, {"ms", s.ms}, {"reused", s.reused}, {"counts", counts}});
+    timings[s.id] = s.ms;
+  }
+  timings["total"] = report.totalMs();
+  results["stages"] = std::move(stages);
+  results["timings_ms"] = std::move(timings);
 }
 
 double medianOf(std::vector<double> v) {

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "framework/cancel.h"
 #include "framework/params.h"
 #include "framework/stage_report.h"
@@ -80,6 +82,10 @@ struct RunReport {
 std::uint64_t hashCombine(std::uint64_t seed, std::uint64_t value);
 std::uint64_t hashDouble(double v);
 double medianOf(std::vector<double> values);  // NaN when empty
+
+// A run's stages for results files: adds "stages" [{id, label, ms, reused,
+// counts}] and "timings_ms" {id: ms, ..., "total"} to `results`.
+void addRunReportJson(const RunReport& report, nlohmann::json& results);
 
 // Timing a pipeline: the last of several whole runs, with each stage's time
 // replaced by its median over the runs, and the median of the runs' totals

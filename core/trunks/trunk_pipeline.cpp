@@ -126,20 +126,11 @@ nlohmann::json trunkResultsJson(const TrunkFrame& f, const RunReport& report) {
     dets.push_back({{"x", d.x}, {"y", d.y}, {"range", d.range}, {"bearing_deg", d.bearingDeg},
                     {"diameter", d.diameter}, {"score", d.score}, {"raw_score", d.rawScore},
                     {"accepted", d.accepted}, {"coins", d.coins}, {"trunk_points", d.trunkPoints}, {"row", d.row}, {"col", d.col}});
-  nlohmann::json stagesJ = nlohmann::json::array();
-  nlohmann::json timings = nlohmann::json::object();
-  for (const auto& s : report.stages) {
-    nlohmann::json counts = nlohmann::json::object();
-    for (const auto& [k, v] : s.counts) counts[k] = v;
-    stagesJ.push_back({{"id", s.id}, {"label", s.label}, {"ms", s.ms}, {"reused", s.reused}, {"counts", counts}});
-    timings[s.id] = s.ms;
-  }
-  timings["total"] = report.totalMs();
   const auto& n = f.plane.normal;
-  return {{"detections", dets},
-          {"ground_plane", {{"normal", {n.x(), n.y(), n.z()}}, {"d", f.plane.d}, {"rms", f.plane.rms}}},
-          {"stages", stagesJ},
-          {"timings_ms", timings}};
+  nlohmann::json out = {{"detections", dets},
+                        {"ground_plane", {{"normal", {n.x(), n.y(), n.z()}}, {"d", f.plane.d}, {"rms", f.plane.rms}}}};
+  addRunReportJson(report, out);
+  return out;
 }
 
 }  // namespace orchard::trunks

@@ -1,7 +1,8 @@
 #pragma once
-// What every workbench's File > Export does the same way: the two menu
-// entries, the provenance of the open frame, the ground-truth file, and
-// screenshots saved beside a metrics report.
+// What every workbench's menus do the same way: File > Export's two entries,
+// the provenance of the open frame, the ground-truth file, screenshots saved
+// beside a metrics report, and the View menu's 3D camera, point size and
+// "save view as PNG" entries.
 #include <QImage>
 #include <QString>
 #include <functional>
@@ -17,6 +18,13 @@ class QObject;
 namespace orchard::gui {
 
 class AnnotationDocument;
+class CloudView;
+
+// 3D camera presets (T top, S side, V sensor) and point sizes.
+void addCloudViewActions(QMenu* view, CloudView* cloud, QObject* context);
+// "Save ... as PNG...": asks for a file and writes grab(); onError gets the message.
+void addSaveImageAction(QMenu* menu, const QString& text, QObject* context, const std::function<QImage()>& grab,
+                        const std::function<void(const QString&)>& onError);
 
 // "Ground truth (JSON or CSV)..." and "Metrics report (...)...": each asks for
 // a file name and calls its function with it.

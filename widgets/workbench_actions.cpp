@@ -1,4 +1,4 @@
-#include "workbench_exports.h"
+#include "workbench_actions.h"
 
 #include <QDir>
 #include <QFileDialog>
@@ -6,6 +6,7 @@
 #include <QMenu>
 
 #include "annotation_document.h"
+#include "cloud_view.h"
 #include "framework/errors.h"
 
 namespace orchard::gui {
@@ -21,6 +22,27 @@ void addExportActions(QMenu* menu, QObject* context, const std::function<bool(co
     const QString p = QFileDialog::getSaveFileName(nullptr, QObject::tr("Export metrics"), {},
                                                    QObject::tr("Reports (*.html *.md *.json *.csv)"));
     if (!p.isEmpty()) exportMetrics(p);
+  });
+}
+
+void addCloudViewActions(QMenu* view, CloudView* cloud, QObject* context) {
+  QMenu* camera = view->addMenu(QObject::tr("3D ca&mera"));
+  camera->addAction(QObject::tr("&Top"), QKeySequence(Qt::Key_T), context,
+                    [cloud] { cloud->setCameraPreset(CloudView::CameraPreset::Top); });
+  camera->addAction(QObject::tr("&Side"), QKeySequence(Qt::Key_S), context,
+                    [cloud] { cloud->setCameraPreset(CloudView::CameraPreset::Side); });
+  camera->addAction(QObject::tr("Se&nsor"), QKeySequence(Qt::Key_V), context,
+                    [cloud] { cloud->setCameraPreset(CloudView::CameraPreset::Sensor); });
+  for (double size : {1.0, 2.0, 4.0})
+    view->addAction(QObject::tr("3D point size %1").arg(size), context, [cloud, size] { cloud->setPointSize(size); });
+}
+
+void addSaveImageAction(QMenu* menu, const QString& text, QObject* context, const std::function<QImage()>& grab,
+                        const std::function<void(const QString&)>& onError) {
+  menu->addAction(text, context, [grab, onError] {
+    const QString p = QFileDialog::getSaveFileName(nullptr, QObject::tr("Save as PNG"), {},
+                                                   QObject::tr("PNG images (*.png)"));
+    if (!p.isEmpty() && !grab().save(p, "PNG")) onError(QObject::tr("cannot write %1").arg(p));
   });
 }
 
