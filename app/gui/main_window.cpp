@@ -20,6 +20,7 @@
 #include <QUndoStack>
 #include <nlohmann/json.hpp>
 
+#include "annotation/dataset.h"
 #include "annotation/session.h"
 #include "session_io.h"
 #include "cloud_loader.h"
@@ -223,6 +224,17 @@ bool MainWindow::openSession(const QString& path) {
 }
 
 void MainWindow::loadFrame(const QString& path) {
+  // A frame only another pipeline reads (a colour image while the trunks are
+  // shown) switches to that pipeline, which then loads it.
+  const std::string file = path.toStdString();
+  if (!orchard::isFrameFile(active().name().toStdString(), file)) {
+    for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i)
+      if (orchard::isFrameFile(workbenches_[static_cast<std::size_t>(i)]->name().toStdString(), file)) {
+        activate(i);
+        if (frames_->currentPath() == path) return;  // activate() loaded it
+        break;
+      }
+  }
   // Off the GUI thread; a progress dialog with cancel appears if it is slow.
   loader_->load(path);
   progress_->setLabelText(tr("Loading %1 ...").arg(QFileInfo(path).fileName()));
