@@ -47,6 +47,10 @@ constexpr double kRejectedMatch = 0.01;  // m, as the image view
 }  // namespace
 
 AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(apples::applePipeline().defaultParams(), "apples") {
+  datasetDebounce_ = new QTimer(this);
+  datasetDebounce_->setSingleShot(true);
+  datasetDebounce_->setInterval(300);  // a slider drag scores the dataset once, at the end
+  connect(datasetDebounce_, &QTimer::timeout, this, &AppleWorkbench::scoreDataset);
   image_ = new AppleImageView;
   cloud_ = new CloudView;
   auto* split = new QSplitter(Qt::Horizontal);
@@ -82,13 +86,17 @@ AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(apples::applePipeline().de
   connect(image_, &AppleImageView::detectionSelected, this, &AppleWorkbench::selectDetection);
   connect(image_, &AppleImageView::addRequested, this, &AppleWorkbench::addAppleAt);
   connect(doc_, &AnnotationDocument::changed, this, &AppleWorkbench::showTruth);
-  connect(model_, &ParamModel::changed, this, [this] { runner_.requestRun(model_->params()); });
+  connect(model_, &ParamModel::changed, this, [this] {
+    runner_.requestRun(model_->params());
+    datasetDebounce_->start();
+  });
   connect(&runner_, &AppleRunner::finished, this, &AppleWorkbench::showRun);
   connect(&runner_, &AppleRunner::failed, this, &AppleWorkbench::failed);
 }
 
 // The window parents (and deletes) the views it took; the others are ours.
 AppleWorkbench::~AppleWorkbench() {
+  datasetCancel_.cancel();
   if (!views_->parent()) delete views_;
   if (!details_->parent()) delete details_;
 }
@@ -265,6 +273,7 @@ void AppleWorkbench::showMetrics() {
     text += tr("\n\nThis frame has no ground truth: double-click a fruit to add an apple, or select a detection "
                "and press G to accept it.");
   if (!doc_->truth().exhaustive) text += tr("\n\nThe truth labels only some fruits: unmatched detections are unlabelled, FPR undefined.");
+  if (!datasetText_.isEmpty()) text += "\n\n" + datasetText_;
   metrics_->setMarkdown(text);
 }
 

@@ -7,7 +7,11 @@
 // depth under the click), select one to change its diameter or delete it,
 // accept or reject a detection. Edits and parameter changes share one undo
 // stack; edits autosave and are committed to the frame's sidecar.
+#include <QTimer>
 #include <QUndoStack>
+
+#include "apples/apple_batch.h"
+#include "framework/cancel.h"
 
 #include "apple_runner.h"
 #include "annotated_workbench.h"
@@ -39,7 +43,7 @@ class AppleWorkbench : public AnnotatedWorkbench {
   void setDemoMode(bool) override {}
   void demoTick() override {}
   void populateAnnotateMenu(QMenu* menu) override;
-  void setFrames(const QStringList& paths) override { frames_ = paths; }
+  void setFrames(const QStringList& paths) override;  // apple_workbench_dataset.cpp
   nlohmann::json viewState() const override;
   void restoreViewState(const nlohmann::json& state) override;
 
@@ -82,6 +86,15 @@ class AppleWorkbench : public AnnotatedWorkbench {
   void fillTable();
   std::string evaluationMarkdown(std::string* csv, nlohmann::json* json) const;
   bool eventFilter(QObject* watched, QEvent* event) override;
+  // apple_workbench_dataset.cpp: the whole frame list scored in the background.
+  void scoreDataset();
+  void showDatasetScore(quint64 generation, const QString& markdown);
+
+  std::vector<orchard::apples::AppleBatchInput> dataset_;  // the frames, loaded
+  quint64 datasetGeneration_ = 0;
+  orchard::CancelToken datasetCancel_;
+  QTimer* datasetDebounce_ = nullptr;
+  QString datasetText_;  // the dataset's tables, under the frame's
 
   AppleRunner runner_;
   QWidget* views_ = nullptr;  // splitter: image | 3D; the window parents it

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "test_app.h"
+#include "../cli_run.h"
 
 #include <QAction>
 #include <QMenu>
@@ -417,3 +418,37 @@ TEST(AppleWorkbench, TruthCompletenessIsAnUndoableAnnotation) {
   EXPECT_TRUE(doc->truth().exhaustive);
   EXPECT_TRUE(every->isChecked());  // the check box follows the document
 }
+
+#ifdef ORCHARD_CLI
+// The frame list is scored as a dataset in the background, under the frame's
+// own tables, and follows parameter changes.
+TEST(AppleWorkbench, DatasetMetricsFollowTheFrameListAndParameters) {
+  ensureApp();
+  const std::string dir = ::testing::TempDir() + "/apple_wb_dataset";
+  std::filesystem::remove_all(dir);
+  QStringList frames;
+  for (int seed : {1, 2}) {
+    const auto r = orchard::testing::runCli(
+        ORCHARD_CLI, "synth apples --seed " + std::to_string(seed) + " --name t" + std::to_string(seed) + " --out " + dir);
+    ASSERT_EQ(r.status, 0) << r.output;
+    frames << QString::fromStdString(dir + "/t" + std::to_string(seed) + "_C.png");
+  }
+  AppleWorkbench wb;
+  openDemo(wb);
+  wb.setFrames(frames);
+  // The dataset's part of the Metrics tab (the frame's own tables come first).
+  const auto datasetText = [&wb] {
+    const QString all = wb.metricsView()->toPlainText();
+    const int at = all.indexOf("Whole dataset");
+    return at < 0 ? QString() : all.mid(at);
+  };
+  const auto waitFor = [&](const QString& needle) {
+    for (int i = 0; i < 6000 && !datasetText().contains(needle); ++i) QTest::qWait(10);
+    return datasetText().contains(needle);
+  };
+  ASSERT_TRUE(waitFor("Whole dataset (2 of 2 frames annotated)")) << wb.metricsView()->toPlainText().toStdString();
+  EXPECT_FALSE(datasetText().contains("Detections: 0;")) << datasetText().toStdString();
+  ASSERT_TRUE(wb.model()->set("min_cluster", 1000000));  // nothing is big enough: no apple anywhere
+  ASSERT_TRUE(waitFor("Detections: 0;")) << datasetText().toStdString();
+}
+#endif
