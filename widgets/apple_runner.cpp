@@ -66,33 +66,16 @@ void AppleWorker::run(quint64 generation, orchard::ParamSet params, orchard::Can
 
 // ---------------------------------------------------------------------------
 
-AppleRunner::AppleRunner(QObject* parent) : QObject(parent) {
+AppleRunner::AppleRunner(QObject* parent) : RunScheduler(QStringLiteral("apple-pipeline"), parent) {
   qRegisterMetaType<AppleSnapshotPtr>();
-  debounce_.setSingleShot(true);
-  debounce_.setInterval(120);  // as TrunkRunner: skips drag steps, still feels live
-  connect(&debounce_, &QTimer::timeout, this, &AppleRunner::dispatch);
   worker_ = new AppleWorker;
-  worker_->moveToThread(&thread_);
-  connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
   connect(worker_, &AppleWorker::done, this, &AppleRunner::onDone);
-  connect(worker_, &AppleWorker::failed, this, &AppleRunner::onFailed);
-  connect(worker_, &AppleWorker::cancelled, this, &AppleRunner::onCancelled);
-  thread_.setObjectName(QStringLiteral("apple-pipeline"));
-  thread_.start();
-}
-
-AppleRunner::~AppleRunner() {
-  cancel();
-  thread_.quit();
-  thread_.wait();
+  connect(worker_, &AppleWorker::failed, this, &AppleRunner::onWorkerFailed);
+  connect(worker_, &AppleWorker::cancelled, this, &AppleRunner::onWorkerCancelled);
+  adoptWorker(worker_);
 }
 
 int AppleRunner::workerRunsCompleted() const { return worker_->completed.load(); }
-
-void AppleRunner::supersede() {
-  ++generation_;
-  token_.cancel();
-}
 
 void AppleRunner::setRgbd(std::shared_ptr<const orchard::RgbdFrame> frame) {
   supersede();
@@ -108,59 +91,16 @@ void AppleRunner::setCloud(std::shared_ptr<const orchard::PointCloud> cloud) {
       worker_, [w, cloud = std::move(cloud)]() mutable { w->setCloud(std::move(cloud)); }, Qt::QueuedConnection);
 }
 
-void AppleRunner::requestRun(const orchard::ParamSet& params) {
-  supersede();
-  pending_ = params;
-  debounce_.start();
-}
-
-void AppleRunner::runNow(const orchard::ParamSet& params) {
-  supersede();
-  pending_ = params;
-  debounce_.stop();
-  dispatch();
-}
-
-void AppleRunner::cancel() {
-  supersede();
-  debounce_.stop();
-}
-
-void AppleRunner::dispatch() {
-  token_ = orchard::CancelToken();  // the superseded run keeps its cancelled token
-  const quint64 generation = generation_;
-  ++runCount_;
-  ++inFlight_;
-  emit started(generation);
+void AppleRunner::dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) {
   AppleWorker* w = worker_;
   QMetaObject::invokeMethod(
-      worker_, [w, generation, params = pending_, token = token_] { w->run(generation, params, token); },
-      Qt::QueuedConnection);
+      worker_, [w, generation, params, token] { w->run(generation, params, token); }, Qt::QueuedConnection);
 }
 
 void AppleRunner::onDone(quint64 generation, AppleSnapshotPtr snapshot) {
-  --inFlight_;
-  if (generation != generation_) {
-    ++discardedCount_;
-    return;
-  }
-  ++finishedCount_;
+  if (!accept(generation)) return;
   last_ = snapshot;
   emit finished(std::move(snapshot));
-}
-
-void AppleRunner::onFailed(quint64 generation, const QString& message) {
-  --inFlight_;
-  if (generation != generation_) {
-    ++discardedCount_;
-    return;
-  }
-  emit failed(message);
-}
-
-void AppleRunner::onCancelled(quint64) {
-  --inFlight_;
-  ++discardedCount_;
 }
 
 }  // namespace orchard::gui

@@ -24,6 +24,7 @@
 #include "framework/cancel.h"
 #include "framework/params.h"
 #include "framework/pipeline.h"
+#include "run_scheduler.h"
 
 namespace orchard::gui {
 
@@ -53,52 +54,28 @@ using AppleSnapshotPtr = std::shared_ptr<const AppleSnapshot>;
 
 class AppleWorker;
 
-class AppleRunner : public QObject {
+class AppleRunner : public RunScheduler {
   Q_OBJECT
 
  public:
   explicit AppleRunner(QObject* parent = nullptr);
-  ~AppleRunner() override;  // cancels and joins the worker thread
 
   // A new input invalidates every stage and makes any running result stale.
   void setRgbd(std::shared_ptr<const orchard::RgbdFrame> frame);
   void setCloud(std::shared_ptr<const orchard::PointCloud> cloud);
-  void requestRun(const orchard::ParamSet& params);  // debounced
-  void runNow(const orchard::ParamSet& params);       // still supersedes older runs
-  void cancel();
 
-  void setDebounceMs(int ms) { debounce_.setInterval(ms); }
-  int debounceMs() const { return debounce_.interval(); }
-
-  int runCount() const { return runCount_; }
-  int finishedCount() const { return finishedCount_; }
-  int discardedCount() const { return discardedCount_; }
   int workerRunsCompleted() const;  // thread-safe
-  std::uint64_t generation() const { return generation_; }
-  bool busy() const { return inFlight_ > 0 || debounce_.isActive(); }
   int lastFirstRecomputed() const { return last_ ? last_->report.firstRecomputed : -1; }
   AppleSnapshotPtr lastSnapshot() const { return last_; }
 
  signals:
-  void started(quint64 generation);
   void finished(std::shared_ptr<const orchard::gui::AppleSnapshot> snapshot);
-  void failed(const QString& message);
 
  private:
-  void dispatch();
+  void dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) override;
   void onDone(quint64 generation, AppleSnapshotPtr snapshot);
-  void onFailed(quint64 generation, const QString& message);
-  void onCancelled(quint64 generation);
-  void supersede();
 
-  QThread thread_;
   AppleWorker* worker_ = nullptr;
-  QTimer debounce_;
-  orchard::ParamSet pending_;
-  orchard::CancelToken token_;
-  std::uint64_t generation_ = 0;
-  int inFlight_ = 0;
-  int runCount_ = 0, finishedCount_ = 0, discardedCount_ = 0;
   AppleSnapshotPtr last_;
 };
 

@@ -54,37 +54,18 @@ void TrunkWorker::run(quint64 generation, orchard::ParamSet params, orchard::Can
 
 // ---------------------------------------------------------------------------
 
-TrunkRunner::TrunkRunner(QObject* parent) : QObject(parent) {
+TrunkRunner::TrunkRunner(QObject* parent) : RunScheduler(QStringLiteral("trunk-pipeline"), parent) {
   qRegisterMetaType<TrunkSnapshotPtr>();
   qRegisterMetaType<orchard::RunReport>();
-  debounce_.setSingleShot(true);
-  debounce_.setInterval(120);  // long enough to skip drag steps, short enough to feel live
-  connect(&debounce_, &QTimer::timeout, this, &TrunkRunner::dispatch);
-
   worker_ = new TrunkWorker;
-  worker_->moveToThread(&thread_);
-  // The worker is deleted in its own thread once the thread's loop ends.
-  connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
   // Cross-thread connections are queued: results arrive in the GUI thread.
   connect(worker_, &TrunkWorker::done, this, &TrunkRunner::onDone);
-  connect(worker_, &TrunkWorker::failed, this, &TrunkRunner::onFailed);
-  connect(worker_, &TrunkWorker::cancelled, this, &TrunkRunner::onCancelled);
-  thread_.setObjectName(QStringLiteral("trunk-pipeline"));
-  thread_.start();
-}
-
-TrunkRunner::~TrunkRunner() {
-  cancel();  // a long stage notices at its next check() and unwinds
-  thread_.quit();
-  thread_.wait();
+  connect(worker_, &TrunkWorker::failed, this, &TrunkRunner::onWorkerFailed);
+  connect(worker_, &TrunkWorker::cancelled, this, &TrunkRunner::onWorkerCancelled);
+  adoptWorker(worker_);
 }
 
 int TrunkRunner::workerRunsCompleted() const { return worker_->completed.load(); }
-
-void TrunkRunner::supersede() {
-  ++generation_;
-  token_.cancel();
-}
 
 void TrunkRunner::setFrame(std::shared_ptr<const orchard::PointCloud> cloud) {
   supersede();
@@ -94,60 +75,17 @@ void TrunkRunner::setFrame(std::shared_ptr<const orchard::PointCloud> cloud) {
       Qt::QueuedConnection);
 }
 
-void TrunkRunner::requestRun(const orchard::ParamSet& params) {
-  supersede();
-  pending_ = params;
-  debounce_.start();  // restarts: only the last request of a drag runs
-}
-
-void TrunkRunner::runNow(const orchard::ParamSet& params) {
-  supersede();
-  pending_ = params;
-  debounce_.stop();
-  dispatch();
-}
-
-void TrunkRunner::cancel() {
-  supersede();
-  debounce_.stop();
-}
-
-void TrunkRunner::dispatch() {
-  token_ = orchard::CancelToken();  // the superseded run keeps its cancelled token
-  const quint64 generation = generation_;
-  ++runCount_;
-  ++inFlight_;
-  emit started(generation);
+void TrunkRunner::dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) {
   TrunkWorker* w = worker_;
   QMetaObject::invokeMethod(
-      worker_, [w, generation, params = pending_, token = token_] { w->run(generation, params, token); },
-      Qt::QueuedConnection);
+      worker_, [w, generation, params, token] { w->run(generation, params, token); }, Qt::QueuedConnection);
 }
 
 void TrunkRunner::onDone(quint64 generation, TrunkSnapshotPtr snapshot, orchard::RunReport report) {
-  --inFlight_;
-  if (generation != generation_) {  // a newer request exists: this result is stale
-    ++discardedCount_;
-    return;
-  }
-  ++finishedCount_;
+  if (!accept(generation)) return;
   lastReport_ = report;
   last_ = snapshot;
   emit finished(std::move(snapshot), std::move(report));
-}
-
-void TrunkRunner::onFailed(quint64 generation, const QString& message) {
-  --inFlight_;
-  if (generation != generation_) {
-    ++discardedCount_;
-    return;
-  }
-  emit failed(message);
-}
-
-void TrunkRunner::onCancelled(quint64) {
-  --inFlight_;
-  ++discardedCount_;
 }
 
 }  // namespace orchard::gui

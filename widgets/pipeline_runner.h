@@ -20,6 +20,7 @@
 #include "framework/cancel.h"
 #include "framework/params.h"
 #include "framework/pipeline.h"
+#include "run_scheduler.h"
 #include "trunks/trunk_pipeline.h"
 
 namespace orchard::gui {
@@ -46,58 +47,31 @@ using TrunkSnapshotPtr = std::shared_ptr<const TrunkFrameSnapshot>;
 
 class TrunkWorker;
 
-class TrunkRunner : public QObject {
+class TrunkRunner : public RunScheduler {
   Q_OBJECT
 
  public:
   explicit TrunkRunner(QObject* parent = nullptr);
-  ~TrunkRunner() override;  // cancels and joins the worker thread
 
   // A new input invalidates every stage and makes any running result stale.
   void setFrame(std::shared_ptr<const orchard::PointCloud> cloud);
-  // Debounced: the run starts debounceMs() after the last request.
-  void requestRun(const orchard::ParamSet& params);
-  // Starts now (loading a file, pressing "Run"); still supersedes older runs.
-  void runNow(const orchard::ParamSet& params);
-  void cancel();  // the running and pending requests are dropped
 
-  void setDebounceMs(int ms) { debounce_.setInterval(ms); }
-  int debounceMs() const { return debounce_.interval(); }
-
-  // For tests and the status bar.
-  int runCount() const { return runCount_; }            // runs handed to the worker
-  int finishedCount() const { return finishedCount_; }  // results delivered by finished()
-  int discardedCount() const { return discardedCount_; }  // stale or cancelled results dropped
   // Pipeline runs the worker completed, stale ones included. Thread-safe: a
   // test can wait for a run to finish without delivering its result.
   int workerRunsCompleted() const;
-  std::uint64_t generation() const { return generation_; }
-  bool busy() const { return inFlight_ > 0 || debounce_.isActive(); }
   const orchard::RunReport& lastReport() const { return lastReport_; }
   int lastFirstRecomputed() const { return lastReport_.firstRecomputed; }
   TrunkSnapshotPtr lastSnapshot() const { return last_; }
 
  signals:
-  void started(quint64 generation);
   void finished(std::shared_ptr<const orchard::gui::TrunkFrameSnapshot> snapshot,
                 orchard::RunReport report);
-  void failed(const QString& message);  // a stage threw (bad input, no ground plane...)
 
  private:
-  void dispatch();
+  void dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) override;
   void onDone(quint64 generation, TrunkSnapshotPtr snapshot, orchard::RunReport report);
-  void onFailed(quint64 generation, const QString& message);
-  void onCancelled(quint64 generation);
-  void supersede();  // a newer request exists: cancel the running one
 
-  QThread thread_;
   TrunkWorker* worker_ = nullptr;
-  QTimer debounce_;
-  orchard::ParamSet pending_;
-  orchard::CancelToken token_;
-  std::uint64_t generation_ = 0;
-  int inFlight_ = 0;
-  int runCount_ = 0, finishedCount_ = 0, discardedCount_ = 0;
   orchard::RunReport lastReport_;
   TrunkSnapshotPtr last_;
 };
