@@ -358,7 +358,7 @@ TEST_F(TruthFiles, SessionRoundTripResolvesPathsAgainstTheSessionFile) {
 
 TEST_F(TruthFiles, CorruptOrNewerSessionIsRefusedAndLeftAlone) {
   const std::string p = path("s.orchardlab");
-  for (const std::string text : {std::string(R"({"schema_version":9,"pipeline":"trunks","frames":[]})"),
+  for (const std::string& text : {std::string(R"({"schema_version":9,"pipeline":"trunks","frames":[]})"),
                                  std::string(R"({"schema_version":1,"pipeline":"trunks","frames":["a"],"current":4})"),
                                  std::string(R"({"schema_version":1,"pipeline":"trunks","frames":[3]})"),
                                  std::string("{\"schema_version\":1,")}) {

@@ -49,7 +49,9 @@ TEST(Sampling, ExactSizeDeterministicAndSkipsMissingPoints) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_TRUE(std::isfinite(a[i].x()));
     EXPECT_EQ(a[i], b[i]);
-    if (i) EXPECT_LT(a[i - 1].x(), a[i].x());  // cloud order, no duplicates
+    if (i) {
+      EXPECT_LT(a[i - 1].x(), a[i].x());  // cloud order, no duplicates
+    }
     mean += a[i].x();
   }
   EXPECT_NEAR(mean / a.size(), 5000, 250);  // uniform over the cloud

@@ -239,7 +239,9 @@ TEST(TreeSelection, ObjectEndingInsideTheTrunkZoneIsNoTrunk) {
   sp.tO = 10;
   const Selection bin = runStages(shadowWithObject(-10, 5.0, 5.2, 0.75), sp);
   for (const auto& d : bin.detections)
-    if (std::fabs(d.bearingDeg + 10) < 2) EXPECT_FALSE(d.accepted) << d.range;
+    if (std::fabs(d.bearingDeg + 10) < 2) {
+      EXPECT_FALSE(d.accepted) << d.range;
+    }
   const Selection trunk = runStages(shadowWithObject(-10, 5.0, 5.2, 2.0), sp);
   ASSERT_NE(near(trunk, -10), nullptr);
   EXPECT_TRUE(near(trunk, -10)->accepted);

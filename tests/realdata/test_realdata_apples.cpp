@@ -70,7 +70,9 @@ TEST(RealDataApples, ReferenceBallsChooseTheFocalLength) {
       std::printf("%s %s (%.0f mm): %.1f mm at f = 1040, %.1f mm at f = 917\n", stem, t.id.c_str(), 1000 * t.diameter,
                   1000 * d1040, 1000 * d917);
       EXPECT_LT(std::fabs(d1040 / t.diameter - 1), 0.10) << t.id;
-      if (t.diameter > 0.1) EXPECT_GT(d917 / t.diameter - 1, 0.10) << t.id;
+      if (t.diameter > 0.1) {
+        EXPECT_GT(d917 / t.diameter - 1, 0.10) << t.id;
+      }
     }
     EXPECT_EQ(balls, 2);
   }

@@ -74,5 +74,7 @@ TEST(RealDataReobserve, SameSeedSameView) {
   const PointCloud b = reobserveCloud(world, westPose(), cam, 7);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i)
-    if (a.points[i].allFinite()) EXPECT_EQ(a.points[i], b.points[i]);
+    if (a.points[i].allFinite()) {
+      EXPECT_EQ(a.points[i], b.points[i]);
+    }
 }

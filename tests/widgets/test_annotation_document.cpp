@@ -139,7 +139,7 @@ TEST_F(Annotation, AutosaveLeftByACrashIsRecovered) {
 }
 
 TEST_F(Annotation, CorruptOrNewerSidecarIsReadOnlyAndNeverWritten) {
-  for (const std::string text : {std::string("{\"schema_version\": 2, \"trunks\": ["),
+  for (const std::string& text : {std::string("{\"schema_version\": 2, \"trunks\": ["),
                                  std::string(R"({"schema_version": 99, "trunks": []})")}) {
     std::ofstream(sidecar("bad").toStdString(), std::ios::binary) << text;
     QUndoStack stack;
