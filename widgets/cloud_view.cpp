@@ -1,12 +1,6 @@
 #include "cloud_view.h"
 
 #include <QGuiApplication>
-#include <QLabel>
-#include <QStackedLayout>
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <string>
 
 #include <pcl/point_types.h>
 #include <pcl/visualization/pcl_visualizer.h>
@@ -15,112 +9,11 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
-#include <vtkRenderer.h>
-#include <vtkSmartPointer.h>
 #include <vtkTransform.h>
 
-#include "vtk_gl_widget.h"
+#include "cloud_view_impl.h"
 
 namespace orchard::gui {
-
-namespace {
-
-// Detections carry a diameter but no height; a cylinder up to a typical
-// first fork reads as a trunk without hiding the canopy points above it.
-constexpr double kTrunkHeight = 1.2;
-constexpr double kMarkerHeight = kTrunkHeight + 0.25;
-constexpr double kPickSlackPx = 6;
-
-// Drawn a little wider than the estimated trunk: a cylinder of the trunk's own
-// size sits inside the trunk's points and is hidden by them.
-double drawnRadius(const trunks::TrunkDetection& det) { return std::max(det.diameter / 2, 0.03) + 0.05; }
-const std::string kCloudId = "cloud";
-
-std::string detectionId(int i) { return "detection_" + std::to_string(i); }
-std::string truthId(int i) { return "truth_" + std::to_string(i); }
-std::string truthStemId(int i) { return "truth_stem_" + std::to_string(i); }
-std::string sphereId(int i) { return "sphere_" + std::to_string(i); }
-
-std::uint32_t packRgb(int r, int g, int b) {
-  return (static_cast<std::uint32_t>(r) << 16) | (static_cast<std::uint32_t>(g) << 8) | static_cast<std::uint32_t>(b);
-}
-
-// A perceptually ordered ramp (dark blue, cyan, green, yellow, red) so that
-// height steps of a few centimetres near the ground stay visible.
-std::uint32_t rampColor(float t) {
-  static const float stops[5][3] = {{30, 60, 170}, {40, 180, 220}, {90, 200, 80}, {240, 220, 60}, {220, 60, 40}};
-  t = std::clamp(t, 0.0f, 1.0f) * 4.0f;
-  const int i = std::min(3, static_cast<int>(t));
-  const float f = t - static_cast<float>(i);
-  const auto mix = [&](int c) { return static_cast<int>(stops[i][c] + f * (stops[i + 1][c] - stops[i][c])); };
-  return packRgb(mix(0), mix(1), mix(2));
-}
-
-}  // namespace
-
-struct CloudView::Impl {
-  QStackedLayout* stack = nullptr;
-  QLabel* placeholder = nullptr;
-  QString placeholderWhy;
-  VtkGlWidget* gl = nullptr;  // null where the platform has no OpenGL
-  vtkSmartPointer<vtkRenderer> renderer;
-  std::unique_ptr<pcl::visualization::PCLVisualizer> viz;
-  bool cloudAdded = false;
-
-  // The drawn data, kept so colour modes and presets need no new frame.
-  std::vector<Eigen::Vector3f> points;  // finite points, ground frame
-  std::vector<std::uint8_t> isGround;   // per point: in XYZ_P
-  std::vector<std::uint32_t> rgb;       // per point, when the cloud has colour
-  Eigen::Vector3f sensor = Eigen::Vector3f::Zero();  // sensor origin, ground frame
-  std::vector<trunks::TrunkDetection> detections;
-  int shownDetections = 0;
-  FrameTruth truth;
-  int shownTruth = 0;
-  std::vector<std::uint32_t> source;  // per drawn point: its index in the cloud given to setCloud
-  std::size_t inputSize = 0;          // points of that cloud, finite or not
-  std::vector<std::uint32_t> custom;  // setPointColors, per drawn point; empty: the colour mode
-  Eigen::Isometry3f fromInput = Eigen::Isometry3f::Identity();
-  std::vector<CloudView::SphereMark> spheres;
-  int shownSpheres = 0;
-
-  ColorMode mode = ColorMode::Height;
-  double pointSize = 2;
-  int highlight = -1;
-  bool cameraPlaced = false;
-
-  std::vector<std::uint32_t> colors() const {
-    if (!custom.empty() && custom.size() == points.size()) return custom;
-    std::vector<std::uint32_t> out(points.size());
-    if (mode == ColorMode::Rgb && rgb.size() == points.size()) return rgb;
-    if (mode == ColorMode::Stage) {
-      for (std::size_t i = 0; i < points.size(); ++i)
-        out[i] = isGround[i] ? packRgb(205, 150, 80) : packRgb(120, 135, 155);
-      return out;
-    }
-    // Height: the 2nd..98th percentile range, so a few flying pixels or a
-    // tall canopy do not flatten the colours of everything else.
-    if (points.empty()) return out;
-    std::vector<float> z;
-    const std::size_t step = std::max<std::size_t>(1, points.size() / 20000);
-    for (std::size_t i = 0; i < points.size(); i += step) z.push_back(points[i].z());
-    const auto at = [&z](double q) {
-      auto it = z.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(z.size() - 1));
-      std::nth_element(z.begin(), it, z.end());
-      return *it;
-    };
-    const float lo = at(0.02);
-    const float hi = std::max(at(0.98), lo + 0.5f);
-    for (std::size_t i = 0; i < points.size(); ++i) out[i] = rampColor((points[i].z() - lo) / (hi - lo));
-    return out;
-  }
-
-  void detectionColor(int i, double rgbOut[3]) const {
-    const bool accepted = detections[static_cast<std::size_t>(i)].accepted;
-    const double hl[3] = {1.0, 0.85, 0.1}, ok[3] = {0.2, 0.85, 0.3}, no[3] = {0.9, 0.2, 0.2};
-    const double* c = i == highlight ? hl : accepted ? ok : no;
-    std::copy(c, c + 3, rgbOut);
-  }
-};
 
 CloudView::CloudView(QWidget* parent) : QWidget(parent), d_(std::make_unique<Impl>()) {
   d_->stack = new QStackedLayout(this);
@@ -460,86 +353,6 @@ void CloudView::applyHighlight(int previous) {
     d_->viz->setShapeRenderingProperties(pcl::visualization::PCL_VISUALIZER_COLOR, rgb[0], rgb[1], rgb[2],
                                          detectionId(i));
   }
-}
-
-int CloudView::detectionAt(QPoint pos) const {
-  if (!d_->gl || !d_->gl->glAvailable() || isPlaceholder() || d_->detections.empty()) return -1;
-  vtkRenderer* ren = d_->renderer;
-  vtkCamera* cam = ren->GetActiveCamera();
-  const int* size = d_->gl->renderWindow()->GetSize();
-  const double dpr = d_->gl->devicePixelRatioF();
-  Eigen::Vector3d eye, dop, up;
-  cam->GetPosition(eye.data());
-  cam->GetDirectionOfProjection(dop.data());
-  cam->GetViewUp(up.data());
-  const Eigen::Vector3d right = dop.cross(up).normalized();
-  // World -> widget pixels; false for points behind the camera, whose
-  // projection would land (mirrored) inside the view.
-  const auto project = [&](const Eigen::Vector3d& w, QPointF& out) {
-    if ((w - eye).dot(dop) <= 0) return false;
-    ren->SetWorldPoint(w.x(), w.y(), w.z(), 1.0);
-    ren->WorldToDisplay();
-    const double* dp = ren->GetDisplayPoint();
-    out = QPointF(dp[0] / dpr, (size[1] - dp[1]) / dpr);
-    return true;
-  };
-  const QPointF p(pos);
-  int best = -1;
-  double bestDist = 0;
-  for (std::size_t i = 0; i < d_->detections.size(); ++i) {
-    const auto& det = d_->detections[i];
-    const Eigen::Vector3d foot(det.x, det.y, 0), top(det.x, det.y, kTrunkHeight), mid = (foot + top) / 2;
-    QPointF a, b, m, edge;
-    if (!project(foot, a) || !project(top, b) || !project(mid, m) ||
-        !project(mid + right * drawnRadius(det), edge))
-      continue;
-    const double radiusPx = std::hypot(edge.x() - m.x(), edge.y() - m.y());
-    // Distance from the click to the cylinder's projected axis.
-    const QPointF ab = b - a, ap = p - a;
-    const double len2 = QPointF::dotProduct(ab, ab);
-    const double t = len2 > 0 ? std::clamp(QPointF::dotProduct(ap, ab) / len2, 0.0, 1.0) : 0.0;
-    const QPointF q = a + t * ab;
-    const double dist = std::hypot(p.x() - q.x(), p.y() - q.y()) - radiusPx;
-    if (dist > kPickSlackPx) continue;
-    if (best < 0 || dist < bestDist) {
-      best = static_cast<int>(i);
-      bestDist = dist;
-    }
-  }
-  return best;
-}
-
-std::optional<Eigen::Vector3d> CloudView::pointAt(QPoint pos) const {
-  if (!d_->gl || !d_->gl->glAvailable() || isPlaceholder() || d_->points.empty()) return std::nullopt;
-  vtkRenderer* ren = d_->renderer;
-  const int* size = d_->gl->renderWindow()->GetSize();
-  const double dpr = d_->gl->devicePixelRatioF();
-  // The ray under the pixel: the display point unprojected at the near and
-  // far planes.
-  const auto unproject = [&](double depth) {
-    ren->SetDisplayPoint(pos.x() * dpr, size[1] - pos.y() * dpr, depth);
-    ren->DisplayToWorld();
-    const double* w = ren->GetWorldPoint();
-    return Eigen::Vector3d(w[0] / w[3], w[1] / w[3], w[2] / w[3]);
-  };
-  const Eigen::Vector3d origin = unproject(0.0), dir = (unproject(1.0) - origin).normalized();
-  // The nearest drawn point within a few pixels of the ray (an angle that
-  // grows with the view angle per pixel), else where the ray meets the ground.
-  const double perPixel = ren->GetActiveCamera()->GetViewAngle() * M_PI / 180 / std::max(1, size[1]) * dpr;
-  const double tanTol = std::tan(kPickSlackPx * perPixel);
-  double bestT = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d best;
-  for (const Eigen::Vector3f& pf : d_->points) {
-    const Eigen::Vector3d v = pf.cast<double>() - origin;
-    const double t = v.dot(dir);
-    if (t <= 0 || t >= bestT) continue;
-    if ((v - t * dir).norm() <= t * tanTol) bestT = t, best = pf.cast<double>();
-  }
-  if (std::isfinite(bestT)) return best;
-  if (std::abs(dir.z()) < 1e-9) return std::nullopt;
-  const double t = -origin.z() / dir.z();
-  if (t <= 0) return std::nullopt;
-  return origin + t * dir;
 }
 
 void CloudView::onClicked(QPoint pos) {
