@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "framework/batch_json.h"
+
 #include "framework/errors.h"
 
 namespace orchard::apples {
@@ -18,23 +20,8 @@ std::vector<DetectedApple> detectedApples(const AppleFrame& frame) {
   return out;
 }
 
-namespace {
-
-nlohmann::json evaluationObject(const AppleEvaluation& e) { return nlohmann::json::parse(appleEvaluationJson(e)); }
-
-}  // namespace
-
 nlohmann::json AppleBatchResult::toJson() const {
-  nlohmann::json framesJ = nlohmann::json::array();
-  for (const auto& f : frames) {
-    nlohmann::json j = f.results;
-    j["file"] = f.name;
-    if (f.evaluation) j["evaluation"] = evaluationObject(*f.evaluation);
-    framesJ.push_back(std::move(j));
-  }
-  nlohmann::json out = {{"frames", framesJ}};
-  if (total) out["evaluation"] = evaluationObject(*total);
-  return out;
+  return batchResultJson(frames, total, [](const auto& e) { return appleEvaluationJson(e); });
 }
 
 AppleBatchResult runAppleBatch(const std::vector<AppleBatchInput>& inputs, const ParamSet& params, int repeat,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "framework/batch_json.h"
 #include "framework/cloud.h"
 
 namespace orchard::trunks {
@@ -15,23 +16,8 @@ std::vector<DetectedTrunk> acceptedTrunks(const std::vector<TrunkDetection>& det
 
 std::vector<DetectedTrunk> acceptedTrunks(const TrunkFrame& frame) { return acceptedTrunks(frame.selection.detections); }
 
-namespace {
-
-nlohmann::json evaluationObject(const TrunkEvaluation& e) { return nlohmann::json::parse(evaluationJson(e)); }
-
-}  // namespace
-
 nlohmann::json TrunkBatchResult::toJson() const {
-  nlohmann::json framesJ = nlohmann::json::array();
-  for (const auto& f : frames) {
-    nlohmann::json j = f.results;
-    j["file"] = f.name;
-    if (f.evaluation) j["evaluation"] = evaluationObject(*f.evaluation);
-    framesJ.push_back(std::move(j));
-  }
-  nlohmann::json out = {{"frames", framesJ}};
-  if (total) out["evaluation"] = evaluationObject(*total);
-  return out;
+  return batchResultJson(frames, total, [](const auto& e) { return evaluationJson(e); });
 }
 
 TrunkBatchResult runTrunkBatch(const std::vector<TrunkBatchInput>& inputs, const ParamSet& params,
