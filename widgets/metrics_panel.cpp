@@ -72,8 +72,8 @@ QColor colour(MetricsPanel::Trend t) {
   }
 }
 
-QString positionErrorText(const orchard::TrunkEvaluation& e) {
-  const double mean = e.errorMean(), sd = e.errorStd();
+QString positionErrorText(const orchard::BandCounts& b) {
+  const double mean = b.errorMean(), sd = b.errorStd();
   if (!std::isfinite(mean)) return QStringLiteral("N/A");
   QString s = QString::number(mean, 'f', 3);
   if (std::isfinite(sd)) s += QStringLiteral(" ± ") + QString::number(sd, 'f', 3);
@@ -198,19 +198,11 @@ void MetricsPanel::render(Part& part) {
            prev ? prev->matchedTruths : 0, prev ? prev->truths : 0);
     counts(Column::Detections, cur ? cur->truePositives : 0, cur ? cur->detections : 0,
            prev ? prev->truePositives : 0, prev ? prev->detections : 0);
-    // TrunkEvaluation keeps position errors for the whole evaluation only.
-    const bool total = row + 1 == static_cast<int>(names.size());
-    if (!total) {
-      t->setItem(row, static_cast<int>(Column::PositionError),
-                 cell(kNoValue, Trend::None, tr("position errors are kept for the total only")));
-      continue;
-    }
-    const Trend trend = part.current && part.previous
-                            ? compare(part.current->errorMean(), part.previous->errorMean(), false)
-                            : Trend::None;
-    QString text = part.current ? positionErrorText(*part.current) : kNoValue;
+    // Each band's true positives (banded by the detection's range), like the counts.
+    const Trend trend = cur && prev ? compare(cur->errorMean(), prev->errorMean(), false) : Trend::None;
+    QString text = cur ? positionErrorText(*cur) : kNoValue;
     text += mark(trend);
-    if (part.previous) text += QStringLiteral(" (%1)").arg(positionErrorText(*part.previous));
+    if (prev) text += QStringLiteral(" (%1)").arg(positionErrorText(*prev));
     t->setItem(row, static_cast<int>(Column::PositionError),
                cell(text, trend, tr("mean ± standard deviation of the matched distances; lower is better")));
   }

@@ -95,20 +95,29 @@ nlohmann::ordered_json nullable(double v) {
 double BandCounts::precision() const { return ratio(truePositives, detections); }
 double BandCounts::recall() const { return ratio(matchedTruths, truths); }
 
-double TrunkEvaluation::errorMean() const {
-  if (errors.empty()) return kNaN;
+namespace {
+
+double meanOf(const std::vector<double>& v) {
+  if (v.empty()) return kNaN;
   double sum = 0;
-  for (double e : errors) sum += e;
-  return sum / static_cast<double>(errors.size());
+  for (double e : v) sum += e;
+  return sum / static_cast<double>(v.size());
 }
 
-double TrunkEvaluation::errorStd() const {
-  if (errors.size() < 2) return kNaN;
-  const double mean = errorMean();
+double correctedStdOf(const std::vector<double>& v) {
+  if (v.size() < 2) return kNaN;
+  const double mean = meanOf(v);
   double sq = 0;
-  for (double e : errors) sq += (e - mean) * (e - mean);
-  return std::sqrt(sq / static_cast<double>(errors.size() - 1));
+  for (double e : v) sq += (e - mean) * (e - mean);
+  return std::sqrt(sq / static_cast<double>(v.size() - 1));
 }
+
+}  // namespace
+
+double BandCounts::errorMean() const { return meanOf(errors); }
+double BandCounts::errorStd() const { return correctedStdOf(errors); }
+double TrunkEvaluation::errorMean() const { return meanOf(errors); }
+double TrunkEvaluation::errorStd() const { return correctedStdOf(errors); }
 
 void TrunkEvaluation::accumulate(const TrunkEvaluation& other) {
   // Copy first: accumulating an evaluation into itself must not read a vector
@@ -117,12 +126,18 @@ void TrunkEvaluation::accumulate(const TrunkEvaluation& other) {
   if (!other.bands.empty()) {
     if (bands.empty()) {
       bands = other.bands;
-      for (BandCounts& b : bands) b = BandCounts{b.name};
+      for (BandCounts& b : bands) {
+        BandCounts empty;
+        empty.name = b.name;
+        b = std::move(empty);
+      }
     }
     bool same = bands.size() == other.bands.size();
     for (std::size_t i = 0; same && i < bands.size(); ++i) same = bands[i].name == other.bands[i].name;
     if (!same) throw Error("trunk evaluation: cannot accumulate evaluations with different range bands");
     for (std::size_t i = 0; i < bands.size(); ++i) {
+      const std::vector<double> bandErrors = other.bands[i].errors;  // copy: other may be *this
+      bands[i].errors.insert(bands[i].errors.end(), bandErrors.begin(), bandErrors.end());
       bands[i].truths += other.bands[i].truths;
       bands[i].matchedTruths += other.bands[i].matchedTruths;
       bands[i].detections += other.bands[i].detections;
@@ -198,6 +213,8 @@ TrunkEvaluation evaluateTrunks(const std::vector<DetectedTrunk>& detections,
     if (t >= 0) {
       ++band.truePositives;
       ++total.truePositives;
+      band.errors.push_back(match.distance);
+      total.errors.push_back(match.distance);
       eval.matches.push_back(match);
       eval.errors.push_back(match.distance);
     } else {
@@ -233,6 +250,11 @@ std::string evaluationMarkdown(const TrunkEvaluation& eval, const std::string& t
   for (const BandCounts& b : eval.bands) md << ' ' << percent(b.precision()) << " |";
   md << "\n| Recall |";
   for (const BandCounts& b : eval.bands) md << ' ' << percent(b.recall()) << " |";
+  md << "\n| Position error (m) |";
+  for (const BandCounts& b : eval.bands)
+    md << ' ' << (b.errors.empty() ? std::string("N/A")
+                                   : metres(b.errorMean()) + (b.errors.size() > 1 ? " \u00b1 " + metres(b.errorStd()) : ""))
+       << " |";
   md << "\n\n";
   const std::size_t n = eval.errors.size();
   if (n == 0) {
@@ -252,11 +274,7 @@ std::string evaluationCsv(const TrunkEvaluation& eval) {
     const BandCounts& b = eval.bands[i];
     csv << b.name << ',' << b.truths << ',' << b.matchedTruths << ',' << b.detections << ','
         << b.truePositives << ',' << csvNumber(b.precision()) << ',' << csvNumber(b.recall()) << ',';
-    // Errors are not kept per band; keeping the column count constant lets
-    // every reader load the table without ragged rows.
-    if (i + 1 == eval.bands.size()) csv << csvNumber(eval.errorMean()) << ',' << csvNumber(eval.errorStd());
-    else csv << ',';
-    csv << '\n';
+    csv << csvNumber(b.errorMean()) << ',' << csvNumber(b.errorStd()) << '\n';
   }
   return csv.str();
 }
@@ -275,6 +293,8 @@ std::string evaluationJson(const TrunkEvaluation& eval) {
     e["true_positives"] = b.truePositives;
     e["precision"] = nullable(b.precision());
     e["recall"] = nullable(b.recall());
+    e["error_mean_m"] = nullable(b.errorMean());
+    e["error_std_m"] = nullable(b.errorStd());
     bands.push_back(std::move(e));
   }
   root["bands"] = std::move(bands);

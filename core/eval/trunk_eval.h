@@ -31,8 +31,11 @@ struct BandCounts {
   int matchedTruths = 0;  // of which matched
   int detections = 0;     // detections in the band (excluding those matching invisible truths)
   int truePositives = 0;  // of which matched
+  std::vector<double> errors;  // distances of those true positives to their truths, m
   double precision() const;  // NaN when there are no detections
   double recall() const;     // NaN when there are no truths
+  double errorMean() const;  // NaN without errors
+  double errorStd() const;   // corrected (n-1); NaN below 2 errors
 };
 
 struct TrunkMatch {
@@ -72,8 +75,8 @@ TrunkEvaluation evaluateTrunks(const std::vector<DetectedTrunk>& detections,
 std::string evaluationMarkdown(const TrunkEvaluation& eval, const std::string& title);
 // Header band,truths,matched_truths,detections,true_positives,precision,recall,
 // error_mean_m,error_std_m; one row per band then Total. Precision and recall
-// are fractions (0..1). The error columns are filled on the Total row only
-// (errors are not split by band); empty cells mean undefined (NaN).
+// are fractions (0..1); a band's position error is that of its true
+// positives (banded by the detection's range); empty cells mean undefined (NaN).
 std::string evaluationCsv(const TrunkEvaluation& eval);
 // {"frames", "bands":[...], "position_error_m":{"mean","std","count"},
 //  "false_positives":[...], "missed":[...]}; null for NaN.

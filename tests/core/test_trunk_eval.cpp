@@ -173,6 +173,10 @@ TEST(TrunkEval, AccumulateSumsCountsAndErrorsOverFrames) {
   EXPECT_EQ(all.bands[3].truePositives, 2);
   ASSERT_EQ(all.errors.size(), 2u);
   EXPECT_NEAR(all.errorMean(), 0.15, 1e-12);
+  std::size_t bandErrors = 0;
+  for (std::size_t b = 0; b + 1 < all.bands.size(); ++b) bandErrors += all.bands[b].errors.size();
+  EXPECT_EQ(bandErrors, all.errors.size());  // every error in exactly one band...
+  EXPECT_EQ(all.bands.back().errors.size(), all.errors.size());  // ...and in the total
   EXPECT_TRUE(all.falsePositives.empty());  // per-frame indices are dropped
   EXPECT_TRUE(all.missed.empty());
 
@@ -201,6 +205,12 @@ TEST(TrunkEval, MarkdownFollowsTableTwoLayout) {
   EXPECT_NE(md.find("| Recall | 66.7% | 100.0% | N/A | 75.0% |\n"), std::string::npos) << md;
   EXPECT_NE(md.find("Position error: 0.067 \u00b1 0.058 m"), std::string::npos) << md;
   EXPECT_NE(md.find("3 matches"), std::string::npos) << md;
+  // Per band: the 0-5 m true positives are 0.1 m off, the 5-10 m one exactly on.
+  EXPECT_NE(md.find("| Position error (m) | 0.100 \u00b1 0.000 | 0.000 | N/A | 0.067 \u00b1 0.058 |"), std::string::npos)
+      << md;
+  EXPECT_DOUBLE_EQ(e.bands[0].errorMean(), 0.1);
+  EXPECT_EQ(e.bands[1].errors.size(), 1u);
+  EXPECT_TRUE(std::isnan(e.bands[1].errorStd()));
 }
 
 TEST(TrunkEval, UndefinedRatesAreNaInMarkdownAndNullInJson) {
@@ -242,7 +252,7 @@ TEST(TrunkEval, CsvIsOneCleanRowPerBand) {
   const std::string expected =
       "band,truths,matched_truths,detections,true_positives,precision,recall,error_mean_m,"
       "error_std_m\n"
-      "0-5 m,2,2,2,2,1,1,,\n"
+      "0-5 m,2,2,2,2,1,1,0.1,0.141421\n"
       "5-10 m,1,0,0,0,,0,,\n"
       "10+ m,0,0,0,0,,,,\n"
       "Total,3,2,2,2,1,0.666667,0.1,0.141421\n";

@@ -122,9 +122,10 @@ TEST(MetricsPanel, AnnotationEditsDoNotMoveTheBaseline) {
   panel.setFrameEvaluation(evaluateTrunks(a, truth));
   EXPECT_EQ(panel.trend(Section::Frame, row, Column::Recall), Trend::Better);
   EXPECT_TRUE(panel.cellText(Section::Frame, row, Column::Recall).contains("(33.3 %)"));
-  // Position error: lower is better; a band row shows none.
+  // Position error: lower is better; per band as well as in total.
   EXPECT_NE(panel.cellText(Section::Frame, row, Column::PositionError).indexOf(" m"), -1);
-  EXPECT_EQ(panel.cellText(Section::Frame, 0, Column::PositionError), "–");
+  EXPECT_NE(panel.cellText(Section::Frame, 0, Column::PositionError).indexOf(" m"), -1)
+      << panel.cellText(Section::Frame, 0, Column::PositionError).toStdString();
   // Another frame: no baseline.
   panel.resetFrameBaseline();
   EXPECT_EQ(panel.trend(Section::Frame, row, Column::Recall), Trend::None);
