@@ -17,10 +17,17 @@ void ParamOptions::add(CLI::App& cmd) {
   cmd.add_option("--seed", seed, "Seed of every random choice (same as --set seed=N)");
 }
 
-ParamSet ParamOptions::build(const ParamSet& defaults, const std::string& pipeline) const {
+ParamSet ParamOptions::build(const ParamSet& defaults, const std::string& pipeline, bool lenient) const {
   ParamSet p = defaults;
-  for (const auto& preset : presets) applyPreset(p, pipeline, preset);
-  for (const auto& kv : assignments) p.setAssignment(kv);
+  for (const auto& preset : presets) {
+    try {
+      applyPreset(p, pipeline, preset);
+    } catch (const ParamError&) {
+      if (!lenient) throw;
+    }
+  }
+  for (const auto& kv : assignments)
+    if (!lenient || p.has(kv.substr(0, kv.find('=')))) p.setAssignment(kv);
   if (seed >= 0) p.set("seed", static_cast<double>(seed));
   return p;
 }

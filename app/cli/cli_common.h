@@ -8,6 +8,7 @@
 
 #include "annotation/dataset.h"
 #include "framework/params.h"
+#include "framework/pipeline_interface.h"
 
 namespace orchard::cli {
 
@@ -16,8 +17,9 @@ struct ParamOptions {
   std::vector<std::string> assignments;
   long long seed = -1;
   void add(CLI::App& cmd);
-  // Defaults, then presets in order, then --set, then --seed.
-  ParamSet build(const ParamSet& defaults, const std::string& pipeline) const;
+  // Defaults, then presets in order, then --set, then --seed. `lenient`
+  // skips presets and keys the pipeline does not have (a demo of several).
+  ParamSet build(const ParamSet& defaults, const std::string& pipeline, bool lenient = false) const;
 };
 
 // Writes text to a file atomically, or to stdout for "-".
@@ -31,9 +33,17 @@ std::string extensionOf(const std::string& path);
 Dataset datasetFromArgs(const std::vector<std::string>& args, const std::vector<std::string>& truths,
                         const std::string& pipeline);
 
-void addTrunkCommands(CLI::App& app);
-void addAppleCommands(CLI::App& app);  // `apples run`; printAppleParams serves `params apples`
-void printAppleParams(bool asJson);
+// The frames of a dataset as a pipeline loads them; findTruth = false drops
+// their sidecars (--no-gt).
+std::vector<FrameFiles> frameFiles(const Dataset& dataset, bool findTruth = true);
+// "trunks: point clouds ...; apples: ..."
+std::string pipelineInputsHelp();
+
+// The whole command line (main() of orchardlab-cli, and of test binaries that
+// register a pipeline of their own first).
+int runCommandLine(int argc, char** argv);
+
+void addRunCommands(CLI::App& app);  // run, ID run, params, pipelines
 void addDatasetCommands(CLI::App& app);
 void addToolCommands(CLI::App& app);
 void addSynthAppleCommands(CLI::App& app);  // needs addToolCommands first (adds under `synth`)

@@ -1,34 +1,39 @@
 // Commands over a dataset (a dataset file, a folder, or frames with ground
 // truth): `eval` prints and writes the same tables as the GUI's metrics panel,
-// `sweep` writes a parameter's curve.
+// `sweep` writes a parameter's curve. Every pipeline alike, through the registry.
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
-#include "apples/apple_dataset.h"
+#include "annotation/frame_truth.h"
 #include "cli_common.h"
 #include "eval/metrics_export.h"
-#include "eval/trunk_eval.h"
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
-#include "trunks/trunk_dataset.h"
-#include "trunks/trunk_sweep.h"
+#include "registry/pipelines.h"
 
 namespace orchard::cli {
 namespace {
 
-// The pipeline a command runs: --pipeline, else the dataset file's own
-// (a dataset JSON, or the one in a folder), else trunks.
-std::string pipelineFor(const std::vector<std::string>& args, const std::string& flag) {
-  if (!flag.empty()) return flag;
+// The pipeline a command runs: --pipeline, else the dataset file's own (a
+// dataset JSON, or the one in a folder), else the first that reads the
+// folder's files or the frames given.
+const PipelineInterface& pipelineFor(const std::vector<std::string>& args, const std::string& flag) {
+  if (!flag.empty()) return pipelineById(flag);
+  namespace fs = std::filesystem;
+  std::error_code ec;
   if (args.size() == 1) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
     fs::path file(args[0]);
-    if (fs::is_directory(file, ec)) file /= kDatasetFileName;
-    if (file.extension() == ".json" && fs::exists(file, ec)) return loadDataset(file.string()).pipeline;
+    if (fs::is_directory(file, ec)) {
+      if (fs::exists(file / kDatasetFileName, ec)) return pipelineById(loadDataset((file / kDatasetFileName).string()).pipeline);
+      for (const PipelineInterface* p : pipelines())
+        for (const auto& e : fs::directory_iterator(file, ec))
+          if (e.is_regular_file(ec) && p->acceptsFrame(e.path().string())) return *p;
+      return *pipelines().front();  // scanning reports the empty folder
+    }
+    if (file.extension() == ".json" && fs::exists(file, ec)) return pipelineById(loadDataset(file.string()).pipeline);
   }
-  return "trunks";
+  return pipelineForFrames(args);
 }
 
 struct EvalOptions {
@@ -37,57 +42,33 @@ struct EvalOptions {
   std::vector<std::string> truths;
   std::string results;               // score an existing results JSON instead of running
   std::vector<std::string> metrics;
-  double matchRadius = 0;  // 0: the pipeline's default (trunks 0.5 m, apples 0.04 m)
+  double matchRadius = 0;  // 0: the pipeline's default
   bool perFrame = false;
   ParamOptions params;
 };
 
-const char* kTitle = "Tree detection performance";
-
-void printFrames(const MetricsExport& m) {
-  for (const auto& [name, e] : m.frames) std::cout << "### " << name << "\n\n" << e.markdown << "\n";
-}
-
-void writeAll(const MetricsExport& m, const std::vector<std::string>& paths) {
-  for (const std::string& p : paths) writeMetrics(m, p);
-}
-
-void report(const MetricsExport& m, const EvalOptions& o, std::size_t frames, const char* title) {
-  if (o.perFrame) printFrames(m);
-  std::cout << "### " << title << " (" << m.frames.size() << " of " << frames << " frames annotated)\n\n"
-            << m.total.markdown;
-  writeAll(m, o.metrics);
-}
-
-void evalApples(const EvalOptions& o) {
-  const Dataset dataset = datasetFromArgs(o.dataset, o.truths, "apples");
-  const ParamSet params = o.params.build(apples::applePipeline().defaultParams(), "apples");
-  std::vector<std::string> files;
-  const auto inputs = apples::loadAppleInputs(dataset, &files);
-  apples::AppleEvalOptions eval;
-  if (o.matchRadius > 0) eval.matchRadius = o.matchRadius;
-  const auto result = apples::runAppleBatch(inputs, params, 1, eval);
-  if (!result.total) throw Error(dataset.path + ": no frame has ground truth (annotate some, or give --gt)");
-  const char* title = "Apple detection performance";
-  report(apples::appleMetricsExport(result, title, exportProvenance(files, params, "apples")), o, inputs.size(), title);
+void report(const MetricsExport& m, const EvalOptions& o, std::size_t frames) {
+  if (o.perFrame)
+    for (const auto& [name, e] : m.frames) std::cout << "### " << name << "\n\n" << e.markdown << "\n";
+  if (frames > 0)
+    std::cout << "### " << m.title << " (" << m.frames.size() << " of " << frames << " frames annotated)\n\n";
+  std::cout << m.total.markdown;
+  for (const std::string& p : o.metrics) writeMetrics(m, p);
 }
 
 // Runs the pipeline on every frame and scores the annotated ones.
 void evalDataset(const EvalOptions& o) {
-  if (pipelineFor(o.dataset, o.pipeline) == "apples") return evalApples(o);
-  const Dataset dataset = datasetFromArgs(o.dataset, o.truths, "trunks");
-  const ParamSet params = o.params.build(trunks::trunkPipeline().defaultParams(), "trunks");
+  const PipelineInterface& p = pipelineFor(o.dataset, o.pipeline);
+  const Dataset dataset = datasetFromArgs(o.dataset, o.truths, p.id());
+  const ParamSet params = o.params.build(p.defaultParams(), p.id());
   std::vector<std::string> files;
-  const auto inputs = trunks::loadTrunkInputs(dataset, &files);
-  TrunkEvalOptions eval;
-  if (o.matchRadius > 0) eval.matchRadius = o.matchRadius;
-  const auto result = trunks::runTrunkBatch(inputs, params, 1, eval);
-  if (!result.total)
-    throw Error(dataset.path + ": no frame has ground truth (annotate some, or give --gt)");
-  report(trunks::trunkMetricsExport(result, kTitle, exportProvenance(files, params, "trunks")), o, inputs.size(), kTitle);
+  const auto frames = p.load(frameFiles(dataset), &files);
+  const BatchResult result = runBatch(p, *frames, params, 1, o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius());
+  if (!result.total) throw Error(dataset.path + ": no frame has ground truth (annotate some, or give --gt)");
+  report(batchMetricsExport(p, result, p.evaluationTitle(), exportProvenance(files, params, p.id())), o, frames->size());
 }
 
-// Scores the accepted detections of a results JSON (`trunks run --out`).
+// Scores the accepted detections of a results JSON (`run --out`).
 void evalResults(const EvalOptions& o) {
   nlohmann::json j;
   try {
@@ -97,33 +78,29 @@ void evalResults(const EvalOptions& o) {
   }
   if (!j.contains("frames") || !j["frames"].is_array())
     throw IoError(o.results, "not an OrchardLab results file (no \"frames\" array)");
+  const PipelineInterface& p = !o.pipeline.empty() ? pipelineById(o.pipeline)
+                               : j.contains("pipeline") && j["pipeline"].is_string()
+                                   ? pipelineById(j["pipeline"].get<std::string>())
+                                   : *pipelines().front();
   const auto& frames = j["frames"];
   if (frames.size() != o.truths.size())
     throw Error(o.results + " has " + std::to_string(frames.size()) + " frames but --gt is given " +
                 std::to_string(o.truths.size()) + " times");
-  TrunkEvalOptions opt;
-  if (o.matchRadius > 0) opt.matchRadius = o.matchRadius;
-  trunks::TrunkBatchResult scored;
+  const double radius = o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius();
+  BatchResult scored;
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    std::vector<DetectedTrunk> dets;
-    for (const auto& d : frames[i].at("detections"))
-      if (d.at("accepted").get<bool>()) dets.push_back({d.at("x").get<double>(), d.at("y").get<double>()});
-    trunks::TrunkFrameOutcome f;
-    f.name = frames[i].value("file", "frame " + std::to_string(i + 1));
-    f.evaluation = evaluateTrunks(dets, loadFrameTruth(o.truths[i]), opt);
-    if (scored.total) scored.total->accumulate(*f.evaluation);
-    else scored.total = f.evaluation;
+    BatchFrame f{frames[i].value("file", "frame " + std::to_string(i + 1)), {},
+                 p.scoreResults(frames[i], loadFrameTruth(o.truths[i]), radius)};
+    if (!scored.total) scored.total.emplace();
+    p.accumulate(*scored.total, *f.evaluation);
     scored.frames.push_back(std::move(f));
   }
   std::vector<std::string> files{o.results};
   files.insert(files.end(), o.truths.begin(), o.truths.end());
-  nlohmann::json provenance = exportProvenance(files, o.params.build(trunks::trunkPipeline().defaultParams(), "trunks"), "trunks");
+  nlohmann::json provenance = exportProvenance(files, o.params.build(p.defaultParams(), p.id()), p.id());
   if (j.contains("params")) provenance["params"] = j["params"];  // the run's, not ours
   if (j.contains("seed")) provenance["seed"] = j["seed"];
-  const MetricsExport m = trunks::trunkMetricsExport(scored, kTitle, provenance);
-  if (o.perFrame) printFrames(m);
-  std::cout << m.total.markdown;
-  writeAll(m, o.metrics);
+  report(batchMetricsExport(p, scored, p.evaluationTitle(), provenance), o, 0);
 }
 
 struct SweepOptions {
@@ -134,32 +111,24 @@ struct SweepOptions {
   ParamOptions params;
 };
 
-void sweepApples(const SweepOptions& o) {
-  const ParamSet params = o.params.build(apples::applePipeline().defaultParams(), "apples");
+void runSweep(const SweepOptions& o) {
+  const PipelineInterface& p = pipelineFor(o.dataset, o.pipeline);
+  const ParamSet params = o.params.build(p.defaultParams(), p.id());
   std::vector<std::string> files;
-  const auto inputs = apples::loadAppleInputs(datasetFromArgs(o.dataset, o.truths, "apples"), &files);
-  apples::AppleEvalOptions eval;
-  if (o.matchRadius > 0) eval.matchRadius = o.matchRadius;
-  const auto points = apples::sweepApples(inputs, params, o.key, SweepRange::parse(o.range), eval);
-  writeOutput(o.out, csvProvenanceHeader(exportProvenance(files, params, "apples")) + apples::appleSweepCsv(o.key, points));
-  const int best = apples::bestAppleSweepPoint(points);
+  const auto frames = p.load(frameFiles(datasetFromArgs(o.dataset, o.truths, p.id())), &files);
+  const auto points = sweepParameter(p, *frames, params, o.key, SweepRange::parse(o.range),
+                                     o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius());
+  writeOutput(o.out, csvProvenanceHeader(exportProvenance(files, params, p.id())) + p.sweepCsv(o.key, points));
+  const int best = p.bestSweepPoint(points);
   if (best >= 0 && o.out != "-")
-    std::cout << "best " << o.key << " = " << points[best].value << " (TPR " << points[best].evaluation.all().tpr() << ")\n";
+    std::cout << "best " << o.key << " = " << points[best].value << " (" << p.bestSweepText(points[best]) << ")\n";
 }
 
-void runSweep(const SweepOptions& o) {
-  if (pipelineFor(o.dataset, o.pipeline) == "apples") return sweepApples(o);
-  const ParamSet params = o.params.build(trunks::trunkPipeline().defaultParams(), "trunks");
-  std::vector<std::string> files;
-  const auto inputs = trunks::loadTrunkInputs(datasetFromArgs(o.dataset, o.truths, "trunks"), &files);
-  TrunkEvalOptions eval;
-  if (o.matchRadius > 0) eval.matchRadius = o.matchRadius;
-  const auto points = trunks::sweepTrunks(inputs, params, o.key, SweepRange::parse(o.range), eval);
-  writeOutput(o.out, csvProvenanceHeader(exportProvenance(files, params, "trunks")) + trunks::sweepCsv(o.key, points));
-  const int best = trunks::bestSweepPoint(points);
-  if (best >= 0 && o.out != "-")
-    std::cout << "best " << o.key << " = " << points[best].value << " (Total F1 "
-              << trunks::f1Score(points[best].evaluation.bands.back()) << ")\n";
+void addPipelineOption(CLI::App* cmd, std::string& target) {
+  std::vector<std::string> ids;
+  for (const PipelineInterface* p : pipelines()) ids.push_back(p->id());
+  cmd->add_option("--pipeline", target, "Pipeline (" + pipelineIds() + "; default: the dataset file's, else the one that reads the frames)")
+      ->check(CLI::IsMember(ids));
 }
 
 }  // namespace
@@ -167,16 +136,15 @@ void runSweep(const SweepOptions& o) {
 void addDatasetCommands(CLI::App& app) {
   auto eo = std::make_shared<EvalOptions>();
   auto* eval = app.add_subcommand(
-      "eval", "Run the pipeline over a dataset and score it against its ground truth (Table II layout)");
+      "eval", "Run the pipeline over a dataset and score it against its ground truth (the paper's tables)");
   eval->add_option("dataset", eo->dataset,
                    "Dataset file, folder (frames with .truth.json sidecars), or frames with --gt");
   eval->add_option("--gt", eo->truths, "Ground-truth JSON, one per frame, in order");
-  eval->add_option("--results", eo->results, "Instead of running: score this results JSON of `trunks run --out`");
+  eval->add_option("--results", eo->results, "Instead of running: score this results JSON of `run --out`");
   eval->add_option("--metrics", eo->metrics, "Write the metrics (.md, .html, .csv or .json, with provenance); repeatable");
-  eval->add_option("--match-radius", eo->matchRadius, "Matching radius, m (default: trunks 0.5, apples 0.04)")
+  eval->add_option("--match-radius", eo->matchRadius, "Matching radius, m (default: the pipeline's)")
       ->check(CLI::Range(0.001, 10.0));
-  eval->add_option("--pipeline", eo->pipeline, "trunks or apples (default: the dataset file's, else trunks)")
-      ->check(CLI::IsMember({"trunks", "apples"}));
+  addPipelineOption(eval, eo->pipeline);
   eval->add_flag("--per-frame", eo->perFrame, "Also print each frame's table");
   eo->params.add(*eval);
   eval->callback([eo] {
@@ -190,13 +158,12 @@ void addDatasetCommands(CLI::App& app) {
   auto* sweep = app.add_subcommand("sweep", "Sweep one parameter over a range across a dataset; write the curve as CSV");
   sweep->add_option("dataset", so->dataset, "Dataset file, folder, or frames with --gt")->required();
   sweep->add_option("--gt", so->truths, "Ground-truth JSON, one per frame (default: FRAME.truth.json)");
-  sweep->add_option("--param", so->key, "Parameter key (see `params trunks` / `params apples`)")->required();
+  sweep->add_option("--param", so->key, "Parameter key (see `params ID`)")->required();
   sweep->add_option("--range", so->range, "A:B:STEP")->required();
   sweep->add_option("--out", so->out, "CSV to write; - for stdout");
-  sweep->add_option("--match-radius", so->matchRadius, "Matching radius, m (default: trunks 0.5, apples 0.04)")
+  sweep->add_option("--match-radius", so->matchRadius, "Matching radius, m (default: the pipeline's)")
       ->check(CLI::Range(0.001, 10.0));
-  sweep->add_option("--pipeline", so->pipeline, "trunks or apples (default: the dataset file's, else trunks)")
-      ->check(CLI::IsMember({"trunks", "apples"}));
+  addPipelineOption(sweep, so->pipeline);
   so->params.add(*sweep);
   sweep->callback([so] { runSweep(*so); });
 }

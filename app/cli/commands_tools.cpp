@@ -5,15 +5,12 @@
 #include <memory>
 #include <sstream>
 
-#include "apples/apple_batch.h"
 #include "cli_common.h"
-#include "eval/trunk_eval.h"
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
 #include "io/cloud_io.h"
-#include "synth/apple_camera.h"
 #include "synth/orchard_scene.h"
-#include "trunks/trunk_batch.h"
+#include "registry/pipelines.h"
 
 namespace orchard::cli {
 namespace {
@@ -68,67 +65,23 @@ void runReobserve(const ReobserveOptions& o) {
 }
 
 struct DemoOptions {
-  std::vector<std::string> pipelines{"trunks", "apples"};
-  std::vector<std::string> layouts{"plum-winter", "plum-spring", "walnut-spring", "almond-spring"};
+  std::vector<std::string> pipelines;  // empty: every pipeline
+  std::vector<std::string> layouts;    // empty: each pipeline's own scenes
   std::uint64_t seed = 1;
   std::string outDir;
   ParamOptions params;
 };
 
-// The built-in demo: synthetic orchards of the paper's Table I, detected and
-// scored against their exact ground truth.
-// Apples on the synthetic trees (seeds 1..4, 640x480 Kinect-like camera), at
-// the pipeline's defaults: Table 1/2 and Table 3 of the paper's layout.
-void runAppleDemo(const DemoOptions& o) {
-  ParamSet params = apples::applePipeline().defaultParams();
-  if (o.params.seed >= 0) params.set("seed", static_cast<double>(o.params.seed));
-  std::vector<apples::AppleBatchInput> inputs;
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    AppleTreeOptions tree;
-    tree.seed = o.seed * 1000 + seed;
-    SyntheticAppleFrame f = renderAppleTree(tree);
-    apples::AppleBatchInput in;
-    in.name = "apple-tree-" + std::to_string(tree.seed);
-    in.frame.rgbd = std::make_shared<const RgbdFrame>(std::move(f.frame));
-    in.truth = std::move(f.truth);
-    inputs.push_back(std::move(in));
-  }
-  const auto result = apples::runAppleBatch(inputs, params, 1, apples::AppleEvalOptions{});
-  double ms = 0;
-  for (const auto& f : result.frames) ms += f.results["timings_ms"]["total"].get<double>();
-  std::cout << apples::appleEvaluationMarkdown(*result.total, "Synthetic apple trees (4 frames, 640x480; green "
-                                                               "apples are not red: the paper's filter drops them)")
-            << "Mean pipeline time per frame: " << ms / result.frames.size() << " ms\n\n";
-}
-
+// The built-in demo: each pipeline on its synthetic scenes, scored against
+// their exact ground truth. --preset and --set apply to the pipelines that
+// have those keys.
 void runDemo(const DemoOptions& o) {
-  const ParamSet params = o.params.build(trunks::trunkPipeline().defaultParams(), "trunks");
-  TrunkEvalOptions evalOpt;
-  const auto wants = [&o](const char* p) { return std::find(o.pipelines.begin(), o.pipelines.end(), p) != o.pipelines.end(); };
-  if (wants("apples")) runAppleDemo(o);
-  if (!wants("trunks")) return;
-  for (const auto& name : o.layouts) {
-    std::vector<trunks::TrunkBatchInput> inputs;
-    for (double yaw : {0.0, 35.0, -35.0, 90.0, -90.0}) {
-      OrchardSceneOptions scene;
-      scene.layout = orchardLayout(name);
-      scene.seed = o.seed;
-      scene.cameraYawDeg = yaw;
-      SyntheticFrame frame = renderOrchard(scene);
-      std::ostringstream id;
-      id << name << "-yaw" << yaw;
-      if (!o.outDir.empty()) {
-        std::filesystem::create_directories(o.outDir);
-        saveCloud(frame.cloud, o.outDir + "/" + id.str() + ".pcd");
-        saveFrameTruth(frame.truth, o.outDir + "/" + id.str() + ".truth.json");
-      }
-      inputs.push_back({id.str(), std::make_shared<PointCloud>(std::move(frame.cloud)), frame.truth});
-    }
-    const auto result = trunks::runTrunkBatch(inputs, params, 1, evalOpt);
-    double ms = 0;
-    for (const auto& f : result.frames) ms += f.results["timings_ms"]["total"].get<double>();
-    std::cout << evaluationMarkdown(*result.total, name + " (seed " + std::to_string(o.seed) + ", 5 views)")
-              << "Mean pipeline time per frame: " << ms / result.frames.size() << " ms\n\n";
+  std::vector<const PipelineInterface*> shown;
+  if (o.pipelines.empty()) shown = pipelines();
+  for (const auto& id : o.pipelines) shown.push_back(&pipelineById(id));
+  for (const PipelineInterface* p : shown) {
+    DemoRequest r{o.params.build(p->defaultParams(), p->id(), true), o.seed, o.layouts, o.outDir};
+    p->demo(r, std::cout);
   }
 }
 
@@ -162,10 +115,13 @@ void addToolCommands(CLI::App& app) {
   re->callback([ro] { runReobserve(*ro); });
 
   auto dop = std::make_shared<DemoOptions>();
-  auto* demo = app.add_subcommand("demo", "Detect apples and trunks in the built-in synthetic scenes and score them");
-  demo->add_option("--layouts", dop->layouts, "Orchard layouts to show (trunks)");
-  demo->add_option("--pipelines", dop->pipelines, "Pipelines to show (--preset/--set apply to trunks)")
-      ->check(CLI::IsMember({"trunks", "apples"}));
+  auto* demo = app.add_subcommand("demo", "Run every pipeline (or those named) on its built-in synthetic scenes and score it");
+  std::vector<std::string> ids;
+  for (const PipelineInterface* p : pipelines()) ids.push_back(p->id());
+  demo->add_option("pipeline", dop->pipelines, "Pipelines to show (" + pipelineIds() + "; default all)")
+      ->check(CLI::IsMember(ids));
+  demo->add_option("--pipelines", dop->pipelines, "Same as the positional pipelines")->check(CLI::IsMember(ids));
+  demo->add_option("--layouts", dop->layouts, "Scenes to show (orchard layouts of the trunk demo)");
   demo->add_option("--scene-seed", dop->seed, "Seed of the synthetic scenes (--seed is the pipeline's)");
   demo->add_option("--out-dir", dop->outDir, "Also write the clouds and ground truth here");
   dop->params.add(*demo);

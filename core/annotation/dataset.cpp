@@ -8,20 +8,11 @@
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
 #include "framework/json_fields.h"
-#include "io/cloud_io.h"
+#include "registry/pipelines.h"
 
 namespace orchard {
 namespace fs = std::filesystem;
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-bool endsWith(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
 
 std::string resolve(const fs::path& base, const std::string& p) {
   const fs::path path(p);
@@ -34,27 +25,14 @@ std::string relative(const fs::path& base, const std::string& p) {
 }
 
 void checkPipeline(const std::string& pipeline, const std::string& origin) {
-  if (pipeline != "trunks" && pipeline != "apples")
-    throw IoError(origin, "pipeline: unknown pipeline \"" + pipeline + "\" (expected trunks or apples)");
+  if (!findPipeline(pipeline))
+    throw IoError(origin, "pipeline: unknown pipeline \"" + pipeline + "\" (expected one of " + pipelineIds() + ")");
 }
 
 }  // namespace
 
 bool isFrameFile(const std::string& pipeline, const std::string& path) {
-  const fs::path p(path);
-  const std::string ext = lower(p.extension().string());
-  const std::string stem = lower(p.stem().string());
-  if (endsWith(stem, ".truth")) return false;
-  const auto& clouds = supportedCloudExtensions();
-  const bool cloud = std::find(clouds.begin(), clouds.end(), ext) != clouds.end();
-  if (pipeline == "trunks") return cloud;
-  // Apples: a coloured cloud, or the colour image of an RGB-D frame (its depth
-  // image and masks sit beside it and are not frames themselves).
-  if (ext == ".pcd" || ext == ".ply") return true;
-  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") return false;
-  for (const char* tail : {"depth", "_depth_u16", "_mask", "_labels"})
-    if (endsWith(stem, tail)) return false;
-  return true;
+  return pipelineById(pipeline).acceptsFrame(path);
 }
 
 Dataset loadDataset(const std::string& file) {

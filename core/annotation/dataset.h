@@ -19,7 +19,7 @@ struct DatasetFrame {
 
 struct Dataset {
   std::string path;      // the dataset file, or the folder when scanned
-  std::string pipeline;  // "trunks", "apples"
+  std::string pipeline;  // a registered pipeline id (registry/pipelines.h)
   std::vector<DatasetFrame> frames;
 };
 

@@ -1,0 +1,17 @@
+#pragma once
+// The apple pipeline behind the generic pipeline interface (registered in
+// registry/pipelines.cpp).
+#include <memory>
+#include <vector>
+
+#include "apples/apple_batch.h"
+#include "framework/pipeline_interface.h"
+
+namespace orchard::apples {
+
+std::unique_ptr<PipelineInterface> makeApplePipelineInterface();
+
+// Frames already in memory (the demo, tests) as a FrameSet.
+std::unique_ptr<FrameSet> appleFrameSet(std::vector<AppleBatchInput> inputs);
+
+}  // namespace orchard::apples

@@ -1,0 +1,97 @@
+#include "framework/pipeline_interface.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "framework/errors.h"
+
+namespace orchard {
+
+double metricValue(const MetricList& metrics, const std::string& group, const std::string& key) {
+  for (const Metric& m : metrics)
+    if (m.group == group && m.key == key) return m.value;
+  return NAN;
+}
+
+Evaluation PipelineInterface::scoreResults(const nlohmann::json&, const FrameTruth&, double) const {
+  throw Error("the " + id() + " pipeline does not score results files; run `eval DATASET` instead");
+}
+
+int BatchResult::annotated() const {
+  int n = 0;
+  for (const auto& f : frames) n += f.evaluation.has_value();
+  return n;
+}
+
+BatchResult runBatch(const PipelineInterface& pipeline, FrameSet& frames, const ParamSet& params, int repeat,
+                     double matchRadius, const CancelToken& cancel, const BatchFrameCallback& onFrame) {
+  BatchResult out;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    BatchFrame f{frames.name(i), frames.run(i, params, repeat, cancel), frames.evaluate(i, matchRadius)};
+    if (f.evaluation) {
+      if (!out.total) out.total.emplace();
+      pipeline.accumulate(*out.total, *f.evaluation);
+    }
+    if (onFrame) onFrame(i);
+    frames.release(i);
+    out.frames.push_back(std::move(f));
+  }
+  return out;
+}
+
+nlohmann::json batchJson(const PipelineInterface& pipeline, const BatchResult& result) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& f : result.frames) {
+    nlohmann::json j = f.results;
+    j["file"] = f.name;
+    if (f.evaluation) j["evaluation"] = pipeline.evaluationText(*f.evaluation).json;
+    list.push_back(std::move(j));
+  }
+  nlohmann::json out = {{"frames", list}};
+  if (result.total) out["evaluation"] = pipeline.evaluationText(*result.total).json;
+  return out;
+}
+
+MetricsExport batchMetricsExport(const PipelineInterface& pipeline, const BatchResult& result,
+                                 const std::string& title, nlohmann::json provenance) {
+  MetricsExport m;
+  m.title = title;
+  m.provenance = std::move(provenance);
+  if (result.total) m.total = pipeline.evaluationText(*result.total);
+  for (const auto& f : result.frames)
+    if (f.evaluation)
+      m.frames.emplace_back(std::filesystem::path(f.name).filename().string(), pipeline.evaluationText(*f.evaluation));
+  return m;
+}
+
+std::vector<SweepPoint> sweepParameter(const PipelineInterface& pipeline, FrameSet& frames, const ParamSet& params,
+                                       const std::string& key, const SweepRange& range, double matchRadius,
+                                       const CancelToken& cancel, const SweepProgress& progress) {
+  const ParamSpec& spec = params.spec(key);  // throws for an unknown key
+  const std::vector<double> values = range.values();
+  for (double v : values) spec.validate(v);
+  // Frames nobody has annotated yet cannot be scored; the sweep uses the rest.
+  std::vector<std::size_t> scored;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (frames.hasTruth(i)) scored.push_back(i);
+  if (scored.empty())
+    throw Error("a sweep needs ground truth, and none of the " + std::to_string(frames.size()) + " frames has any");
+  const int total = static_cast<int>(values.size() * scored.size());
+  std::vector<SweepPoint> out;
+  ParamSet p = params;
+  for (double v : values) {
+    cancel.check();
+    p.set(key, v);
+    SweepPoint point{v, {}};
+    for (std::size_t n = 0; n < scored.size(); ++n) {
+      cancel.check();
+      frames.run(scored[n], p, 1, cancel);  // upstream of `key` comes from the cache
+      if (auto e = frames.evaluate(scored[n], matchRadius)) pipeline.accumulate(point.evaluation, *e);
+      if (progress) progress(static_cast<int>(out.size() * scored.size() + n + 1), total);
+    }
+    out.push_back(std::move(point));
+  }
+  return out;
+}
+
+}  // namespace orchard

@@ -1,0 +1,207 @@
+#pragma once
+// What every pipeline offers the generic code (CLI commands, dataset scoring,
+// sweeps, exports, sessions, the GUI's panels), so that none of it names a
+// pipeline. Each pipeline implements it once, in its own folder, and is
+// listed once, in registry/pipelines.cpp.
+//
+// The design in a few lines:
+//  * Type erasure at the boundary. A pipeline's frames live behind FrameSet
+//    (each frame with its typed stage cache), its evaluations behind
+//    Evaluation (a std::any holding the pipeline's own type, e.g.
+//    TrunkEvaluation). Generic code passes these back to the pipeline that
+//    made them and never looks inside; the pipeline renders them as tables
+//    (EvaluationText) and as named figures (MetricList) for panels and sweeps.
+//  * Templates inside. The stages stay Pipeline<Frame> over a typed Frame, so
+//    the hot paths have no virtual call or erased value per point.
+//  * The loops are written once, here: a batch (runBatch), a sweep
+//    (sweepParameter) and a dataset's metrics export go through FrameSet.
+#include <any>
+#include <functional>
+#include <iosfwd>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/metrics_export.h"
+#include "framework/cancel.h"
+#include "framework/params.h"
+#include "framework/pipeline.h"
+#include "framework/sweep_range.h"
+
+namespace orchard {
+
+struct FrameTruth;
+
+// One frame as the user names it: the frame file, its ground truth (a sidecar
+// or --gt; it may not exist yet) and companion files by the pipeline's keys
+// (e.g. "depth", "intrinsics"; empty: by the pipeline's naming rule).
+struct FrameFiles {
+  std::string frame;
+  std::string truth;
+  bool findTruth = true;  // also look beside the frame for truth the pipeline knows
+  std::map<std::string, std::string> companions;
+};
+
+// A companion file a frame may need besides itself; the CLI offers --KEY.
+struct CompanionFile {
+  std::string key;
+  std::string help;
+  bool oneForAll = false;  // a single value may serve every frame (a camera's intrinsics)
+};
+
+// A pipeline's evaluation of one frame or of several accumulated: opaque.
+using Evaluation = std::any;
+
+// One figure of an evaluation, for panels (value against the previous
+// parameter set, better or worse) and sweep charts.
+struct Metric {
+  std::string group;  // "0-5 m", "Total", "All", "Fully visible"
+  std::string key;    // "precision", "recall", "tpr"
+  std::string label;  // "Precision"
+  double value = 0;   // NaN: undefined
+  enum class Better { Higher, Lower, Neither } better = Better::Higher;  // Neither: a count
+  bool percent = false;  // a fraction shown as a percentage
+};
+using MetricList = std::vector<Metric>;
+// The value of (group, key); NaN when absent.
+double metricValue(const MetricList& metrics, const std::string& group, const std::string& key);
+
+// A dataset's frames loaded for one pipeline. Each frame keeps its stage cache
+// between runs, so a sweep or a live re-score re-runs only the stages a
+// change touches; release() drops it when a batch is done with a frame.
+class FrameSet {
+ public:
+  virtual ~FrameSet() = default;
+  virtual std::size_t size() const = 0;
+  virtual std::string name(std::size_t i) const = 0;  // the file, for reports
+  virtual bool hasTruth(std::size_t i) const = 0;
+  // The GUI's edited annotations replace what was loaded.
+  virtual void setTruth(std::size_t i, const std::optional<FrameTruth>& truth) = 0;
+  // Runs frame i (repeat >= 1 whole runs from scratch, stage times the
+  // medians) and returns its results JSON (the pipeline's "results" layout
+  // plus "stages", "timings_ms", "repeat"). Errors and Cancelled propagate.
+  virtual nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) = 0;
+  // Scores frame i's last run against its truth; empty without truth or run.
+  virtual std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const = 0;
+  // Pictures of frame i's last run (intermediate results) into `dir`.
+  virtual void dumpImages(std::size_t i, const std::string& dir) const = 0;
+  virtual void release(std::size_t i) = 0;
+};
+
+// A named option of a pipeline's demo.
+struct DemoRequest {
+  ParamSet params;               // the pipeline's, with the user's presets and --set
+  std::uint64_t sceneSeed = 1;   // seed of the synthetic scenes
+  std::vector<std::string> scenes;  // scene names to show (empty: the pipeline's choice)
+  std::string outDir;            // also write the scenes here when not empty
+};
+
+struct StageInfo {
+  std::string id, label;
+  std::vector<std::string> keys;  // the parameters it owns
+};
+template <class Frame>
+std::vector<StageInfo> stageInfos(const Pipeline<Frame>& pipeline) {
+  std::vector<StageInfo> out;
+  for (const auto& s : pipeline.stages()) {
+    StageInfo info{s.id, s.label, {}};
+    for (const auto& spec : s.params) info.keys.push_back(spec.key);
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+struct SweepPoint {
+  double value = 0;
+  Evaluation evaluation;  // accumulated over the annotated frames
+};
+
+class PipelineInterface {
+ public:
+  virtual ~PipelineInterface() = default;
+
+  // Who it is.
+  virtual std::string id() const = 0;      // "trunks": CLI, presets, datasets, sessions
+  virtual std::string title() const = 0;   // "Trunks from shadows"
+  virtual std::string paper() const = 0;   // the publication it implements
+  virtual std::string inputs() const = 0;  // what a frame is, for `pipelines` and help
+
+  // Its parameters and stages.
+  virtual const ParamSpecList& paramSpecs() const = 0;
+  virtual std::vector<StageInfo> stages() const = 0;
+  ParamSet defaultParams() const { return ParamSet(paramSpecs()); }
+
+  // Its inputs. acceptsFrame decides by the file name alone (folder scans,
+  // drag and drop, inferring the pipeline from the inputs).
+  virtual bool acceptsFrame(const std::string& path) const = 0;
+  virtual std::vector<CompanionFile> companions() const { return {}; }
+  // Loads the frames (IoError naming the file); filesRead collects every file
+  // read, for provenance.
+  virtual std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames,
+                                         std::vector<std::string>* filesRead) const = 0;
+
+  // One line of a frame's results: "12 trees, 31 candidates".
+  virtual std::string resultSummary(const nlohmann::json& results) const = 0;
+
+  // Scoring.
+  virtual double defaultMatchRadius() const = 0;
+  virtual std::string evaluationTitle() const = 0;  // "Tree detection performance"
+  // Adds a frame's evaluation to a total (an empty total becomes it).
+  virtual void accumulate(Evaluation& total, const Evaluation& frame) const = 0;
+  virtual EvaluationText evaluationText(const Evaluation& e) const = 0;
+  // The Markdown table with a "### title" heading (the CLI's output).
+  virtual std::string evaluationMarkdown(const Evaluation& e, const std::string& title) const = 0;
+  virtual MetricList metrics(const Evaluation& e) const = 0;
+  // Scores one frame of an existing results JSON; orchard::Error when the
+  // pipeline cannot (default).
+  virtual Evaluation scoreResults(const nlohmann::json& frameResults, const FrameTruth& truth,
+                                  double matchRadius) const;
+
+  // Sweeps: the CSV of a sweep, the best point (-1: none) and a line about it.
+  virtual std::string sweepCsv(const std::string& key, const std::vector<SweepPoint>& points) const = 0;
+  virtual int bestSweepPoint(const std::vector<SweepPoint>& points) const = 0;
+  virtual std::string bestSweepText(const SweepPoint& point) const = 0;  // "Total F1 0.93"
+  // The two metrics of the sweep's trade-off chart, x then y (e.g. recall,
+  // precision), as (group, key).
+  virtual std::pair<std::pair<std::string, std::string>, std::pair<std::string, std::string>> tradeOff() const = 0;
+
+  // The built-in demo: synthetic scenes run and scored, printed to `out`.
+  virtual void demo(const DemoRequest& request, std::ostream& out) const = 0;
+};
+
+// A batch: every frame run once (or `repeat` times for timings), the
+// annotated ones scored; each frame is released after it ran.
+struct BatchFrame {
+  std::string name;
+  nlohmann::json results;
+  std::optional<Evaluation> evaluation;
+};
+struct BatchResult {
+  std::vector<BatchFrame> frames;
+  std::optional<Evaluation> total;  // over the annotated frames
+  int annotated() const;
+};
+// Called after each frame has run, before it is released (e.g. to draw it).
+using BatchFrameCallback = std::function<void(std::size_t index)>;
+BatchResult runBatch(const PipelineInterface& pipeline, FrameSet& frames, const ParamSet& params, int repeat,
+                     double matchRadius, const CancelToken& cancel = {}, const BatchFrameCallback& onFrame = {});
+// {"frames": [results + "file" + "evaluation"], "evaluation": total}
+nlohmann::json batchJson(const PipelineInterface& pipeline, const BatchResult& result);
+// Per-frame (annotated only, by file name) and total tables.
+MetricsExport batchMetricsExport(const PipelineInterface& pipeline, const BatchResult& result,
+                                 const std::string& title, nlohmann::json provenance);
+
+// Called after each (value, frame) run with the number done and the total.
+using SweepProgress = std::function<void(int done, int total)>;
+// Runs the annotated frames at each value of `key` (an error if none is
+// annotated, or a value is out of the parameter's range) and scores them.
+// Frames keep their caches across values, so only the stages from the swept
+// parameter's on re-run; cancellable between frames.
+std::vector<SweepPoint> sweepParameter(const PipelineInterface& pipeline, FrameSet& frames, const ParamSet& params,
+                                       const std::string& key, const SweepRange& range, double matchRadius,
+                                       const CancelToken& cancel = {}, const SweepProgress& progress = {});
+
+}  // namespace orchard

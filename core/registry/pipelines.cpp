@@ -1,0 +1,61 @@
+#include "registry/pipelines.h"
+
+#include "apples/apple_interface.h"
+#include "framework/errors.h"
+#include "trunks/trunk_interface.h"
+
+namespace orchard {
+namespace {
+
+std::vector<std::unique_ptr<PipelineInterface>>& registry() {
+  // The built-in pipelines: one line each.
+  static std::vector<std::unique_ptr<PipelineInterface>> all = [] {
+    std::vector<std::unique_ptr<PipelineInterface>> v;
+    v.push_back(trunks::makeTrunkPipelineInterface());
+    v.push_back(apples::makeApplePipelineInterface());
+    return v;
+  }();
+  return all;
+}
+
+}  // namespace
+
+std::vector<const PipelineInterface*> pipelines() {
+  std::vector<const PipelineInterface*> out;
+  for (const auto& p : registry()) out.push_back(p.get());
+  return out;
+}
+
+const PipelineInterface* findPipeline(const std::string& id) {
+  for (const auto& p : registry())
+    if (p->id() == id) return p.get();
+  return nullptr;
+}
+
+std::string pipelineIds() {
+  std::string out;
+  for (const auto& p : registry()) out += (out.empty() ? "" : ", ") + p->id();
+  return out;
+}
+
+const PipelineInterface& pipelineById(const std::string& id) {
+  if (const PipelineInterface* p = findPipeline(id)) return *p;
+  throw Error("unknown pipeline \"" + id + "\" (known: " + pipelineIds() + ")");
+}
+
+const PipelineInterface& pipelineForFrames(const std::vector<std::string>& frames) {
+  for (const auto& p : registry()) {
+    bool all = !frames.empty();
+    for (const auto& f : frames) all = all && p->acceptsFrame(f);
+    if (all) return *p;
+  }
+  const std::string what = frames.size() == 1 ? frames.front() : std::to_string(frames.size()) + " inputs";
+  throw Error(what + ": no pipeline reads these inputs (known: " + pipelineIds() + ")");
+}
+
+void registerPipeline(std::unique_ptr<PipelineInterface> pipeline) {
+  if (findPipeline(pipeline->id())) throw Error("a pipeline \"" + pipeline->id() + "\" is registered already");
+  registry().push_back(std::move(pipeline));
+}
+
+}  // namespace orchard
