@@ -2,7 +2,10 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Unit and end-to-end tests of the core on synthetic data.
-file(GLOB ORCHARD_CORE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp")
+# Tests mirror the sources: core/<pipeline>/ beside the shared ones. Test
+# helpers are included from the tests folder ("cli_run.h", "widgets/test_app.h").
+include_directories("${CMAKE_CURRENT_SOURCE_DIR}")
+file(GLOB_RECURSE ORCHARD_CORE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp")
 add_executable(orchard_core_tests ${ORCHARD_CORE_TESTS})
 target_link_libraries(orchard_core_tests PRIVATE orchard_core GTest::gtest_main orchard_warnings)
 target_compile_definitions(orchard_core_tests PRIVATE ORCHARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

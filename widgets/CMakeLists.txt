@@ -1,6 +1,8 @@
 # orchard_widgets: the Qt6 widgets of the workbench (3D cloud view, parameter
-# panel, polar view, pipeline runner). Every widget source in this folder is
-# picked up, so new widgets need no edit here.
+# panel, polar view, pipeline runner): common/ holds what every pipeline's
+# workbench shares, <pipeline>/ one pipeline's workbench and views, and
+# workbench_registry.cpp lists the workbenches. Every source below this folder
+# is picked up, so a new pipeline's widgets need no edit here.
 #
 # VTK is used only through its OpenGL renderer, hosted in our own
 # QOpenGLWidget (vtk_gl_widget.cpp): Debian builds VTK::GUISupportQt against
@@ -8,7 +10,7 @@
 # VTK::GUISupportQt or ${PCL_LIBRARIES} here; tests/widgets checks with ldd.
 set(CMAKE_AUTOMOC ON)
 
-file(GLOB ORCHARD_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+file(GLOB_RECURSE ORCHARD_WIDGETS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/*.h")
 add_library(orchard_widgets STATIC ${ORCHARD_WIDGETS_SOURCES})
 target_include_directories(orchard_widgets PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(orchard_widgets

@@ -22,13 +22,13 @@
 
 #include "annotation/dataset.h"
 #include "annotation/session.h"
-#include "session_io.h"
-#include "cloud_loader.h"
+#include "common/session_io.h"
+#include "common/cloud_loader.h"
 #include "framework/errors.h"
-#include "frame_list.h"
-#include "param_model.h"
-#include "param_panel.h"
-#include "workbench.h"
+#include "common/frame_list.h"
+#include "common/param_model.h"
+#include "common/param_panel.h"
+#include "common/workbench.h"
 
 namespace orchard::gui {
 

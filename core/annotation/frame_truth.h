@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "apples/apple_truth.h"
+#include "annotation/apple_truth.h"
 
 namespace orchard {
 

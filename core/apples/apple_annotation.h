@@ -12,7 +12,7 @@
 // centre). The image box is the sphere's projected disc, clipped to the image.
 #include <optional>
 
-#include "apples/apple_truth.h"
+#include "annotation/apple_truth.h"
 #include "framework/cloud.h"
 #include "rgbd/rgbd_frame.h"
 

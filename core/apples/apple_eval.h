@@ -25,7 +25,7 @@
 
 #include <Eigen/Core>
 
-#include "apples/apple_truth.h"
+#include "annotation/apple_truth.h"
 
 namespace orchard::apples {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "apples/apple_truth.h"
+#include "annotation/apple_truth.h"
 #include "rgbd/rgbd_frame.h"
 
 namespace orchard::apples {

@@ -9,7 +9,7 @@
 
 #include <opencv2/core/mat.hpp>
 
-#include "apples/apple_truth.h"
+#include "annotation/apple_truth.h"
 #include "rgbd/rgbd_frame.h"
 #include "synth/apple_tree.h"
 

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "apples/apple_truth.h"
+#include "annotation/apple_truth.h"
 
 namespace orchard {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "annotation/frame_truth.h"
-#include "eval/trunk_eval.h"
+#include "trunks/trunk_eval.h"
 
 namespace orchard::trunks {
 

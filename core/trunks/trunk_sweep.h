@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/trunk_eval.h"
+#include "trunks/trunk_eval.h"
 #include "framework/cancel.h"
 #include "framework/params.h"
 #include "framework/sweep_range.h"

@@ -16,6 +16,6 @@ endif()
 add_executable(orchard_bench_apples bench_apples.cpp)
 target_link_libraries(orchard_bench_apples PRIVATE orchard_core benchmark::benchmark
   pcl_common pcl_search pcl_kdtree pcl_segmentation orchard_warnings)
-target_include_directories(orchard_bench_apples PRIVATE "${PROJECT_SOURCE_DIR}/tests/core")
+target_include_directories(orchard_bench_apples PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_include_directories(orchard_bench_apples SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(orchard_bench_apples PRIVATE ORCHARD_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

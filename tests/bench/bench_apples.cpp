@@ -12,7 +12,7 @@
 
 #include <filesystem>
 
-#include "apple_scene.h"
+#include "core/apples/apple_scene.h"
 #include "apples/apple_clustering.h"
 #include "apples/apple_pipeline.h"
 #include "rgbd/rgbd_io.h"

@@ -6,7 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_scene.h"
-#include "pipeline_runner.h"
+#include "trunks/pipeline_runner.h"
 #include "trunks/trunk_pipeline.h"
 
 using namespace orchard;

@@ -1,7 +1,7 @@
 // The CLI binary end to end: synthesize, run, evaluate, and fail clearly.
 #include <gtest/gtest.h>
 
-#include "../cli_run.h"
+#include "cli_run.h"
 
 #include <algorithm>
 #include <array>

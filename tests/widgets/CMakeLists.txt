@@ -16,7 +16,7 @@ set_tests_properties(widgets_cloud_view_offscreen PROPERTIES
 # The other widgets' unit tests (parameter panel, polar view, runner...):
 # every other test_*.cpp here, in one binary. They create their QApplication
 # lazily, so listing them needs no display; they run on the offscreen platform.
-file(GLOB ORCHARD_WIDGET_UNIT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+file(GLOB_RECURSE ORCHARD_WIDGET_UNIT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 list(REMOVE_ITEM ORCHARD_WIDGET_UNIT_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/test_cloud_view_offscreen.cpp")
 if(ORCHARD_WIDGET_UNIT_TESTS)
   add_executable(orchard_widgets_tests ${ORCHARD_WIDGET_UNIT_TESTS})

@@ -5,7 +5,7 @@
 // share the undo stack.
 #include <gtest/gtest.h>
 
-#include "test_app.h"
+#include "widgets/test_app.h"
 
 #include <QFile>
 #include <QSignalSpy>
@@ -13,9 +13,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "annotation_document.h"
+#include "common/annotation_document.h"
 #include "framework/atomic_file.h"
-#include "param_model.h"
+#include "common/param_model.h"
 #include "trunks/trunk_pipeline.h"
 
 using namespace orchard;

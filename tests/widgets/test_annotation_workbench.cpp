@@ -5,8 +5,8 @@
 // the synthetic ground truth does.
 #include <gtest/gtest.h>
 
-#include "test_app.h"
-#include "../cli_run.h"
+#include "widgets/test_app.h"
+#include "cli_run.h"
 
 #include <QAction>
 #include <QFile>
@@ -21,14 +21,14 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
-#include "annotation_document.h"
-#include "annotation_tool.h"
-#include "eval/trunk_eval.h"
+#include "common/annotation_document.h"
+#include "common/annotation_tool.h"
+#include "trunks/trunk_eval.h"
 #include "io/cloud_io.h"
-#include "polar_view.h"
-#include "top_down_view.h"
+#include "trunks/polar_view.h"
+#include "trunks/top_down_view.h"
 #include "synth/orchard_scene.h"
-#include "trunk_workbench.h"
+#include "trunks/trunk_workbench.h"
 #include "trunks/trunk_batch.h"
 
 using namespace orchard;

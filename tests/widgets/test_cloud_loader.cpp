@@ -5,14 +5,14 @@
 
 #include <QDir>
 
-#include "test_app.h"
+#include "widgets/test_app.h"
 
 #include <QApplication>
 #include <QSignalSpy>
 #include <QTest>
 #include <fstream>
 
-#include "cloud_loader.h"
+#include "common/cloud_loader.h"
 #include "annotation/frame_truth.h"
 
 using namespace orchard;

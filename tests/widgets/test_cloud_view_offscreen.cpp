@@ -10,10 +10,10 @@
 #include <cmath>
 #include <memory>
 
-#include "cloud_view.h"
+#include "common/cloud_view.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_pipeline.h"
-#include "vtk_gl_widget.h"
+#include "common/vtk_gl_widget.h"
 
 using namespace orchard;
 using orchard::gui::CloudView;

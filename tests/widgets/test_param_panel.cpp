@@ -2,7 +2,7 @@
 // holds values itself: it writes to ParamModel and mirrors it.
 #include <gtest/gtest.h>
 
-#include "test_app.h"
+#include "widgets/test_app.h"
 
 #include <QApplication>
 #include <QCheckBox>
@@ -19,8 +19,8 @@
 #include <set>
 
 #include "framework/params.h"
-#include "param_model.h"
-#include "param_panel.h"
+#include "common/param_model.h"
+#include "common/param_panel.h"
 #include "trunks/trunk_pipeline.h"
 
 using namespace orchard;

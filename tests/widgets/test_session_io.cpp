@@ -2,19 +2,19 @@
 // state, annotations committed to their sidecars) comes back when reopened.
 #include <gtest/gtest.h>
 
-#include "test_app.h"
+#include "widgets/test_app.h"
 
 #include <QSignalSpy>
 #include <filesystem>
 #include <fstream>
 
-#include "annotation_document.h"
-#include "frame_list.h"
+#include "common/annotation_document.h"
+#include "common/frame_list.h"
 #include "framework/errors.h"
-#include "param_model.h"
-#include "polar_view.h"
-#include "session_io.h"
-#include "trunk_workbench.h"
+#include "common/param_model.h"
+#include "trunks/polar_view.h"
+#include "common/session_io.h"
+#include "trunks/trunk_workbench.h"
 
 using namespace orchard;
 using namespace orchard::gui;

@@ -2,15 +2,15 @@
 // it, its parameter change re-runs it, and each run reports a status line.
 #include <gtest/gtest.h>
 
-#include "test_app.h"
+#include "widgets/test_app.h"
 
 #include <QSignalSpy>
 
-#include "detection_table.h"
-#include "param_model.h"
+#include "trunks/detection_table.h"
+#include "common/param_model.h"
 #include "synth/orchard_scene.h"
-#include "trunk_workbench.h"
-#include "workbench.h"
+#include "trunks/trunk_workbench.h"
+#include "common/workbench.h"
 
 using namespace orchard;
 using namespace orchard::gui;

@@ -1,0 +1,159 @@
+// The polar view draws what the core produced: one coin path per coin of the
+// shown level, one square per candidate; clicking a square names it.
+#include <gtest/gtest.h>
+
+#include "widgets/test_app.h"
+
+#include <QApplication>
+#include <QSignalSpy>
+#include <QTest>
+
+#include "framework/cloud.h"
+#include "trunks/pipeline_runner.h"
+#include "trunks/polar_view.h"
+#include "synth/orchard_scene.h"
+#include "trunks/trunk_pipeline.h"
+
+using namespace orchard;
+using orchard::gui::PolarView;
+using orchard::gui::TrunkSnapshotPtr;
+
+namespace {
+
+using orchard::gui::testing::ensureApp;
+
+struct Scene {
+  SyntheticFrame synth;
+  TrunkSnapshotPtr snapshot;
+};
+
+// One synchronous run on a small frame, shared by the tests.
+const Scene& scene() {
+  static const Scene s = [] {
+    OrchardSceneOptions o;
+    o.seed = 5;
+    o.camera.width = 320;
+    o.camera.height = 180;
+    Scene out;
+    out.synth = renderOrchard(o);
+    trunks::TrunkFrame frame;
+    frame.setCloud(std::make_shared<const PointCloud>(out.synth.cloud));
+    const ParamSet params = trunks::trunkPipeline().defaultParams();
+    trunks::trunkPipeline().run(params, frame);
+    out.snapshot = gui::TrunkFrameSnapshot::of(frame, params, 1);
+    return out;
+  }();
+  return s;
+}
+
+class PolarViewTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ensureApp();
+    view = std::make_unique<PolarView>();
+    view->resize(900, 700);
+    view->setSnapshot(scene().snapshot);
+  }
+  std::unique_ptr<PolarView> view;
+};
+
+}  // namespace
+
+TEST_F(PolarViewTest, DrawsOneCoinPathPerCoinOfTheShownLevel) {
+  const auto& snap = *scene().snapshot;
+  ASSERT_EQ(view->levelCount(), static_cast<int>(snap.polar.size()));
+  std::size_t total = 0;
+  for (int l = 0; l < view->levelCount(); ++l) {
+    SCOPED_TRACE(l);
+    view->showLevel(l);
+    const int coins = static_cast<int>(snap.concavity[static_cast<std::size_t>(l)].coins.size());
+    EXPECT_EQ(view->coinCount(), coins);
+    EXPECT_EQ(view->coinPathCount(), coins);
+    total += static_cast<std::size_t>(coins);
+  }
+  EXPECT_GT(total, 0u);
+  view->showDensity();
+  EXPECT_EQ(view->coinPathCount(), 0);  // coins belong to the polar images
+  EXPECT_EQ(view->detectionCount(), static_cast<int>(snap.selection.detections.size()));
+}
+
+TEST_F(PolarViewTest, StepsThroughCoinsAndDescribesTheirEvents) {
+  view->showLevel(0);
+  const auto& coins = scene().snapshot->concavity.front().coins;
+  ASSERT_GT(coins.size(), 3u);
+  view->setVisibleCoinCount(3);
+  EXPECT_EQ(view->coinPathCount(), 3);
+  view->setVisibleCoinCount(-1);
+  EXPECT_EQ(view->coinPathCount(), static_cast<int>(coins.size()));
+  // A stuck coin's tooltip names its events, ending with "stuck".
+  for (std::size_t i = 0; i < coins.size(); ++i)
+    if (coins[i].stuck()) {
+      const QString tip = view->coinToolTip(static_cast<int>(i));
+      EXPECT_TRUE(tip.contains("start")) << tip.toStdString();
+      EXPECT_TRUE(tip.contains("stuck")) << tip.toStdString();
+      break;
+    }
+  // Animation: coins appear one by one until all are shown.
+  view->startCoinAnimation(1);
+  EXPECT_EQ(view->coinPathCount(), 0);
+  QTest::qWait(20);
+  EXPECT_GT(view->coinPathCount(), 0);
+  for (int i = 0; i < 2000 && view->animating(); ++i) QTest::qWait(5);
+  EXPECT_EQ(view->coinPathCount(), static_cast<int>(coins.size()));
+}
+
+TEST_F(PolarViewTest, ClickingACandidateSquareEmitsItsIndex) {
+  view->show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(view.get()));
+  view->showLevel(view->levelCount() - 1);
+  const auto& dets = scene().snapshot->selection.detections;
+  ASSERT_FALSE(dets.empty());
+  ASSERT_EQ(view->detectionCount(), static_cast<int>(dets.size()));
+  // A square whose centre no other square covers, so the click is unambiguous.
+  const int kO = static_cast<int>(scene().snapshot->params.integer("k_o"));
+  int target = -1;
+  for (std::size_t i = 0; i < dets.size() && target < 0; ++i) {
+    bool alone = true;
+    for (std::size_t j = 0; j < dets.size(); ++j)
+      if (j != i && std::abs(dets[j].row - dets[i].row) <= kO && std::abs(dets[j].col - dets[i].col) <= kO)
+        alone = false;
+    if (alone) target = static_cast<int>(i);
+  }
+  ASSERT_GE(target, 0);
+  view->centerOn(view->detectionCentre(target));
+  QSignalSpy selected(view.get(), &PolarView::detectionSelected);
+  const QPoint at = view->mapFromScene(view->detectionCentre(target));
+  QTest::mouseClick(view->viewport(), Qt::LeftButton, Qt::NoModifier, at);
+  ASSERT_EQ(selected.count(), 1);
+  EXPECT_EQ(selected.at(0).at(0).toInt(), target);
+  EXPECT_EQ(view->highlightedDetection(), target);
+
+  // Linked selection from outside highlights without echoing back.
+  selected.clear();
+  const int other = target == 0 && dets.size() > 1 ? 1 : 0;
+  view->highlightDetection(other);
+  EXPECT_EQ(view->highlightedDetection(), other);
+  EXPECT_EQ(selected.count(), 0);
+
+  // Clicking the background (the margin left of column 0) clears the selection.
+  view->centerOn(QPointF(0, 0));
+  QTest::mouseClick(view->viewport(), Qt::LeftButton, Qt::NoModifier, view->mapFromScene(QPointF(-1.5, -1.5)));
+  ASSERT_EQ(selected.count(), 1);
+  EXPECT_EQ(selected.at(0).at(0).toInt(), -1);
+}
+
+TEST_F(PolarViewTest, LayersAndGroundTruthToggleWithoutRebuildingTheCoins) {
+  view->showLevel(0);
+  const int coins = view->coinPathCount();
+  view->setGroundTruth(scene().synth.truth);
+  view->setLayerVisible(PolarView::RangeLines, false);
+  view->setLayerVisible(PolarView::CoinExplore, false);
+  EXPECT_FALSE(view->layerVisible(PolarView::CoinExplore));
+  EXPECT_EQ(view->coinPathCount(), coins);  // event layers change the colours drawn, not the paths
+  const double before = view->transform().m11();
+  view->zoomBy(4);
+  EXPECT_NEAR(view->transform().m11(), 4 * before, 1e-9 * before);
+  // A new run at the same geometry keeps the user's zoom.
+  view->setSnapshot(scene().snapshot);
+  EXPECT_NEAR(view->transform().m11(), 4 * before, 1e-9 * before);
+}

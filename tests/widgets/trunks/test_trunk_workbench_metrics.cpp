@@ -1,0 +1,141 @@
+// The trunk workbench's live scoring, wired: the frame and dataset metrics
+// follow parameter changes (with better/worse against the previous set),
+// annotation edits re-score without moving the baseline, a sweep's best value
+// applies as a parameter change, and the metrics report carries it all.
+#include <gtest/gtest.h>
+
+#include "widgets/test_app.h"
+
+#include <QFile>
+#include <QSignalSpy>
+#include <QTest>
+#include <filesystem>
+#include <fstream>
+
+#include "common/annotation_document.h"
+#include "trunks/dataset_scorer.h"
+#include "io/cloud_io.h"
+#include "trunks/metrics_panel.h"
+#include "common/param_model.h"
+#include "trunks/sweep_panel.h"
+#include "synth/orchard_scene.h"
+#include "trunks/trunk_workbench.h"
+
+using namespace orchard;
+using namespace orchard::gui;
+using orchard::gui::testing::ensureApp;
+namespace fs = std::filesystem;
+using Section = MetricsPanel::Section;
+using Column = MetricsPanel::Column;
+
+namespace {
+
+QStringList writeDataset(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  QStringList paths;
+  for (int seed : {2, 3}) {
+    OrchardSceneOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    o.camera.width = 640;
+    o.camera.height = 360;
+    const SyntheticFrame f = renderOrchard(o);
+    const std::string cloud = (dir / ("frame" + std::to_string(seed) + ".pcd")).string();
+    saveCloud(f.cloud, cloud);
+    saveFrameTruth(f.truth, sidecarPathFor(cloud));
+    paths << QString::fromStdString(cloud);
+  }
+  return paths;
+}
+
+void openFrame(TrunkWorkbench& wb, const QString& path) {
+  QSignalSpy done(&wb.runner(), &TrunkRunner::finished);
+  LoadedFrame f;
+  f.path = path;
+  f.cloud = std::make_shared<const PointCloud>(loadCloud(path.toStdString()));
+  f.truthPath = QString::fromStdString(sidecarPathFor(path.toStdString()));
+  wb.setFrame(f);
+  ASSERT_TRUE(done.wait(60000));
+}
+
+}  // namespace
+
+TEST(TrunkWorkbenchMetrics, FrameAndDatasetMetricsFollowParameterChanges) {
+  ensureApp();
+  const QStringList paths = writeDataset("wb_metrics");
+  TrunkWorkbench wb;
+  QSignalSpy scored(wb.scorer(), &DatasetScorer::scored);
+  openFrame(wb, paths[0]);
+  wb.setFrames(paths);
+  ASSERT_TRUE(scored.wait(60000));
+  MetricsPanel* m = wb.metricsPanel();
+  const int total = m->bandCount(Section::Dataset) - 1;
+  ASSERT_GE(total, 1);
+  const QString datasetRecall = m->cellText(Section::Dataset, total, Column::Recall);
+  const QString frameRecall = m->cellText(Section::Frame, total, Column::Recall);
+  EXPECT_FALSE(datasetRecall.isEmpty());
+  EXPECT_NE(m->summaryText(Section::Dataset).indexOf("2"), -1) << m->summaryText(Section::Dataset).toStdString();
+
+  // A much higher T_O accepts fewer trees: recall falls, marked worse.
+  QSignalSpy ran(&wb.runner(), &TrunkRunner::finished);
+  ASSERT_TRUE(wb.model()->set("t_o", 2500));
+  ASSERT_TRUE(ran.wait(60000));
+  ASSERT_TRUE(scored.wait(60000));
+  QTest::qWait(50);
+  EXPECT_NE(m->cellText(Section::Dataset, total, Column::Recall), datasetRecall);
+  EXPECT_EQ(m->trend(Section::Dataset, total, Column::Recall), MetricsPanel::Trend::Worse);
+  EXPECT_EQ(m->trend(Section::Frame, total, Column::Recall), MetricsPanel::Trend::Worse);
+  EXPECT_NE(m->cellText(Section::Frame, total, Column::Recall), frameRecall);
+
+  // An annotation edit re-scores but keeps comparing with the previous
+  // parameter set: the trend stays "worse", not "same".
+  const int before = scored.count();
+  ASSERT_TRUE(wb.annotations()->addTrunk(30.0, 0.0, 0.2));  // beyond range: only counts as a truth
+  ASSERT_TRUE(scored.wait(60000) || scored.count() > before);
+  EXPECT_EQ(m->trend(Section::Dataset, total, Column::Recall), MetricsPanel::Trend::Worse);
+
+  // Undo of the parameter brings the old values back, marked better.
+  wb.undoStack()->undo();  // the annotation
+  wb.undoStack()->undo();  // t_o
+  ASSERT_TRUE(ran.wait(60000));
+  ASSERT_TRUE(scored.wait(60000));
+  QTest::qWait(50);
+  EXPECT_EQ(m->cellText(Section::Dataset, total, Column::Recall).left(datasetRecall.indexOf(' ')),
+            datasetRecall.left(datasetRecall.indexOf(' ')));
+  EXPECT_EQ(m->trend(Section::Dataset, total, Column::Recall), MetricsPanel::Trend::Better);
+}
+
+TEST(TrunkWorkbenchMetrics, SweepBestValueAppliesAndTheReportCarriesPlotsAndDataset) {
+  ensureApp();
+  const QStringList paths = writeDataset("wb_sweep");
+  TrunkWorkbench wb;
+  QSignalSpy scored(wb.scorer(), &DatasetScorer::scored);
+  openFrame(wb, paths[0]);
+  wb.setFrames(paths);
+  ASSERT_TRUE(scored.wait(60000));
+  SweepPanel* sweep = wb.sweepPanel();
+  ASSERT_TRUE(sweep->setKey("t_o"));
+  sweep->setRange(100, 900, 200);
+  QSignalSpy finished(sweep, &SweepPanel::sweepFinished);
+  ASSERT_TRUE(sweep->start());
+  ASSERT_TRUE(finished.wait(120000));
+  ASSERT_EQ(sweep->points().size(), 5u);
+  ASSERT_GE(sweep->bestIndex(), 0);
+  const double best = sweep->points()[static_cast<std::size_t>(sweep->bestIndex())].value;
+  emit sweep->applyValue("t_o", best);  // what "Use best value" sends
+  EXPECT_DOUBLE_EQ(wb.model()->value("t_o"), best);
+  EXPECT_TRUE(wb.undoStack()->canUndo());
+
+  const QString report = QString::fromStdString((fs::path(::testing::TempDir()) / "wb_sweep_report.html").string());
+  scored.wait(60000);  // the re-score at the applied value
+  ASSERT_TRUE(wb.exportMetrics(report));
+  QFile f(report);
+  ASSERT_TRUE(f.open(QIODevice::ReadOnly));
+  const QString html = QString::fromUtf8(f.readAll());
+  EXPECT_TRUE(html.contains("frame2.pcd") && html.contains("frame3.pcd")) << "per-frame tables of the dataset";
+  EXPECT_TRUE(html.contains("sweep_t_o")) << "sweep plots linked";
+  EXPECT_TRUE(html.contains("wb_sweep_report_polar.png"));
+  EXPECT_TRUE(html.contains("Provenance"));
+  EXPECT_TRUE(QFile::exists(QString::fromStdString((fs::path(::testing::TempDir()) / "wb_sweep_report_polar.png").string())));
+}

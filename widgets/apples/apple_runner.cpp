@@ -1,0 +1,106 @@
+#include "apples/apple_runner.h"
+
+#include "apples/apple_overlay.h"
+#include "framework/errors.h"
+
+namespace orchard::gui {
+
+std::shared_ptr<const AppleSnapshot> AppleSnapshot::of(const orchard::apples::AppleFrame& f,
+                                                       const orchard::ParamSet& params,
+                                                       const orchard::RunReport& report, std::uint64_t generation) {
+  auto s = std::make_shared<AppleSnapshot>();
+  s->generation = generation;
+  s->params = params;
+  s->report = report;
+  s->cloud = f.cloud;  // immutable inputs, shared
+  s->rgbd = f.rgbd;
+  s->intrinsics = f.intrinsics;
+  s->color = orchard::apples::frameColorImage(f);  // a new image (cloned or built)
+  s->distanceKept = f.distanceKept;
+  s->colorKept = f.colorKept;
+  s->clusters = f.clusters;
+  s->circles = f.circles;
+  s->spheres = f.spheres;
+  s->apples = f.apples;
+  return s;
+}
+
+// ---------------------------------------------------------------------------
+
+void AppleWorker::setRgbd(std::shared_ptr<const orchard::RgbdFrame> frame) {
+  // Building the cloud can throw (image sizes that disagree): remember why,
+  // and report it from the run, where the GUI listens for failures.
+  inputError_.clear();
+  try {
+    frame_.setRgbd(std::move(frame));
+  } catch (const std::exception& e) {
+    frame_.setCloud(nullptr);
+    inputError_ = QString::fromStdString(e.what());
+  }
+}
+
+void AppleWorker::setCloud(std::shared_ptr<const orchard::PointCloud> cloud) {
+  inputError_.clear();
+  frame_.setCloud(std::move(cloud));
+}
+
+void AppleWorker::run(quint64 generation, orchard::ParamSet params, orchard::CancelToken cancel) {
+  if (cancel.cancelled()) {  // superseded while queued: keep the cache of the last complete run
+    emit cancelled(generation);
+    return;
+  }
+  if (!inputError_.isEmpty()) {
+    emit failed(generation, inputError_);
+    return;
+  }
+  try {
+    orchard::RunReport report = orchard::apples::applePipeline().run(params, frame_, cancel);
+    completed.fetch_add(1);
+    emit done(generation, AppleSnapshot::of(frame_, params, report, generation));
+  } catch (const orchard::Cancelled&) {
+    emit cancelled(generation);
+  } catch (const std::exception& e) {
+    emit failed(generation, QString::fromStdString(e.what()));
+  }
+}
+
+// ---------------------------------------------------------------------------
+
+AppleRunner::AppleRunner(QObject* parent) : RunScheduler(QStringLiteral("apple-pipeline"), parent) {
+  qRegisterMetaType<AppleSnapshotPtr>();
+  worker_ = new AppleWorker;
+  connect(worker_, &AppleWorker::done, this, &AppleRunner::onDone);
+  connect(worker_, &AppleWorker::failed, this, &AppleRunner::onWorkerFailed);
+  connect(worker_, &AppleWorker::cancelled, this, &AppleRunner::onWorkerCancelled);
+  adoptWorker(worker_);
+}
+
+int AppleRunner::workerRunsCompleted() const { return worker_->completed.load(); }
+
+void AppleRunner::setRgbd(std::shared_ptr<const orchard::RgbdFrame> frame) {
+  supersede();
+  AppleWorker* w = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [w, frame = std::move(frame)]() mutable { w->setRgbd(std::move(frame)); }, Qt::QueuedConnection);
+}
+
+void AppleRunner::setCloud(std::shared_ptr<const orchard::PointCloud> cloud) {
+  supersede();
+  AppleWorker* w = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [w, cloud = std::move(cloud)]() mutable { w->setCloud(std::move(cloud)); }, Qt::QueuedConnection);
+}
+
+void AppleRunner::dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) {
+  AppleWorker* w = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [w, generation, params, token] { w->run(generation, params, token); }, Qt::QueuedConnection);
+}
+
+void AppleRunner::onDone(quint64 generation, AppleSnapshotPtr snapshot) {
+  if (!accept(generation)) return;
+  last_ = snapshot;
+  emit finished(std::move(snapshot));
+}
+
+}  // namespace orchard::gui

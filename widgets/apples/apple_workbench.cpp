@@ -1,0 +1,367 @@
+#include "apples/apple_workbench.h"
+
+#include <QColor>
+#include <QEvent>
+#include <QFileInfo>
+#include <QHeaderView>
+#include <QSplitter>
+#include <QTabWidget>
+#include <QTableWidget>
+#include <QTextBrowser>
+#include <QTimer>
+#include <QUndoView>
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "common/annotation_document.h"
+#include "apples/apple_image_view.h"
+#include "apples/apple_annotation.h"
+#include "apples/apple_eval.h"
+#include "common/cloud_view.h"
+#include "common/param_model.h"
+#include "rgbd/rgbd_io.h"
+#include "synth/apple_camera.h"
+
+namespace orchard::gui {
+namespace {
+
+// The 3D view's frame is z-up with x forward (as the trunk pipeline's ground
+// frame, so its camera presets fit); apples live in the camera frame (x
+// right, y down, z forward).
+Eigen::Isometry3f viewFromCamera() {
+  Eigen::Isometry3f t = Eigen::Isometry3f::Identity();
+  t.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return t;
+}
+
+std::uint32_t rgbOf(const QColor& c) {
+  return (static_cast<std::uint32_t>(c.red()) << 16) | (static_cast<std::uint32_t>(c.green()) << 8) |
+         static_cast<std::uint32_t>(c.blue());
+}
+
+const QColor kAll(95, 100, 108), kDistance(80, 130, 210), kColour(225, 60, 60), kDetection(40, 220, 70),
+    kTruth(40, 140, 255), kSelected(255, 230, 0), kRejected(255, 40, 40);
+constexpr double kRejectedMatch = 0.01;  // m, as the image view
+
+}  // namespace
+
+AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(apples::applePipeline().defaultParams(), "apples") {
+  datasetDebounce_ = new QTimer(this);
+  datasetDebounce_->setSingleShot(true);
+  datasetDebounce_->setInterval(300);  // a slider drag scores the dataset once, at the end
+  connect(datasetDebounce_, &QTimer::timeout, this, &AppleWorkbench::scoreDataset);
+  image_ = new AppleImageView;
+  cloud_ = new CloudView;
+  auto* split = new QSplitter(Qt::Horizontal);
+  split->addWidget(image_);
+  split->addWidget(cloud_);
+  split->setSizes({800, 600});
+  views_ = split;
+  views_->installEventFilter(this);  // the demo frame on first show (see eventFilter)
+
+  table_ = new QTableWidget(0, 7);
+  table_->setHorizontalHeaderLabels(
+      {tr("Apple"), tr("x mm"), tr("y mm"), tr("z mm"), tr("Diameter mm"), tr("Points"), tr("Inliers")});
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->hide();
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  metrics_ = new QTextBrowser;
+  metrics_->setOpenLinks(false);
+  details_ = new QTabWidget;
+  details_->addTab(table_, tr("Detections"));
+  details_->addTab(metrics_, tr("Metrics"));
+  auto* history = new QUndoView(&undo_);
+  history->setEmptyLabel(tr("<opened>"));
+  details_->addTab(history, tr("History"));
+
+  connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
+    if (syncing_) return;
+    const auto rows = table_->selectionModel()->selectedRows();
+    selectDetection(rows.isEmpty() ? -1 : rows.front().row());
+  });
+  connect(image_, &AppleImageView::truthSelected, this, &AppleWorkbench::selectApple);
+  connect(image_, &AppleImageView::detectionSelected, this, &AppleWorkbench::selectDetection);
+  connect(image_, &AppleImageView::addRequested, this, &AppleWorkbench::addAppleAt);
+  connect(doc_, &AnnotationDocument::changed, this, &AppleWorkbench::showTruth);
+  connect(model_, &ParamModel::changed, this, [this] {
+    runner_.requestRun(model_->params());
+    datasetDebounce_->start();
+  });
+  connect(&runner_, &AppleRunner::finished, this, &AppleWorkbench::showRun);
+  connect(&runner_, &AppleRunner::failed, this, &AppleWorkbench::failed);
+}
+
+// The window parents (and deletes) the views it took; the others are ours.
+AppleWorkbench::~AppleWorkbench() {
+  datasetCancel_.cancel();
+  if (!views_->parent()) delete views_;
+  if (!details_->parent()) delete details_;
+}
+
+std::vector<ParamGroup> AppleWorkbench::paramGroups() const { return paramGroupsOf(apples::applePipeline()); }
+
+QWidget* AppleWorkbench::detailView() { return details_; }
+
+bool AppleWorkbench::eventFilter(QObject* watched, QEvent* event) {
+  // The window shows only the first pipeline's demo; this one brings its own
+  // scene the first time it is shown without a frame (queued: after the show).
+  if (watched == views_ && event->type() == QEvent::Show && !haveFrame_)
+    QTimer::singleShot(0, this, [this] {
+      if (!haveFrame_) setFrame(demoFrame());
+    });
+  return PipelineWorkbench::eventFilter(watched, event);
+}
+
+LoadedFrame AppleWorkbench::demoFrame() {
+  AppleTreeOptions o;
+  o.seed = 1;  // the default camera: the paper's Kinect, 640 x 480
+  SyntheticAppleFrame f = renderAppleTree(o);
+  LoadedFrame frame;
+  frame.path = tr("built-in synthetic apple tree (seed 1)");
+  frame.cloud = std::make_shared<const PointCloud>(rgbdToCloud(f.frame));
+  frame.rgbd = std::make_shared<const RgbdFrame>(std::move(f.frame));
+  FrameTruth truth;
+  truth.source = "synthetic apple tree, seed 1";
+  truth.apples = std::move(f.truth);
+  frame.truth = std::move(truth);
+  return frame;
+}
+
+void AppleWorkbench::setFrame(const LoadedFrame& f) {
+  haveFrame_ = true;
+  selectedTruth_ = selectedDetection_ = -1;
+  image_->setSelectedTruth(-1);
+  openAnnotations(f);  // commits the previous frame
+  if (f.rgbd) runner_.setRgbd(f.rgbd);
+  else if (f.cloud) runner_.setCloud(f.cloud);
+  else {
+    emit failed(tr("%1: the frame has neither images nor a cloud").arg(f.path));
+    return;
+  }
+  runner_.runNow(model_->params());
+}
+
+
+void AppleWorkbench::showRun(AppleSnapshotPtr s) {
+  snapshot_ = s;
+  selectedDetection_ = -1;  // indices of the previous run mean nothing now
+  image_->setSnapshot(s);
+  fillTable();
+  showCloud();
+  showSpheres();
+  showMetrics();
+  // Like the paper's Table 4: each phase's time, then the counts.
+  QStringList parts;
+  for (const auto& st : s->report.stages)
+    parts << QString("%1 %2 ms%3").arg(QString::fromStdString(st.id)).arg(st.ms, 0, 'f', 1).arg(st.reused ? "*" : "");
+  emit runFinished(tr("%1 | total %2 ms | P_d %3 | P_r %4 | clusters %5 | circles %6 | apples %7  (* cached)")
+                       .arg(parts.join("  "))
+                       .arg(s->report.totalMs(), 0, 'f', 1)
+                       .arg(s->distanceKept.size())
+                       .arg(s->colorKept.size())
+                       .arg(s->clusters.size())
+                       .arg(s->circles.size())
+                       .arg(s->apples.size()));
+}
+
+void AppleWorkbench::fillTable() {
+  syncing_ = true;
+  table_->clearContents();
+  const int n = snapshot_ ? static_cast<int>(snapshot_->apples.size()) : 0;
+  table_->setRowCount(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& a = snapshot_->apples[static_cast<std::size_t>(i)];
+    const QStringList cells = {QString::number(i),
+                               QString::number(a.centre.x() * 1000, 'f', 1),
+                               QString::number(a.centre.y() * 1000, 'f', 1),
+                               QString::number(a.centre.z() * 1000, 'f', 1),
+                               QString::number(a.diameter * 1000, 'f', 1),
+                               QString::number(a.indices.size()),
+                               QString::number(a.inliers)};
+    for (int c = 0; c < cells.size(); ++c) table_->setItem(i, c, new QTableWidgetItem(cells[c]));
+  }
+  syncing_ = false;
+}
+
+void AppleWorkbench::showCloud() {
+  if (!snapshot_ || !snapshot_->cloud) {
+    cloud_->clear();
+    shownCloud_.reset();
+    return;
+  }
+  const AppleSnapshot& s = *snapshot_;
+  if (s.cloud != shownCloud_) {  // a parameter change keeps the points: only colours change
+    cloud_->setCloud(*s.cloud, viewFromCamera());
+    shownCloud_ = s.cloud;
+  }
+  if (!stageColours_) {
+    cloud_->setPointColors({});
+    cloud_->setColorMode(CloudView::ColorMode::Rgb);
+    return;
+  }
+  // Later stages paint over earlier ones: all, P_d, P_r, then each cluster.
+  std::vector<std::uint32_t> colours(s.cloud->size(), rgbOf(kAll));
+  const auto paint = [&](const apples::IndexList& idx, std::uint32_t c) {
+    for (std::uint32_t i : idx)
+      if (i < colours.size()) colours[i] = c;
+  };
+  paint(s.distanceKept, rgbOf(kDistance));
+  paint(s.colorKept, rgbOf(kColour));
+  for (std::size_t c = 0; c < s.clusters.size(); ++c)  // golden-angle hues: neighbours differ
+    paint(s.clusters[c], rgbOf(QColor::fromHsv(static_cast<int>((c * 137 + 40) % 360), 190, 255)));
+  cloud_->setPointColors(colours);
+}
+
+void AppleWorkbench::showSpheres() {
+  std::vector<CloudView::SphereMark> marks;
+  const FrameTruth& t = doc_->truth();
+  if (snapshot_)
+    for (std::size_t i = 0; i < snapshot_->apples.size(); ++i) {
+      const auto& a = snapshot_->apples[i];
+      bool rejected = false;
+      for (const auto& r : t.rejected) rejected |= r.object == "apple" && (r.position - a.centre).norm() < kRejectedMatch;
+      const QColor c = static_cast<int>(i) == selectedDetection_ ? kSelected : rejected ? kRejected : kDetection;
+      // A little larger than the fit and translucent: the fruit's points lie on
+      // the sphere and would hide it (or fight it for depth).
+      marks.push_back({a.centre, a.diameter / 2 + 0.003, c, false, 0.55});
+    }
+  for (std::size_t i = 0; i < t.apples.size(); ++i) {
+    const auto& a = t.apples[i];
+    if (!a.centreKnown || !(a.diameter > 0)) continue;  // an estimated centre is not drawn as if exact
+    marks.push_back({a.centre, a.diameter / 2 + 0.006, static_cast<int>(i) == selectedTruth_ ? kSelected : kTruth, true, 1});
+  }
+  cloud_->setSpheres(marks);
+}
+
+void AppleWorkbench::showTruth() {
+  const FrameTruth& t = doc_->truth();
+  if (selectedTruth_ >= static_cast<int>(t.apples.size())) selectedTruth_ = -1;
+  image_->setGroundTruth(t);
+  image_->setSelectedTruth(selectedTruth_);
+  showSpheres();
+  showMetrics();
+}
+
+std::string AppleWorkbench::evaluationMarkdown(std::string* csv, nlohmann::json* json) const {
+  if (!snapshot_) return {};
+  std::vector<apples::DetectedApple> detected;
+  for (const auto& a : snapshot_->apples) detected.push_back({a.centre, a.diameter, a.u, a.v});
+  apples::AppleEvalOptions o;
+  o.exhaustiveTruth = doc_->truth().exhaustive;
+  const apples::AppleEvaluation e = apples::evaluateApples(detected, doc_->truth().apples, o);  // throws on NaN
+  if (csv) *csv = apples::appleEvaluationCsv(e);
+  if (json) *json = nlohmann::json::parse(apples::appleEvaluationJson(e));
+  return apples::appleEvaluationMarkdown(e, tr("Apple detection performance").toStdString());
+}
+
+void AppleWorkbench::showMetrics() {
+  if (!snapshot_) {
+    metrics_->setPlainText(tr("The pipeline has not run yet."));
+    return;
+  }
+  QString text;
+  try {
+    text = QString::fromStdString(evaluationMarkdown(nullptr, nullptr));
+  } catch (const std::exception& e) {
+    metrics_->setPlainText(tr("No metrics: %1").arg(QString::fromStdString(e.what())));
+    return;
+  }
+  if (doc_->truth().apples.empty())
+    text += tr("\n\nThis frame has no ground truth: double-click a fruit to add an apple, or select a detection "
+               "and press G to accept it.");
+  if (!doc_->truth().exhaustive) text += tr("\n\nThe truth labels only some fruits: unmatched detections are unlabelled, FPR undefined.");
+  if (!datasetText_.isEmpty()) text += "\n\n" + datasetText_;
+  metrics_->setMarkdown(text);
+}
+
+void AppleWorkbench::selectApple(int index) {
+  if (index < -1 || index >= static_cast<int>(doc_->truth().apples.size())) index = -1;
+  selectedTruth_ = index;
+  image_->setSelectedTruth(index);
+  showSpheres();
+}
+
+void AppleWorkbench::selectDetection(int index) {
+  const int n = snapshot_ ? static_cast<int>(snapshot_->apples.size()) : 0;
+  if (index < -1 || index >= n) index = -1;
+  selectedDetection_ = index;
+  image_->highlightDetection(index);
+  syncing_ = true;
+  if (index < 0) table_->clearSelection();
+  else table_->selectRow(index);
+  syncing_ = false;
+  showSpheres();
+}
+
+void AppleWorkbench::setDefaultDiameter(double metres) {
+  if (std::isfinite(metres) && metres > 0) defaultDiameter_ = metres;
+}
+
+void AppleWorkbench::setTruthExhaustive(bool on) { doc_->setExhaustive(on); }  // undoable; showTruth re-scores
+
+void AppleWorkbench::setStageColours(bool on) {
+  stageColours_ = on;
+  showCloud();
+}
+
+bool AppleWorkbench::addAppleAt(double u, double v) {
+  if (!snapshot_) return false;
+  std::optional<AppleTruth> a;
+  if (snapshot_->rgbd) a = apples::appleAtPixel(*snapshot_->rgbd, u, v, defaultDiameter_);
+  else if (snapshot_->cloud && snapshot_->intrinsics)
+    a = apples::appleAtPixel(*snapshot_->cloud, *snapshot_->intrinsics, u, v, defaultDiameter_);
+  if (!a) {
+    emit failed(tr("No apple added: no depth near pixel (%1, %2)").arg(u, 0, 'f', 0).arg(v, 0, 'f', 0));
+    return false;
+  }
+  // A readable id for spreadsheets, unique in the frame.
+  const auto& list = doc_->truth().apples;
+  for (int k = static_cast<int>(list.size()) + 1;; ++k) {
+    const std::string id = "manual-" + std::to_string(k);
+    if (std::none_of(list.begin(), list.end(), [&](const AppleTruth& t) { return t.id == id; })) {
+      a->id = id;
+      break;
+    }
+  }
+  if (!doc_->addApple(*a)) return false;
+  selectApple(static_cast<int>(doc_->truth().apples.size()) - 1);
+  return true;
+}
+
+bool AppleWorkbench::acceptSelectedDetection() {
+  if (!snapshot_ || selectedDetection_ < 0 || selectedDetection_ >= static_cast<int>(snapshot_->apples.size()))
+    return false;
+  const auto& d = snapshot_->apples[static_cast<std::size_t>(selectedDetection_)];
+  AppleTruth t;
+  t.centre = d.centre;
+  t.diameter = d.diameter;
+  t.centreKnown = true;
+  t.visibility = AppleVisibility::Unknown;  // the reviewer did not say
+  return doc_->acceptApple(t);
+}
+
+bool AppleWorkbench::rejectSelectedDetection() {
+  if (!snapshot_ || selectedDetection_ < 0 || selectedDetection_ >= static_cast<int>(snapshot_->apples.size()))
+    return false;
+  return doc_->markFalsePositive("apple", snapshot_->apples[static_cast<std::size_t>(selectedDetection_)].centre);
+}
+
+bool AppleWorkbench::deleteSelectedApple() {
+  if (selectedTruth_ < 0) return false;
+  const int index = selectedTruth_;
+  selectApple(-1);
+  return doc_->deleteApple(index);
+}
+
+bool AppleWorkbench::growSelectedApple(double metres) {
+  const auto& list = doc_->truth().apples;
+  if (selectedTruth_ < 0 || selectedTruth_ >= static_cast<int>(list.size())) return false;
+  // Never below a cherry-sized 5 mm: a zero diameter would not score.
+  const double d = std::max(0.005, list[static_cast<std::size_t>(selectedTruth_)].diameter + metres);
+  return doc_->setAppleDiameter(selectedTruth_, d);
+}
+
+}  // namespace orchard::gui

@@ -1,0 +1,53 @@
+#include "common/annotated_workbench.h"
+
+#include <QAction>
+#include <QFileInfo>
+#include <QMenu>
+
+#include "common/annotation_document.h"
+#include "common/param_model.h"
+#include "common/workbench_actions.h"
+
+namespace orchard::gui {
+
+AnnotatedWorkbench::AnnotatedWorkbench(const orchard::ParamSet& defaults, const QString& pipeline)
+    : pipeline_(pipeline.toStdString()) {
+  model_ = new ParamModel(defaults, pipeline, this);
+  model_->setUndoStack(&undo_);
+  doc_ = new AnnotationDocument(&undo_, this);
+  connect(model_, &ParamModel::error, this, &PipelineWorkbench::failed);
+  connect(doc_, &AnnotationDocument::error, this, &PipelineWorkbench::failed);
+  connect(doc_, &AnnotationDocument::recovered, this, &PipelineWorkbench::failed);
+}
+
+AnnotatedWorkbench::~AnnotatedWorkbench() { doc_->commit(); }
+
+bool AnnotatedWorkbench::commitAnnotations() { return doc_->commit(); }
+
+void AnnotatedWorkbench::openAnnotations(const LoadedFrame& f) {
+  framePath_ = f.path;
+  doc_->open(QFileInfo::exists(f.path) ? f.path : QString(), f.truthPath, f.truth);
+}
+
+void AnnotatedWorkbench::populateExportMenu(QMenu* menu) {
+  addExportActions(menu, this, [this](const QString& p) { return exportTruth(p); },
+                   [this](const QString& p) { return exportMetrics(p); });
+}
+
+nlohmann::json AnnotatedWorkbench::provenance() const {
+  return frameProvenance(framePath_, *doc_, model_->params(), pipeline_);
+}
+
+bool AnnotatedWorkbench::exportTruth(const QString& path) {
+  const QString error = exportTruthFile(*doc_, provenance(), path);
+  if (!error.isEmpty()) emit failed(error);
+  return error.isEmpty();
+}
+
+void AnnotatedWorkbench::addSaveAndHelp(QMenu* menu, const QString& gestures) {
+  menu->addSeparator();
+  menu->addAction(tr("&Save annotations"), QKeySequence::Save, this, [this] { doc_->commit(); });
+  menu->addAction(gestures)->setEnabled(false);
+}
+
+}  // namespace orchard::gui

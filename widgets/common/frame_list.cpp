@@ -1,0 +1,72 @@
+#include "common/frame_list.h"
+
+#include <QDir>
+#include <QFileInfo>
+
+#include "annotation/dataset.h"
+#include "framework/errors.h"
+
+namespace orchard::gui {
+
+FrameList::FrameList(QWidget* parent) : QListWidget(parent) {
+  connect(this, &QListWidget::currentRowChanged, this, [this](int row) {
+    if (row >= 0) emit frameChosen(item(row)->data(Qt::UserRole).toString());
+  });
+}
+
+QStringList FrameList::framesIn(const QString& datasetOrFolder, const QString& pipeline) {
+  QStringList out;
+  for (const auto& f : orchard::openDataset(datasetOrFolder.toStdString(), pipeline.toStdString()).frames)
+    out << QString::fromStdString(f.frame);
+  return out;
+}
+
+void FrameList::addPaths(const QStringList& paths) {
+  const bool wasEmpty = count() == 0;
+  for (const QString& p : paths) {
+    // A folder or a dataset file means the same as on the command line.
+    QStringList files{p};
+    if (QFileInfo(p).isDir() || p.endsWith(".json", Qt::CaseInsensitive)) {
+      try {
+        files = framesIn(p, pipeline_);
+      } catch (const orchard::Error& e) {
+        emit error(QString::fromStdString(e.what()));
+        continue;
+      }
+    }
+    for (const QString& f : files) {
+      auto* it = new QListWidgetItem(QFileInfo(f).fileName(), this);
+      it->setData(Qt::UserRole, QFileInfo(f).absoluteFilePath());
+      it->setToolTip(f);
+    }
+  }
+  if (wasEmpty && count() > 0) setCurrentRow(0);
+  emit framesChanged(this->paths());
+}
+
+QStringList FrameList::paths() const {
+  QStringList out;
+  for (int i = 0; i < count(); ++i) out << item(i)->data(Qt::UserRole).toString();
+  return out;
+}
+
+void FrameList::clearFrames() {
+  blockSignals(true);  // no frameChosen for the rows going away
+  clear();
+  blockSignals(false);
+  emit framesChanged({});
+}
+
+void FrameList::next() {
+  if (currentRow() + 1 < count()) setCurrentRow(currentRow() + 1);
+}
+
+void FrameList::previous() {
+  if (currentRow() > 0) setCurrentRow(currentRow() - 1);
+}
+
+QString FrameList::currentPath() const {
+  return currentItem() ? currentItem()->data(Qt::UserRole).toString() : QString();
+}
+
+}  // namespace orchard::gui

@@ -1,0 +1,91 @@
+#include "trunks/pipeline_runner.h"
+
+#include "framework/cloud.h"
+#include "framework/errors.h"
+
+namespace orchard::gui {
+
+std::shared_ptr<const TrunkFrameSnapshot> TrunkFrameSnapshot::of(const orchard::trunks::TrunkFrame& f,
+                                                                 const orchard::ParamSet& params,
+                                                                 std::uint64_t generation) {
+  auto s = std::make_shared<TrunkFrameSnapshot>();
+  s->generation = generation;
+  s->params = params;
+  s->cloud = f.cloud;  // immutable input, shared
+  s->plane = f.plane;
+  s->groundFromInput = f.groundFromInput;
+  s->groundIndices = f.ground.indices;
+  s->polar.reserve(f.polar.size());
+  for (const auto& im : f.polar) {
+    orchard::trunks::PolarImage copy = im;
+    copy.counts = im.counts.clone();
+    copy.occupied = im.occupied.clone();
+    s->polar.push_back(std::move(copy));
+  }
+  s->concavity = f.concavity;  // plain vectors: copied by value
+  s->selection.detections = f.selection.detections;
+  s->selection.density = f.selection.density.clone();
+  return s;
+}
+
+// ---------------------------------------------------------------------------
+
+void TrunkWorker::setCloud(std::shared_ptr<const orchard::PointCloud> cloud) {
+  frame_.setCloud(std::move(cloud));
+}
+
+void TrunkWorker::run(quint64 generation, orchard::ParamSet params, orchard::CancelToken cancel) {
+  // Superseded while queued: do not start, so the cache keeps the last
+  // complete run's outputs.
+  if (cancel.cancelled()) {
+    emit cancelled(generation);
+    return;
+  }
+  try {
+    orchard::RunReport report = orchard::trunks::trunkPipeline().run(params, frame_, cancel);
+    completed.fetch_add(1);
+    emit done(generation, TrunkFrameSnapshot::of(frame_, params, generation), std::move(report));
+  } catch (const orchard::Cancelled&) {
+    emit cancelled(generation);
+  } catch (const std::exception& e) {
+    emit failed(generation, QString::fromStdString(e.what()));
+  }
+}
+
+// ---------------------------------------------------------------------------
+
+TrunkRunner::TrunkRunner(QObject* parent) : RunScheduler(QStringLiteral("trunk-pipeline"), parent) {
+  qRegisterMetaType<TrunkSnapshotPtr>();
+  qRegisterMetaType<orchard::RunReport>();
+  worker_ = new TrunkWorker;
+  // Cross-thread connections are queued: results arrive in the GUI thread.
+  connect(worker_, &TrunkWorker::done, this, &TrunkRunner::onDone);
+  connect(worker_, &TrunkWorker::failed, this, &TrunkRunner::onWorkerFailed);
+  connect(worker_, &TrunkWorker::cancelled, this, &TrunkRunner::onWorkerCancelled);
+  adoptWorker(worker_);
+}
+
+int TrunkRunner::workerRunsCompleted() const { return worker_->completed.load(); }
+
+void TrunkRunner::setFrame(std::shared_ptr<const orchard::PointCloud> cloud) {
+  supersede();
+  TrunkWorker* w = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [w, cloud = std::move(cloud)]() mutable { w->setCloud(std::move(cloud)); },
+      Qt::QueuedConnection);
+}
+
+void TrunkRunner::dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) {
+  TrunkWorker* w = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [w, generation, params, token] { w->run(generation, params, token); }, Qt::QueuedConnection);
+}
+
+void TrunkRunner::onDone(quint64 generation, TrunkSnapshotPtr snapshot, orchard::RunReport report) {
+  if (!accept(generation)) return;
+  lastReport_ = report;
+  last_ = snapshot;
+  emit finished(std::move(snapshot), std::move(report));
+}
+
+}  // namespace orchard::gui

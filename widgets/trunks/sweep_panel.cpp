@@ -1,0 +1,473 @@
+#include "trunks/sweep_panel.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineSeries>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScatterSeries>
+#include <QSplitter>
+#include <QVBoxLayout>
+#include <QValueAxis>
+#include <chrono>
+#include <cmath>
+
+#include "framework/cloud.h"
+#include "framework/errors.h"
+
+namespace orchard::gui {
+
+namespace {
+
+bool numeric(const orchard::ParamSpec& s) {
+  return s.type == orchard::ParamType::Int || s.type == orchard::ParamType::Real;
+}
+
+int decimalsOf(const orchard::ParamSpec& s) {
+  if (s.type == orchard::ParamType::Int) return 0;
+  int d = 0;
+  for (double step = s.step; d < 6 && std::abs(step - std::round(step)) > 1e-9; step *= 10) ++d;
+  return std::max(d, 1);
+}
+
+double specStep(const orchard::ParamSpec& s) {
+  return s.type == orchard::ParamType::Int ? std::max(1.0, s.step) : s.step;
+}
+
+// About ten values over the spec's range, on the spec's step grid: a first
+// look at the whole range the user then narrows.
+double defaultStep(const orchard::ParamSpec& s) {
+  const double unit = specStep(s), span = s.maxValue - s.minValue;
+  if (!(span > 0)) return unit;
+  return std::max(unit, std::ceil(span / 10.0 / unit) * unit);
+}
+
+QChart* emptyChart(const QString& title) {
+  auto* chart = new QChart;
+  chart->setTitle(title);
+  return chart;
+}
+
+QValueAxis* axis(QChart* chart, Qt::Alignment where, const QString& title, double lo, double hi) {
+  auto* a = new QValueAxis;
+  a->setTitleText(title);
+  a->setRange(lo, hi);
+  chart->addAxis(a, where);
+  return a;
+}
+
+void attach(QChart* chart, QAbstractSeries* s, QValueAxis* x, QValueAxis* y) {
+  chart->addSeries(s);
+  s->attachAxis(x);
+  s->attachAxis(y);
+}
+
+QLineSeries* line(const QString& name) {
+  auto* s = new QLineSeries;
+  s->setName(name);
+  s->setPointsVisible(true);
+  return s;
+}
+
+QScatterSeries* bestMarker(const QString& name) {
+  auto* s = new QScatterSeries;
+  s->setName(name);
+  s->setMarkerSize(14);
+  s->setColor(QColor(0xe0, 0x8a, 0x00));
+  return s;
+}
+
+}  // namespace
+
+void SweepWorker::run(quint64 generation, const Job& job, const orchard::CancelToken& cancel) {
+  if (cancel.cancelled()) {
+    emit cancelled(generation);
+    return;
+  }
+  // A stage-6 sweep calls back thousands of times per second: forward a
+  // change of at least 0.1 %, and the end, not every call.
+  int lastPermille = -1;
+  const orchard::trunks::SweepProgress progressFn = [&](int done, int total) {
+    const int permille = total > 0 ? static_cast<int>(1000LL * done / total) : 1000;
+    if (permille != lastPermille || done == total) {
+      lastPermille = permille;
+      emit progress(generation, done, total);
+    }
+  };
+  try {
+    auto points = orchard::trunks::sweepTrunks(job.inputs, job.params, job.key, job.range, job.evalOptions,
+                                               cancel, progressFn);
+    emit done(generation, points);
+  } catch (const orchard::Cancelled&) {
+    emit cancelled(generation);
+  } catch (const std::exception& e) {
+    emit failed(generation, QString::fromStdString(e.what()));
+  }
+}
+
+// ---------------------------------------------------------------------------
+
+SweepPanel::SweepPanel(QWidget* parent) : QWidget(parent) {
+  qRegisterMetaType<std::vector<orchard::trunks::SweepPoint>>();
+  keys_ = new QComboBox(this);
+  from_ = new QDoubleSpinBox(this);
+  to_ = new QDoubleSpinBox(this);
+  step_ = new QDoubleSpinBox(this);
+  run_ = new QPushButton(tr("Run sweep"), this);
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  useBest_ = new QPushButton(tr("Use best value"), this);
+  progress_ = new QProgressBar(this);
+  status_ = new QLabel(tr("Pick a parameter and a range, then Run."), this);
+  bestLabel_ = new QLabel(this);
+  status_->setWordWrap(true);
+  bestLabel_->setWordWrap(true);
+  cancel_->setEnabled(false);
+  useBest_->setEnabled(false);
+  progress_->setRange(0, 1);
+  progress_->setValue(0);
+
+  auto* form = new QFormLayout;
+  form->addRow(tr("Parameter"), keys_);
+  auto* range = new QHBoxLayout;
+  range->addWidget(new QLabel(tr("from"), this));
+  range->addWidget(from_);
+  range->addWidget(new QLabel(tr("to"), this));
+  range->addWidget(to_);
+  range->addWidget(new QLabel(tr("step"), this));
+  range->addWidget(step_);
+  form->addRow(tr("Range"), range);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(run_);
+  buttons->addWidget(cancel_);
+  buttons->addWidget(progress_, 1);
+
+  prView_ = new QChartView(emptyChart(tr("Precision–recall")), this);
+  metricView_ = new QChartView(emptyChart(tr("Metrics versus parameter")), this);
+  for (QChartView* v : {prView_, metricView_}) {
+    v->setRenderHint(QPainter::Antialiasing);
+    v->setMinimumSize(260, 200);
+  }
+  auto* charts = new QSplitter(Qt::Horizontal, this);
+  charts->addWidget(prView_);
+  charts->addWidget(metricView_);
+
+  auto* best = new QHBoxLayout;
+  best->addWidget(bestLabel_, 1);
+  best->addWidget(useBest_);
+
+  auto* layout = new QVBoxLayout(this);
+  layout->addLayout(form);
+  layout->addLayout(buttons);
+  layout->addWidget(status_);
+  layout->addWidget(charts, 1);
+  layout->addLayout(best);
+
+  connect(keys_, &QComboBox::currentIndexChanged, this, &SweepPanel::onKeyChanged);
+  connect(run_, &QPushButton::clicked, this, [this] { start(); });
+  connect(cancel_, &QPushButton::clicked, this, &SweepPanel::cancel);
+  connect(useBest_, &QPushButton::clicked, this, [this] {
+    if (best_ >= 0 && best_ < static_cast<int>(points_.size()))
+      emit applyValue(sweptKey_, points_[static_cast<std::size_t>(best_)].value);
+  });
+
+  worker_ = new SweepWorker;
+  worker_->moveToThread(&thread_);
+  connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+  connect(worker_, &SweepWorker::done, this, &SweepPanel::onDone);
+  connect(worker_, &SweepWorker::failed, this, &SweepPanel::onFailed);
+  connect(worker_, &SweepWorker::cancelled, this, &SweepPanel::onCancelled);
+  connect(worker_, &SweepWorker::progress, this, &SweepPanel::onProgress);
+  thread_.setObjectName(QStringLiteral("trunk-sweep"));
+  thread_.start();
+}
+
+SweepPanel::~SweepPanel() {
+  token_.cancel();  // sweepTrunks notices between frames and at the stages' checks
+  thread_.quit();
+  thread_.wait();
+}
+
+void SweepPanel::setInputs(std::vector<orchard::trunks::TrunkBatchInput> inputs) {
+  inputs_ = std::move(inputs);
+  if (running_) {  // its points would belong to the old frames
+    ++generation_;
+    token_.cancel();
+    setRunning(false);
+    setStatus(tr("Sweep cancelled: the frames changed."));
+    emit sweepCancelled();
+  }
+}
+
+void SweepPanel::setParams(const orchard::ParamSet& params) {
+  const QString current = key();
+  params_ = params;
+  QStringList keys;
+  for (const auto& s : params_.specs())
+    if (numeric(s)) keys << QString::fromStdString(s.key);
+  QStringList shownKeys;
+  for (int i = 0; i < keys_->count(); ++i) shownKeys << keys_->itemData(i).toString();
+  if (keys == shownKeys) return;  // same pipeline: keep the user's key and range
+  const QSignalBlocker block(keys_);
+  keys_->clear();
+  for (const QString& k : keys) keys_->addItem(labelOf(k), k);
+  const int at = keys_->findData(current.isEmpty() ? QStringLiteral("t_o") : current);
+  keys_->setCurrentIndex(at >= 0 ? at : 0);
+  onKeyChanged();
+}
+
+QString SweepPanel::labelOf(const QString& key) const {
+  if (!params_.has(key.toStdString())) return key;
+  const auto& s = params_.spec(key.toStdString());
+  QString label = QString::fromStdString(s.label);
+  if (!s.unit.empty()) label += QStringLiteral(" [%1]").arg(QString::fromStdString(s.unit));
+  return label;
+}
+
+bool SweepPanel::setKey(const QString& key) {
+  const int at = keys_->findData(key);
+  if (at < 0) return false;
+  if (at == keys_->currentIndex())
+    onKeyChanged();  // still reset the range, as documented
+  else
+    keys_->setCurrentIndex(at);
+  return true;
+}
+
+QString SweepPanel::key() const { return keys_->currentData().toString(); }
+
+void SweepPanel::onKeyChanged() {
+  const std::string k = key().toStdString();
+  if (!params_.has(k)) return;
+  const auto& s = params_.spec(k);
+  for (QDoubleSpinBox* box : {from_, to_, step_}) {
+    box->setDecimals(decimalsOf(s));  // before the range: it rounds to the decimals
+    box->setSuffix(s.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(s.unit));
+  }
+  from_->setRange(s.minValue, s.maxValue);
+  to_->setRange(s.minValue, s.maxValue);
+  step_->setRange(specStep(s), std::max(specStep(s), s.maxValue - s.minValue));
+  for (QDoubleSpinBox* box : {from_, to_, step_}) box->setSingleStep(specStep(s));
+  from_->setValue(s.minValue);
+  to_->setValue(s.maxValue);
+  step_->setValue(defaultStep(s));
+  keys_->setToolTip(QString::fromStdString(s.help));
+}
+
+void SweepPanel::setRange(double from, double to, double step) {
+  from_->setValue(from);  // the spin boxes clamp to the spec's range
+  to_->setValue(to);
+  step_->setValue(step);
+}
+
+double SweepPanel::from() const { return from_->value(); }
+double SweepPanel::to() const { return to_->value(); }
+double SweepPanel::step() const { return step_->value(); }
+
+bool SweepPanel::start() {
+  if (running_) return false;
+  const QString k = key();
+  if (k.isEmpty() || !params_.has(k.toStdString())) {
+    setStatus(tr("No parameter to sweep: the panel has no parameter set."));
+    return false;
+  }
+  if (inputs_.empty()) {
+    setStatus(tr("No frames to sweep over."));
+    return false;
+  }
+  const double a = from(), b = to(), st = step();
+  if (a > b) {
+    setStatus(tr("'from' must not be above 'to'."));
+    return false;
+  }
+  if ((b - a) / st > 10000) {
+    setStatus(tr("More than 10,000 values: use a larger step."));
+    return false;
+  }
+  SweepWorker::Job job{inputs_, params_, k.toStdString(), orchard::trunks::SweepRange{a, b, st},
+                       evalOptions_};
+  const int values = static_cast<int>(job.range.values().size());
+  ++generation_;
+  token_ = orchard::CancelToken();
+  runningKey_ = k;
+  setRunning(true);
+  progress_->setRange(0, 1);
+  progress_->setValue(0);
+  setStatus(tr("Sweeping %1 over %2 values…").arg(labelOf(k)).arg(values));
+  emit sweepStarted();
+  SweepWorker* w = worker_;
+  QMetaObject::invokeMethod(
+      worker_,
+      [w, generation = generation_, job = std::move(job), token = token_] { w->run(generation, job, token); },
+      Qt::QueuedConnection);
+  return true;
+}
+
+void SweepPanel::cancel() {
+  if (!running_) return;
+  token_.cancel();
+  setStatus(tr("Cancelling…"));
+}
+
+void SweepPanel::setRunning(bool on) {
+  running_ = on;
+  run_->setEnabled(!on);
+  cancel_->setEnabled(on);
+  keys_->setEnabled(!on);
+  for (QDoubleSpinBox* box : {from_, to_, step_}) box->setEnabled(!on);
+}
+
+void SweepPanel::setStatus(const QString& text) { status_->setText(text); }
+QString SweepPanel::statusText() const { return status_->text(); }
+
+void SweepPanel::onProgress(quint64 generation, int done, int total) {
+  if (generation != generation_ || !running_) return;
+  progress_->setRange(0, std::max(1, total));
+  progress_->setValue(done);
+  emit progressChanged(done, total);
+}
+
+void SweepPanel::onDone(quint64 generation, const std::vector<orchard::trunks::SweepPoint>& points) {
+  if (generation != generation_) return;  // superseded (the frames changed)
+  setRunning(false);
+  points_ = points;
+  sweptKey_ = runningKey_;
+  best_ = orchard::trunks::bestSweepPoint(points_);
+  progress_->setValue(progress_->maximum());
+  const int frames = points_.empty() ? 0 : points_.front().evaluation.frames;
+  setStatus(tr("Swept %1 over %2 values on %3 annotated frames.")
+                .arg(labelOf(sweptKey_))
+                .arg(points_.size())
+                .arg(frames));
+  replot();
+  emit sweepFinished();
+}
+
+void SweepPanel::onFailed(quint64 generation, const QString& message) {
+  if (generation != generation_) return;
+  setRunning(false);
+  setStatus(tr("Sweep failed: %1").arg(message));
+  emit sweepFailed(message);
+}
+
+void SweepPanel::onCancelled(quint64 generation) {
+  if (generation != generation_) return;
+  setRunning(false);
+  setStatus(tr("Sweep cancelled at %1 of %2 runs.").arg(progress_->value()).arg(progress_->maximum()));
+  emit sweepCancelled();
+}
+
+void SweepPanel::replot() {
+  // QChartView::setChart releases the old chart without deleting it.
+  for (auto [view, chart] : {std::pair{prView_, makePrChart()}, std::pair{metricView_, makeMetricChart()}}) {
+    QChart* old = view->chart();
+    view->setChart(chart);
+    delete old;
+  }
+  useBest_->setEnabled(best_ >= 0);
+  if (best_ < 0) {
+    bestLabel_->setText(tr("No value has a defined F1 (no detection or no truth)."));
+    return;
+  }
+  const auto& p = points_[static_cast<std::size_t>(best_)];
+  const auto& total = p.evaluation.bands.back();
+  const auto& spec = params_.spec(sweptKey_.toStdString());
+  bestLabel_->setText(tr("Best %1 = %2: F1 %3 %, precision %4 %, recall %5 % (Total)")
+                          .arg(labelOf(sweptKey_), QString::fromStdString(spec.format(p.value)))
+                          .arg(100 * orchard::trunks::f1Score(total), 0, 'f', 1)
+                          .arg(100 * total.precision(), 0, 'f', 1)
+                          .arg(100 * total.recall(), 0, 'f', 1));
+}
+
+QChart* SweepPanel::makePrChart() const {
+  if (points_.empty()) return emptyChart(tr("Precision–recall"));
+  auto* chart = emptyChart(tr("Precision–recall over %1").arg(labelOf(sweptKey_)));
+  auto* x = axis(chart, Qt::AlignBottom, tr("Recall (%)"), 0, 100);
+  auto* y = axis(chart, Qt::AlignLeft, tr("Precision (%)"), 0, 100);
+  const auto& bands = points_.front().evaluation.bands;
+  auto* total = line(QString::fromStdString(bands.back().name));
+  auto* nearest = line(QString::fromStdString(bands.front().name));
+  auto* best = bestMarker(tr("best"));
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const auto& e = points_[i].evaluation;
+    // Undefined precision or recall (no detection, no truth) has no place on the plot.
+    const auto add = [](QXYSeries* s, const orchard::BandCounts& b) {
+      if (std::isfinite(b.precision()) && std::isfinite(b.recall()))
+        s->append(100 * b.recall(), 100 * b.precision());
+    };
+    add(total, e.bands.back());
+    add(nearest, e.bands.front());
+    if (static_cast<int>(i) == best_) add(best, e.bands.back());
+  }
+  for (QAbstractSeries* s : {static_cast<QAbstractSeries*>(total), static_cast<QAbstractSeries*>(nearest),
+                             static_cast<QAbstractSeries*>(best)})
+    attach(chart, s, x, y);
+  return chart;
+}
+
+QChart* SweepPanel::makeMetricChart() const {
+  if (points_.empty()) return emptyChart(tr("Metrics versus parameter"));
+  auto* chart = emptyChart(tr("Total precision, recall and F1 versus %1").arg(labelOf(sweptKey_)));
+  double lo = points_.front().value, hi = points_.back().value;
+  if (!(hi > lo)) {  // one value: give the axis some width
+    lo -= 1;
+    hi += 1;
+  }
+  auto* x = axis(chart, Qt::AlignBottom, labelOf(sweptKey_), lo, hi);
+  auto* y = axis(chart, Qt::AlignLeft, tr("%"), 0, 100);
+  auto* precision = line(tr("precision"));
+  auto* recall = line(tr("recall"));
+  auto* f1 = line(tr("F1"));
+  auto* best = bestMarker(tr("best F1"));
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const auto& b = points_[i].evaluation.bands.back();
+    const double v = points_[i].value, f = orchard::trunks::f1Score(b);
+    if (std::isfinite(b.precision())) precision->append(v, 100 * b.precision());
+    if (std::isfinite(b.recall())) recall->append(v, 100 * b.recall());
+    if (std::isfinite(f)) f1->append(v, 100 * f);
+    if (static_cast<int>(i) == best_) best->append(v, 100 * f);
+  }
+  for (QAbstractSeries* s : {static_cast<QAbstractSeries*>(precision), static_cast<QAbstractSeries*>(recall),
+                             static_cast<QAbstractSeries*>(f1), static_cast<QAbstractSeries*>(best)})
+    attach(chart, s, x, y);
+  return chart;
+}
+
+QString SweepPanel::csv() const {
+  if (points_.empty()) return {};
+  return QString::fromStdString(orchard::trunks::sweepCsv(sweptKey_.toStdString(), points_));
+}
+
+QStringList SweepPanel::saveCharts(const QString& dir) {
+  if (points_.empty() || !QDir().mkpath(dir)) return {};
+  // Fresh views at a fixed size, so the files do not depend on how large the
+  // panel happens to be (or whether it is shown at all).
+  const QString stem = QDir(dir).filePath(QStringLiteral("sweep_%1").arg(sweptKey_));
+  const std::pair<QString, QChart*> charts[] = {{stem + QStringLiteral("_pr.png"), makePrChart()},
+                                                {stem + QStringLiteral("_metrics.png"), makeMetricChart()}};
+  QStringList written;
+  bool ok = true;
+  for (const auto& [path, chart] : charts) {
+    QChartView view(chart);  // owns the chart
+    view.setRenderHint(QPainter::Antialiasing);
+    view.setAttribute(Qt::WA_DontShowOnScreen);
+    view.resize(900, 560);
+    view.show();
+    // The chart lays itself out on posted layout requests.
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    const QImage image = view.grab().toImage();
+    if (ok && image.save(path, "PNG"))
+      written << path;
+    else
+      ok = false;
+  }
+  return ok ? written : QStringList{};
+}
+
+}  // namespace orchard::gui

@@ -1,0 +1,142 @@
+#pragma once
+// Sweeping one parameter over a range across the dataset, in the background:
+// the core's sweepTrunks runs in a worker thread (progress bar, Cancel), and
+// its points are plotted as a precision-recall curve (Total and the nearest
+// band) and as precision, recall and F1 against the value, with the best
+// value (bestSweepPoint: highest Total F1) marked and one click away.
+#include <QStringList>
+#include <QThread>
+#include <QWidget>
+#include <vector>
+
+#include "trunks/trunk_eval.h"
+#include "framework/cancel.h"
+#include "framework/params.h"
+#include "trunks/trunk_batch.h"
+#include "trunks/trunk_sweep.h"
+
+class QChart;
+class QChartView;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+
+namespace orchard::gui {
+
+class SweepWorker;
+
+class SweepPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit SweepPanel(QWidget* parent = nullptr);
+  ~SweepPanel() override;  // cancels and joins the worker thread
+
+  // New inputs make a running sweep stale: it is cancelled.
+  void setInputs(std::vector<orchard::trunks::TrunkBatchInput> inputs);
+  // The current values: every parameter but the swept one keeps its value.
+  void setParams(const orchard::ParamSet& params);
+  void setEvalOptions(const orchard::TrunkEvalOptions& options) { evalOptions_ = options; }
+
+  // Selects the swept parameter (numeric keys only) and resets the range to
+  // its spec's; false for an unknown or non-numeric key.
+  bool setKey(const QString& key);
+  QString key() const;
+  // Clamped to the parameter's range (step to at least its spec step).
+  void setRange(double from, double to, double step);
+  double from() const;
+  double to() const;
+  double step() const;
+
+  // Run / Cancel. start() is false when a sweep is running or cannot start
+  // (the reason is in statusText()).
+  bool start();
+  void cancel();
+  bool running() const { return running_; }
+
+  // The last completed sweep.
+  const std::vector<orchard::trunks::SweepPoint>& points() const { return points_; }
+  QString sweptKey() const { return sweptKey_; }
+  int bestIndex() const { return best_; }  // -1: none
+  QString statusText() const;
+  QString csv() const;  // sweepCsv of points(); empty before the first sweep
+  // PR and metric-versus-parameter charts as PNG in `dir` (created if needed);
+  // returns the paths written, empty without points or on a write error.
+  QStringList saveCharts(const QString& dir);
+
+  // For tests.
+  QComboBox* keyCombo() const { return keys_; }
+  QPushButton* runButton() const { return run_; }
+  QPushButton* cancelButton() const { return cancel_; }
+  QPushButton* bestButton() const { return useBest_; }
+  QProgressBar* progressBar() const { return progress_; }
+  QChartView* prChartView() const { return prView_; }
+  QChartView* metricChartView() const { return metricView_; }
+
+ signals:
+  void applyValue(const QString& key, double value);
+  void sweepStarted();
+  void progressChanged(int done, int total);
+  void sweepFinished();
+  void sweepCancelled();
+  void sweepFailed(const QString& message);
+
+ private:
+  void onKeyChanged();
+  void onDone(quint64 generation, const std::vector<orchard::trunks::SweepPoint>& points);
+  void onFailed(quint64 generation, const QString& message);
+  void onCancelled(quint64 generation);
+  void onProgress(quint64 generation, int done, int total);
+  void setRunning(bool on);
+  void setStatus(const QString& text);
+  void replot();
+  QChart* makePrChart() const;
+  QChart* makeMetricChart() const;
+  QString labelOf(const QString& key) const;
+
+  std::vector<orchard::trunks::TrunkBatchInput> inputs_;
+  orchard::ParamSet params_;
+  orchard::TrunkEvalOptions evalOptions_;
+  std::vector<orchard::trunks::SweepPoint> points_;
+  QString sweptKey_, runningKey_;
+  int best_ = -1;
+  bool running_ = false;
+  quint64 generation_ = 0;
+  orchard::CancelToken token_;
+
+  QComboBox* keys_ = nullptr;
+  QDoubleSpinBox *from_ = nullptr, *to_ = nullptr, *step_ = nullptr;
+  QPushButton *run_ = nullptr, *cancel_ = nullptr, *useBest_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QLabel *status_ = nullptr, *bestLabel_ = nullptr;
+  QChartView *prView_ = nullptr, *metricView_ = nullptr;
+  QThread thread_;
+  SweepWorker* worker_ = nullptr;
+};
+
+// Lives in the panel's thread; runs one sweep per call.
+class SweepWorker : public QObject {
+  Q_OBJECT
+
+ public:
+  struct Job {
+    std::vector<orchard::trunks::TrunkBatchInput> inputs;
+    orchard::ParamSet params;
+    std::string key;
+    orchard::trunks::SweepRange range;
+    orchard::TrunkEvalOptions evalOptions;
+  };
+  void run(quint64 generation, const Job& job, const orchard::CancelToken& cancel);
+
+ signals:
+  void done(quint64 generation, const std::vector<orchard::trunks::SweepPoint>& points);
+  void failed(quint64 generation, const QString& message);
+  void cancelled(quint64 generation);
+  void progress(quint64 generation, int done, int total);
+};
+
+}  // namespace orchard::gui
+
+Q_DECLARE_METATYPE(std::vector<orchard::trunks::SweepPoint>)

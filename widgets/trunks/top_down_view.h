@@ -1,0 +1,57 @@
+#pragma once
+// The ground seen from above, in metres: the frame's points coloured by height
+// above the ground plane, the detections as circles of their estimated
+// diameter, the ground truth and the rejection marks. The view where trunk
+// positions and diameters are annotated most precisely (true scale, no polar
+// distortion); it shares the annotation gestures of the polar view.
+//
+// Scene coordinates: scene x = -y (left is left), scene y = -x (ahead is up).
+#include <QGraphicsView>
+#include <optional>
+
+#include "annotation/frame_truth.h"
+#include "trunks/pipeline_runner.h"
+
+namespace orchard::gui {
+
+class AnnotationTool;
+
+class TopDownView : public QGraphicsView {
+  Q_OBJECT
+
+ public:
+  explicit TopDownView(QWidget* parent = nullptr);
+
+  void setSnapshot(TrunkSnapshotPtr snapshot);
+  void setGroundTruth(const orchard::FrameTruth& truth);
+  void setAnnotationTool(AnnotationTool* tool);
+  void setSelectedTruth(int index);
+  void highlightDetection(int index);
+  void centreOnGround(double x, double y);
+
+  static QPointF sceneAt(double x, double y) { return {-y, -x}; }
+  static QPointF groundAt(QPointF scene) { return {-scene.y(), -scene.x()}; }
+  int truthItemCount() const { return truthItems_; }  // drawn trunks + marks, for tests
+  bool hasImage() const { return hasImage_; }
+
+ protected:
+  void wheelEvent(QWheelEvent* event) override;
+
+ private:
+  void rebuild();
+  void addPoints();
+  void addDetections();
+  void addTruth();
+  double toleranceAt(QPoint viewPos) const;
+
+  QGraphicsScene* scene_;
+  TrunkSnapshotPtr snapshot_;
+  std::optional<orchard::FrameTruth> truth_;
+  int selectedTruth_ = -1;
+  int highlighted_ = -1;
+  int truthItems_ = 0;
+  bool hasImage_ = false;
+  bool fitted_ = false;
+};
+
+}  // namespace orchard::gui
