@@ -65,7 +65,7 @@ void runPipeline(const RunOptions& o) {
   nlohmann::json j = batchJson(p, result);
   j["pipeline"] = p.id();
   j["params"] = params.toJson(p.id())["params"];
-  j["seed"] = params.integer("seed");
+  if (params.has("seed")) j["seed"] = params.integer("seed");
   j["provenance"] = exportProvenance(read, params, p.id());
   if (!o.out.empty()) writeOutput(o.out, j.dump(2) + "\n");
   if (!o.metrics.empty() && !result.total)

@@ -14,17 +14,17 @@
 
 namespace orchard::apples {
 
-ParamSpecList ClusteringParams::specs() {
+const ParamBindings<ClusteringParams>& ClusteringParams::bindings() {
   const ClusteringParams c;
-  return {
-      ParamSpec::real("d_th", "d_th - cluster tolerance", c.tolerance, 0.0005, 0.05, 0.0005, "m",
-                      "Euclidean clustering: points closer than d_th join a cluster (paper: 3 mm)."),
-      ParamSpec::integer("min_cluster", "Minimum cluster size", c.minSize, 1, 1000000, "points",
-                         "Smaller clusters are dropped as noise (paper: 165 points)."),
-      ParamSpec::choice("cluster_method", "Clustering implementation", {"auto", "kdtree"}, 0,
+  static const auto bindings = ParamBindings<ClusteringParams>()
+      .add(&ClusteringParams::tolerance, ParamSpec::real("d_th", "d_th - cluster tolerance", c.tolerance, 0.0005, 0.05, 0.0005, "m",
+                      "Euclidean clustering: points closer than d_th join a cluster (paper: 3 mm)."))
+      .add(&ClusteringParams::minSize, ParamSpec::integer("min_cluster", "Minimum cluster size", c.minSize, 1, 1000000, "points",
+                         "Smaller clusters are dropped as noise (paper: 165 points)."))
+      .add(&ClusteringParams::method, ParamSpec::choice("cluster_method", "Clustering implementation", {"auto", "kdtree"}, 0,
                         "auto: search the image grid of organized clouds with known intrinsics (same "
-                        "clusters as the kd-tree, faster); kdtree: pcl::EuclideanClusterExtraction."),
-  };
+                        "clusters as the kd-tree, faster); kdtree: pcl::EuclideanClusterExtraction."));
+  return bindings;
 }
 
 namespace {

@@ -16,6 +16,7 @@
 #include "apples/apple_types.h"
 #include "framework/cancel.h"
 #include "framework/cloud.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "rgbd/rgbd_frame.h"
 
@@ -28,7 +29,8 @@ struct ClusteringParams {
   int minSize = 165;         // paper: 165 points
   int maxSize = 10000000;
   ClusterMethod method = ClusterMethod::Auto;
-  static ParamSpecList specs();
+  static const ParamBindings<ClusteringParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 // Clusters of `indices` (into cloud), largest first (the paper labels by size);

@@ -4,38 +4,38 @@
 
 namespace orchard::apples {
 
-ParamSpecList DistanceFilterParams::specs() {
+const ParamBindings<DistanceFilterParams>& DistanceFilterParams::bindings() {
   const DistanceFilterParams d;
   auto bound = [](const char* key, const char* label, double def, const char* help) {
     return ParamSpec::real(key, label, def, -10, 10, 0.01, "m", help);
   };
-  return {
-      bound("x_min", "Distance filter x min", d.xMin, "Camera frame (x right): points left of this are dropped."),
-      bound("x_max", "Distance filter x max", d.xMax, "Camera frame (x right): points right of this are dropped."),
-      bound("y_min", "Distance filter y min", d.yMin, "Camera frame (y down): points above this are dropped."),
-      bound("y_max", "Distance filter y max", d.yMax, "Camera frame (y down): points below this are dropped."),
-      ParamSpec::real("z_min", "Distance filter z min (depth)", d.zMin, 0, 20, 0.01, "m",
+  static const auto bindings = ParamBindings<DistanceFilterParams>()
+      .add(&DistanceFilterParams::xMin, bound("x_min", "Distance filter x min", d.xMin, "Camera frame (x right): points left of this are dropped."))
+      .add(&DistanceFilterParams::xMax, bound("x_max", "Distance filter x max", d.xMax, "Camera frame (x right): points right of this are dropped."))
+      .add(&DistanceFilterParams::yMin, bound("y_min", "Distance filter y min", d.yMin, "Camera frame (y down): points above this are dropped."))
+      .add(&DistanceFilterParams::yMax, bound("y_max", "Distance filter y max", d.yMax, "Camera frame (y down): points below this are dropped."))
+      .add(&DistanceFilterParams::zMin, ParamSpec::real("z_min", "Distance filter z min (depth)", d.zMin, 0, 20, 0.01, "m",
                       "Nearest depth kept. The paper keeps the tree row nearest the camera (~1 m away) "
-                      "and gives no number."),
-      ParamSpec::real("z_max", "Distance filter z max (depth)", d.zMax, 0, 20, 0.01, "m",
+                      "and gives no number."))
+      .add(&DistanceFilterParams::zMax, ParamSpec::real("z_max", "Distance filter z max (depth)", d.zMax, 0, 20, 0.01, "m",
                       "Farthest depth kept: set it between the near row and the rows behind it, so apples "
-                      "of the other side and of other rows are not counted."),
-  };
+                      "of the other side and of other rows are not counted."));
+  return bindings;
 }
 
-ParamSpecList ColorFilterParams::specs() {
+const ParamBindings<ColorFilterParams>& ColorFilterParams::bindings() {
   const ColorFilterParams c;
   auto coeff = [](const char* key, const char* label, double def, const char* help) {
     return ParamSpec::real(key, label, def, -2, 2, 0.005, "", help);
   };
-  return {
-      coeff("color_c11", "d1 coefficient of r", c.c11, "Eq. (3): d1 = c11 r + c12 g + o1 (paper 0.09)."),
-      coeff("color_c12", "d1 coefficient of g", c.c12, "Eq. (3): d1 = c11 r + c12 g + o1 (paper -0.11)."),
-      coeff("color_c21", "d2 coefficient of r", c.c21, "Eq. (3): d2 = c21 r + c22 g + o2 (paper 0.12)."),
-      coeff("color_c22", "d2 coefficient of g", c.c22, "Eq. (3): d2 = c21 r + c22 g + o2 (paper -0.06)."),
-      coeff("color_o1", "d1 offset", c.o1, "Constant of d1; the paper's Eq. (3) has none (0)."),
-      coeff("color_o2", "d2 offset", c.o2, "Constant of d2; the paper's Eq. (3) has none (0)."),
-  };
+  static const auto bindings = ParamBindings<ColorFilterParams>()
+      .add(&ColorFilterParams::c11, coeff("color_c11", "d1 coefficient of r", c.c11, "Eq. (3): d1 = c11 r + c12 g + o1 (paper 0.09)."))
+      .add(&ColorFilterParams::c12, coeff("color_c12", "d1 coefficient of g", c.c12, "Eq. (3): d1 = c11 r + c12 g + o1 (paper -0.11)."))
+      .add(&ColorFilterParams::c21, coeff("color_c21", "d2 coefficient of r", c.c21, "Eq. (3): d2 = c21 r + c22 g + o2 (paper 0.12)."))
+      .add(&ColorFilterParams::c22, coeff("color_c22", "d2 coefficient of g", c.c22, "Eq. (3): d2 = c21 r + c22 g + o2 (paper -0.06)."))
+      .add(&ColorFilterParams::o1, coeff("color_o1", "d1 offset", c.o1, "Constant of d1; the paper's Eq. (3) has none (0)."))
+      .add(&ColorFilterParams::o2, coeff("color_o2", "d2 offset", c.o2, "Constant of d2; the paper's Eq. (3) has none (0)."));
+  return bindings;
 }
 
 bool ColorFilterParams::keep(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {

@@ -8,6 +8,7 @@
 #include "apples/apple_types.h"
 #include "framework/cancel.h"
 #include "framework/cloud.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 
 namespace orchard::apples {
@@ -18,13 +19,15 @@ struct DistanceFilterParams {
   // (the labelled apples of the GRAP recordings' near row lie at 1.0-1.9 m)
   // and leave x, y open.
   double xMin = -10, xMax = 10, yMin = -10, yMax = 10, zMin = 0.3, zMax = 2.0;
-  static ParamSpecList specs();
+  static const ParamBindings<DistanceFilterParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 struct ColorFilterParams {
   double c11 = 0.09, c12 = -0.11, c21 = 0.12, c22 = -0.06;  // paper's Eq. (3)
   double o1 = 0, o2 = 0;
-  static ParamSpecList specs();
+  static const ParamBindings<ColorFilterParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
   // d1 > 0 and d2 > 0 for the colour; black (R+G+B = 0) is never kept.
   bool keep(std::uint8_t r, std::uint8_t g, std::uint8_t b) const;
 };

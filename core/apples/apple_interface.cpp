@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "annotation/frame_truth.h"
+#include "apples/apple_clustering.h"
 #include "apples/apple_dataset.h"
 #include "apples/apple_inputs.h"
 #include "apples/apple_overlay.h"
@@ -24,13 +25,14 @@ MetricList appleMetrics(const AppleEvaluation& e) {
   using B = Metric::Better;
   MetricList out;
   for (const AppleGroupStats& g : e.groups) {
-    out.push_back({g.name, "truths", "Apples", static_cast<double>(g.truths), B::Neither, false});
-    out.push_back({g.name, "tpr", "TPR", g.tpr(), B::Higher, true});
-    out.push_back({g.name, "dd_mean_mm", "Δd mean (mm)", mean(g.dd) * 1000, B::Neither, false});
-    out.push_back({g.name, "dd_std_mm", "Δd std (mm)", correctedStd(g.dd) * 1000, B::Lower, false});
+    const std::string found = std::to_string(g.truePositives) + " / " + std::to_string(g.truths);
+    out.push_back({g.name, "tpr", "TPR", g.tpr(), B::Higher, true, ""});
+    out.push_back({g.name, "truths", "Found / apples", static_cast<double>(g.truths), B::Neither, false, found});
+    out.push_back({g.name, "dd_mean_mm", "Δd mean (mm)", mean(g.dd) * 1000, B::Neither, false, ""});
+    out.push_back({g.name, "dd_std_mm", "Δd std (mm)", correctedStd(g.dd) * 1000, B::Lower, false, ""});
   }
-  out.push_back({"All", "fpr", "FPR", e.fpr(), B::Lower, true});
-  out.push_back({"All", "detections", "Detections", static_cast<double>(e.detections), B::Neither, false});
+  // The false-positive rate is the paper's, over all apples of the scene.
+  out.push_back({e.all().name, "fpr", "FPR", e.fpr(), B::Lower, true, ""});
   return out;
 }
 
@@ -84,6 +86,8 @@ class AppleFrameSet : public FrameSet {
     }
     if (!cv::imwrite(path, img)) throw IoError(path, "cannot write image");
   }
+
+  std::unique_ptr<FrameSet> clone() const override { return std::make_unique<AppleFrameSet>(inputs_); }
 
   void release(std::size_t i) override {
     frames_.at(i).reset();
@@ -142,9 +146,9 @@ class AppleInterface : public PipelineInterface {
              true}};
   }
 
-  std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames, std::vector<std::string>* filesRead) const override {
-    std::vector<AppleBatchInput> inputs;
-    for (const FrameFiles& f : frames) {
+  std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames, std::vector<std::string>* filesRead,
+                                 std::vector<std::string>* skipped) const override {
+    return std::make_unique<AppleFrameSet>(loadEachFrame(frames, skipped, [&](const FrameFiles& f) {
       AppleInputFiles in;
       in.frame = f.frame;
       std::error_code ec;
@@ -155,9 +159,8 @@ class AppleInterface : public PipelineInterface {
         else if (key == "intrinsics") in.intrinsics = value;
         else if (!value.empty()) throw Error(f.frame + ": the apple pipeline takes no --" + key + " file");
       }
-      inputs.push_back(loadAppleInput(in, filesRead));
-    }
-    return std::make_unique<AppleFrameSet>(std::move(inputs));
+      return loadAppleInput(in, filesRead);
+    }));
   }
 
   std::string resultSummary(const nlohmann::json& r) const override {
@@ -194,8 +197,10 @@ class AppleInterface : public PipelineInterface {
     s << "TPR " << typed(p.evaluation).all().tpr();
     return s.str();
   }
-  std::pair<std::pair<std::string, std::string>, std::pair<std::string, std::string>> tradeOff() const override {
-    return {{"All", "fpr"}, {"All", "tpr"}};
+  std::pair<MetricRef, MetricRef> tradeOff() const override { return {{"All", "fpr"}, {"All", "tpr"}}; }
+  MetricRef sweepScore() const override { return {"All", "tpr"}; }  // bestAppleSweepPoint: TPR - FPR
+  std::string defaultSweepKey() const override {
+    return ClusteringParams::bindings().keyOf(&ClusteringParams::minSize);  // the paper's noise threshold
   }
 
   // Apples on the synthetic trees (seeds 1..4, 640x480 Kinect-like camera):

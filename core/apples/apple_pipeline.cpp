@@ -29,52 +29,23 @@ void AppleFrame::setCloud(std::shared_ptr<const PointCloud> c) {
 
 namespace {
 
-DistanceFilterParams distanceParams(const StageParams& v) {
-  DistanceFilterParams p;
-  p.xMin = v.real("x_min"), p.xMax = v.real("x_max");
-  p.yMin = v.real("y_min"), p.yMax = v.real("y_max");
-  p.zMin = v.real("z_min"), p.zMax = v.real("z_max");
-  return p;
-}
-
-ColorFilterParams colorParams(const StageParams& v) {
-  ColorFilterParams p;
-  p.c11 = v.real("color_c11"), p.c12 = v.real("color_c12");
-  p.c21 = v.real("color_c21"), p.c22 = v.real("color_c22");
-  p.o1 = v.real("color_o1"), p.o2 = v.real("color_o2");
-  return p;
-}
-
-ClusteringParams clusteringParams(const StageParams& v) {
-  ClusteringParams p;
-  p.tolerance = v.real("d_th");
-  p.minSize = static_cast<int>(v.integer("min_cluster"));
-  p.method = v.choice("cluster_method") == "kdtree" ? ClusterMethod::KdTree : ClusterMethod::Auto;
-  return p;
-}
-
+// Each stage gets its typed parameters from the bindings described next to
+// it (each key written once, in the stage's own file); what is derived from
+// several is computed here.
 SplitParams splitParams(const StageParams& v) {
-  SplitParams p;
-  p.dMax = v.real("d_max");
-  p.fruitMin = v.real("fruit_min");
-  p.fruitMax = v.real("fruit_max");
-  p.houghVotes = v.real("hough_votes");
-  p.minCoverage = v.real("min_coverage");
-  p.houghDp = v.real("hough_dp");
-  p.separation = v.real("hough_separation");
-  p.minPiece = static_cast<int>(v.integer("min_cluster"));
-  if (p.fruitMin > p.fruitMax) throw ParamError("fruit_min must not exceed fruit_max");
+  SplitParams p = SplitParams::bindings().read(v);
+  if (p.fruitMin > p.fruitMax)
+    throw ParamError(SplitParams::bindings().keyOf(&SplitParams::fruitMin) + " must not exceed " +
+                     SplitParams::bindings().keyOf(&SplitParams::fruitMax));
   return p;
 }
 
+// The sphere radii allowed: from the expected fruit diameters of stage 4.
 SphereFitParams sphereParams(const StageParams& v) {
-  SphereFitParams p;
-  p.seed = static_cast<std::uint64_t>(v.integer("seed"));
-  p.iterations = static_cast<int>(v.integer("ransac_iterations"));
-  p.threshold = v.real("ransac_threshold");
-  p.refine = v.flag("sphere_refine");
-  p.radiusMin = 0.5 * v.real("fruit_min") * 0.5;
-  p.radiusMax = 0.5 * v.real("fruit_max");
+  SphereFitParams p = SphereFitParams::bindings().read(v);
+  const SplitParams split = SplitParams::bindings().read(v);
+  p.radiusMin = 0.5 * split.fruitMin * 0.5;
+  p.radiusMax = 0.5 * split.fruitMax;
   return p;
 }
 
@@ -84,16 +55,16 @@ std::vector<StageDef<AppleFrame>> stages() {
   std::vector<StageDef<AppleFrame>> s;
   s.push_back({"distance", "1: Distance filter", DistanceFilterParams::specs(), [](StageContext& c, AppleFrame& f) {
                  if (!f.cloud || f.cloud->empty()) throw Error("apple pipeline: the frame has no points");
-                 f.distanceKept = distanceFilter(*f.cloud, distanceParams(c.params), c.cancel);
+                 f.distanceKept = distanceFilter(*f.cloud, DistanceFilterParams::bindings().read(c.params), c.cancel);
                  c.report.count("input points", static_cast<double>(f.cloud->size()));
                  c.report.count("P_d points", static_cast<double>(f.distanceKept.size()));
                }});
   s.push_back({"colour", "2: Colour filter", ColorFilterParams::specs(), [](StageContext& c, AppleFrame& f) {
-                 f.colorKept = colorFilter(*f.cloud, f.distanceKept, colorParams(c.params), c.cancel);
+                 f.colorKept = colorFilter(*f.cloud, f.distanceKept, ColorFilterParams::bindings().read(c.params), c.cancel);
                  c.report.count("P_r points", static_cast<double>(f.colorKept.size()));
                }});
   s.push_back({"clusters", "3: Euclidean clustering", ClusteringParams::specs(), [](StageContext& c, AppleFrame& f) {
-                 f.clusters = euclideanClusters(*f.cloud, f.colorKept, clusteringParams(c.params), intrinsicsOf(f), c.cancel);
+                 f.clusters = euclideanClusters(*f.cloud, f.colorKept, ClusteringParams::bindings().read(c.params), intrinsicsOf(f), c.cancel);
                  c.report.count("clusters", static_cast<double>(f.clusters.size()));
                }});
   s.push_back({"hough", "4: Circular Hough split", SplitParams::specs(), [](StageContext& c, AppleFrame& f) {
@@ -111,10 +82,8 @@ std::vector<StageDef<AppleFrame>> stages() {
                  c.report.count("spheres", valid);
                }});
   s.push_back({"merge", "6: Merge overlapping spheres", MergeParams::specs(), [](StageContext& c, AppleFrame& f) {
-                 MergeParams mp;
-                 mp.margin = c.params.real("merge_margin");
-                 mp.mergeSplitPieces = c.params.flag("merge_split_pieces");
-                 f.apples = mergeApples(*f.cloud, f.appleClusters, f.spheres, mp, sphereParams(c.params),
+                 f.apples = mergeApples(*f.cloud, f.appleClusters, f.spheres, MergeParams::bindings().read(c.params),
+                                        sphereParams(c.params),
                                         intrinsicsOf(f), c.cancel);
                  c.report.count("apples", static_cast<double>(f.apples.size()));
                }});

@@ -9,31 +9,31 @@
 
 namespace orchard::apples {
 
-ParamSpecList SphereFitParams::specs() {
+const ParamBindings<SphereFitParams>& SphereFitParams::bindings() {
   const SphereFitParams s;
-  return {
-      ParamSpec::integer("seed", "Seed", static_cast<long long>(s.seed), 0, 2147483647, "",
-                         "Seed of the RANSAC samples: the same input, parameters and seed give the same apples."),
-      ParamSpec::integer("ransac_iterations", "N - RANSAC iterations", s.iterations, 1, 100000, "",
-                         "Sphere hypotheses tried per cluster (paper: 100)."),
-      ParamSpec::real("ransac_threshold", "t - RANSAC inlier threshold", s.threshold, 0.0001, 0.02, 0.0001, "m",
-                      "A point is an inlier when its distance to the sphere is below t (paper: 1 mm)."),
-      ParamSpec::boolean("sphere_refine", "Re-estimate on the inliers", s.refine,
-                         "Refit the best sphere to its inliers by least squares (the paper's RANSAC step 5)."),
-  };
+  static const auto bindings = ParamBindings<SphereFitParams>()
+      .add(&SphereFitParams::seed, ParamSpec::integer("seed", "Seed", static_cast<long long>(s.seed), 0, 2147483647, "",
+                         "Seed of the RANSAC samples: the same input, parameters and seed give the same apples."))
+      .add(&SphereFitParams::iterations, ParamSpec::integer("ransac_iterations", "N - RANSAC iterations", s.iterations, 1, 100000, "",
+                         "Sphere hypotheses tried per cluster (paper: 100)."))
+      .add(&SphereFitParams::threshold, ParamSpec::real("ransac_threshold", "t - RANSAC inlier threshold", s.threshold, 0.0001, 0.02, 0.0001, "m",
+                      "A point is an inlier when its distance to the sphere is below t (paper: 1 mm)."))
+      .add(&SphereFitParams::refine, ParamSpec::boolean("sphere_refine", "Re-estimate on the inliers", s.refine,
+                         "Refit the best sphere to its inliers by least squares (the paper's RANSAC step 5)."));
+  return bindings;
 }
 
-ParamSpecList MergeParams::specs() {
+const ParamBindings<MergeParams>& MergeParams::bindings() {
   const MergeParams m;
-  return {
-      ParamSpec::real("merge_margin", "Merge margin", m.margin, -0.05, 0.1, 0.001, "m",
+  static const auto bindings = ParamBindings<MergeParams>()
+      .add(&MergeParams::margin, ParamSpec::real("merge_margin", "Merge margin", m.margin, -0.05, 0.1, 0.001, "m",
                       "Two clusters are one apple when r_i + r_j - |c_i - c_j| exceeds this (paper: 0). Spheres of "
                       "touching fruit overlap by 0 up to the fit's noise; those of two pieces of one fruit by "
-                      "about a diameter."),
-      ParamSpec::boolean("merge_split_pieces", "Merge pieces of a split cluster", m.mergeSplitPieces,
+                      "about a diameter."))
+      .add(&MergeParams::mergeSplitPieces, ParamSpec::boolean("merge_split_pieces", "Merge pieces of a split cluster", m.mergeSplitPieces,
                          "Also apply the overlap rule to pieces the Hough transform separated (off: they are "
-                         "touching fruits, whose spheres touch too)."),
-  };
+                         "touching fruits, whose spheres touch too)."));
+  return bindings;
 }
 
 namespace {

@@ -34,6 +34,7 @@
 #include "apples/apple_types.h"
 #include "framework/cancel.h"
 #include "framework/cloud.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "framework/rng.h"
 #include "rgbd/rgbd_frame.h"
@@ -46,13 +47,15 @@ struct SphereFitParams {
   double radiusMin = 0.0125, radiusMax = 0.05;  // from fruit_min/fruit_max, see above
   bool refine = true;
   std::uint64_t seed = 1;
-  static ParamSpecList specs();  // seed, ransac_iterations, ransac_threshold, sphere_refine
+  static const ParamBindings<SphereFitParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 struct MergeParams {
   double margin = 0.010;  // m; paper: 0 (see above)
   bool mergeSplitPieces = false;
-  static ParamSpecList specs();
+  static const ParamBindings<MergeParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 // RANSAC sphere on the points; `rng` drives the minimal samples. invalid when

@@ -1,5 +1,7 @@
 #include "apples/apple_split.h"
 
+#include "apples/apple_clustering.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -8,28 +10,29 @@
 
 namespace orchard::apples {
 
-ParamSpecList SplitParams::specs() {
+const ParamBindings<SplitParams>& SplitParams::bindings() {
   const SplitParams s;
-  return {
-      ParamSpec::real("d_max", "D_max - oversized apple diameter", s.dMax, 0.02, 0.5, 0.005, "m",
+  static const auto bindings = ParamBindings<SplitParams>()
+      .add(&SplitParams::dMax, ParamSpec::real("d_max", "D_max - oversized apple diameter", s.dMax, 0.02, 0.5, 0.005, "m",
                       "A cluster whose largest point-to-point distance reaches D_max is split with the "
-                      "circular Hough transform (the paper gives no value)."),
-      ParamSpec::real("fruit_min", "Smallest expected fruit diameter", s.fruitMin, 0.01, 0.3, 0.005, "m",
-                      "Lower end of the Hough radius range, converted to pixels at the cluster's distance."),
-      ParamSpec::real("fruit_max", "Largest expected fruit diameter", s.fruitMax, 0.01, 0.3, 0.005, "m",
-                      "Upper end of the Hough radius range, converted to pixels at the cluster's distance."),
-      ParamSpec::real("hough_votes", "Hough accumulator threshold", s.houghVotes, 0.05, 2, 0.05,
+                      "circular Hough transform (the paper gives no value)."))
+      .add(&SplitParams::fruitMin, ParamSpec::real("fruit_min", "Smallest expected fruit diameter", s.fruitMin, 0.01, 0.3, 0.005, "m",
+                      "Lower end of the Hough radius range, converted to pixels at the cluster's distance."))
+      .add(&SplitParams::fruitMax, ParamSpec::real("fruit_max", "Largest expected fruit diameter", s.fruitMax, 0.01, 0.3, 0.005, "m",
+                      "Upper end of the Hough radius range, converted to pixels at the cluster's distance."))
+      .add(&SplitParams::houghVotes, ParamSpec::real("hough_votes", "Hough accumulator threshold", s.houghVotes, 0.05, 2, 0.05,
                       "x circumference", "Votes a circle centre needs, as a fraction of the circumference "
-                      "(pixels) of the smallest expected circle."),
-      ParamSpec::real("hough_dp", "Hough accumulator resolution", s.houghDp, 1, 4, 0.5, "x pixel",
-                      "Inverse accumulator resolution (OpenCV dp): 2 pools the votes of ragged cluster outlines."),
-      ParamSpec::real("hough_separation", "Circle separation", s.separation, 0, 1.5, 0.05, "x (r_i + r_j)",
+                      "(pixels) of the smallest expected circle."))
+      .add(&SplitParams::houghDp, ParamSpec::real("hough_dp", "Hough accumulator resolution", s.houghDp, 1, 4, 0.5, "x pixel",
+                      "Inverse accumulator resolution (OpenCV dp): 2 pools the votes of ragged cluster outlines."))
+      .add(&SplitParams::separation, ParamSpec::real("hough_separation", "Circle separation", s.separation, 0, 1.5, 0.05, "x (r_i + r_j)",
                       "Two circles of one cluster are two apples only when their centres are at least this "
-                      "fraction of the sum of their radii apart (touching fruits: 1)."),
-      ParamSpec::real("min_coverage", "Circle coverage", s.minCoverage, 0, 1, 0.05, "",
+                      "fraction of the sum of their radii apart (touching fruits: 1)."))
+      .add(&SplitParams::minCoverage, ParamSpec::real("min_coverage", "Circle coverage", s.minCoverage, 0, 1, 0.05, "",
                       "A Hough circle is kept when at least this fraction of its disc is covered by the "
-                      "cluster."),
-  };
+                      "cluster."))
+      .use(&SplitParams::minPiece, ClusteringParams::bindings(), &ClusteringParams::minSize);
+  return bindings;
 }
 
 double maxPointDistance(const PointCloud& cloud, const IndexList& indices) {

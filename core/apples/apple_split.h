@@ -21,6 +21,7 @@
 #include "apples/apple_types.h"
 #include "framework/cancel.h"
 #include "framework/cloud.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "rgbd/rgbd_frame.h"
 
@@ -35,7 +36,8 @@ struct SplitParams {
   double separation = 0.8;   // centres >= separation (r_i + r_j) apart
   double minCoverage = 0.7;
   int minPiece = 165;       // min_cluster of the clustering stage
-  static ParamSpecList specs();
+  static const ParamBindings<SplitParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 struct SplitResult {

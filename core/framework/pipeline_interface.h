@@ -27,6 +27,7 @@
 
 #include "eval/metrics_export.h"
 #include "framework/cancel.h"
+#include "framework/errors.h"
 #include "framework/params.h"
 #include "framework/pipeline.h"
 #include "framework/sweep_range.h"
@@ -64,6 +65,7 @@ struct Metric {
   double value = 0;   // NaN: undefined
   enum class Better { Higher, Lower, Neither } better = Better::Higher;  // Neither: a count
   bool percent = false;  // a fraction shown as a percentage
+  std::string text;      // how to show it ("12 / 14", "0.046 ± 0.021 m"); empty: from value
 };
 using MetricList = std::vector<Metric>;
 // The value of (group, key); NaN when absent.
@@ -89,7 +91,29 @@ class FrameSet {
   // Pictures of frame i's last run (intermediate results) into `dir`.
   virtual void dumpImages(std::size_t i, const std::string& dir) const = 0;
   virtual void release(std::size_t i) = 0;
+  // The same frames and truths without the caches (for another thread).
+  virtual std::unique_ptr<FrameSet> clone() const = 0;
 };
+
+// A pipeline's load() loop: each frame by `loadOne(const FrameFiles&)`; with
+// `skipped`, a frame whose load throws orchard::Error is left out and its
+// message kept there.
+template <class LoadOne>
+auto loadEachFrame(const std::vector<FrameFiles>& frames, std::vector<std::string>* skipped, LoadOne loadOne) {
+  std::vector<decltype(loadOne(frames.front()))> out;
+  for (const FrameFiles& f : frames) {
+    if (!skipped) {
+      out.push_back(loadOne(f));
+      continue;
+    }
+    try {
+      out.push_back(loadOne(f));
+    } catch (const Error& e) {
+      skipped->push_back(e.what());
+    }
+  }
+  return out;
+}
 
 // A named option of a pipeline's demo.
 struct DemoRequest {
@@ -139,9 +163,11 @@ class PipelineInterface {
   virtual bool acceptsFrame(const std::string& path) const = 0;
   virtual std::vector<CompanionFile> companions() const { return {}; }
   // Loads the frames (IoError naming the file); filesRead collects every file
-  // read, for provenance.
-  virtual std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames,
-                                         std::vector<std::string>* filesRead) const = 0;
+  // read, for provenance. With `skipped`, a frame that cannot be read is left
+  // out and its error added there (the GUI's dataset: one bad file must not
+  // hide the others).
+  virtual std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames, std::vector<std::string>* filesRead,
+                                         std::vector<std::string>* skipped = nullptr) const = 0;
 
   // One line of a frame's results: "12 trees, 31 candidates".
   virtual std::string resultSummary(const nlohmann::json& results) const = 0;
@@ -165,8 +191,11 @@ class PipelineInterface {
   virtual int bestSweepPoint(const std::vector<SweepPoint>& points) const = 0;
   virtual std::string bestSweepText(const SweepPoint& point) const = 0;  // "Total F1 0.93"
   // The two metrics of the sweep's trade-off chart, x then y (e.g. recall,
-  // precision), as (group, key).
-  virtual std::pair<std::pair<std::string, std::string>, std::pair<std::string, std::string>> tradeOff() const = 0;
+  // precision), and the one the best point is chosen by, as (group, key).
+  using MetricRef = std::pair<std::string, std::string>;
+  virtual std::pair<MetricRef, MetricRef> tradeOff() const = 0;
+  virtual MetricRef sweepScore() const = 0;
+  virtual std::string defaultSweepKey() const = 0;  // the parameter a sweep starts on
 
   // The built-in demo: synthetic scenes run and scored, printed to `out`.
   virtual void demo(const DemoRequest& request, std::ostream& out) const = 0;

@@ -1,5 +1,7 @@
 #include "trunks/concavity.h"
 
+#include "trunks/sampling.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -31,14 +33,15 @@ Rgb coinEventColour(CoinEvent e) {
   return {255, 255, 255};
 }
 
-ParamSpecList ConcavityParams::specs() {
-  return {
-      ParamSpec::integer("coins_per_column", "Coins per column of I_1", 4, 1, 50, "coins",
-                         "Coins dropped from the top of each column of I_1 (paper: 1)."),
-      ParamSpec::integer("coins_per_final", "Coins per final position", 3, 1, 100, "coins",
+const ParamBindings<ConcavityParams>& ConcavityParams::bindings() {
+  static const auto bindings = ParamBindings<ConcavityParams>()
+      .add(&ConcavityParams::coinsPerColumn, ParamSpec::integer("coins_per_column", "Coins per column of I_1", 4, 1, 50, "coins",
+                         "Coins dropped from the top of each column of I_1 (paper: 1)."))
+      .add(&ConcavityParams::coinsPerFinal, ParamSpec::integer("coins_per_final", "Coins per final position", 3, 1, 100, "coins",
                          "Coins started in I_i inside the area of each distinct final position "
-                         "of I_{i-1} (paper: 1 per final coin)."),
-  };
+                         "of I_{i-1} (paper: 1 per final coin)."))
+      .use(&ConcavityParams::seed, SamplingParams::bindings(), &SamplingParams::seed);
+  return bindings;
 }
 
 void findBorders(const cv::Mat& occ, int row, int col, int& left, int& right) {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "framework/cancel.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "trunks/trunk_types.h"
 
@@ -21,7 +22,8 @@ struct ConcavityParams {
   // the bottom, so a few per column make finding it likely.
   int coinsPerColumn = 4;
   int maxCoinsPerLevel = 20000;  // bound on work for pathological images
-  static ParamSpecList specs();
+  static const ParamBindings<ConcavityParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 // Runs Algorithms 2-4 on every image in order; level i's coins start from

@@ -7,10 +7,12 @@
 
 namespace orchard::trunks {
 
-ParamSpecList GroundExtractParams::specs() {
-  return {ParamSpec::real("t_p", "T_p - plane distance", 0.25, 0.01, 2, 0.01, "m",
+const ParamBindings<GroundExtractParams>& GroundExtractParams::bindings() {
+  static const auto bindings = ParamBindings<GroundExtractParams>()
+      .add(&GroundExtractParams::tP, ParamSpec::real("t_p", "T_p - plane distance", 0.25, 0.01, 2, 0.01, "m",
                           "Points of the full cloud closer than this to the ground plane form XYZ_P, "
-                          "the ground seen by the polar images (paper: 0.25 m).")};
+                          "the ground seen by the polar images (paper: 0.25 m)."));
+  return bindings;
 }
 
 // Compiled for AVX2 and for baseline x86-64; the loader picks what the CPU has.

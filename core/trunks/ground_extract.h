@@ -8,13 +8,15 @@
 
 #include "framework/cancel.h"
 #include "framework/cloud.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 
 namespace orchard::trunks {
 
 struct GroundExtractParams {
   double tP = 0.25;  // T_p, m
-  static ParamSpecList specs();
+  static const ParamBindings<GroundExtractParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 // Points in polar ground coordinates, as parallel arrays (the loops over them

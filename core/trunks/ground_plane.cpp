@@ -1,5 +1,7 @@
 #include "trunks/ground_plane.h"
 
+#include "trunks/sampling.h"
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
@@ -8,27 +10,28 @@
 
 namespace orchard::trunks {
 
-ParamSpecList GroundPlaneParams::specs() {
-  return {
-      ParamSpec::choice("input_frame", "Input axes", {"body", "optical"}, 0,
+const ParamBindings<GroundPlaneParams>& GroundPlaneParams::bindings() {
+  static const auto bindings = ParamBindings<GroundPlaneParams>()
+      .add(&GroundPlaneParams::frame, ParamSpec::choice("input_frame", "Input axes", {"body", "optical"}, 0,
                         "Axes of the input cloud: body (REP-103: x forward, y left, z up) or "
-                        "optical (x right, y down, z forward, as many stereo SDKs write)."),
-      ParamSpec::integer("ransac_iterations", "RANSAC iterations", 200, 1, 100000, "",
-                         "Plane hypotheses drawn from XYZ_S."),
-      ParamSpec::real("ransac_threshold", "RANSAC inlier distance", 0.08, 0.005, 2, 0.005, "m",
+                        "optical (x right, y down, z forward, as many stereo SDKs write)."))
+      .add(&GroundPlaneParams::iterations, ParamSpec::integer("ransac_iterations", "RANSAC iterations", 200, 1, 100000, "",
+                         "Plane hypotheses drawn from XYZ_S."))
+      .add(&GroundPlaneParams::threshold, ParamSpec::real("ransac_threshold", "RANSAC inlier distance", 0.08, 0.005, 2, 0.005, "m",
                       "A sample point closer than this to a hypothesis supports it; the refit "
-                      "uses the same distance."),
-      ParamSpec::integer("ransac_score_points", "RANSAC scoring points", 4000, 100, 10000000, "points",
+                      "uses the same distance."))
+      .add(&GroundPlaneParams::scorePoints, ParamSpec::integer("ransac_score_points", "RANSAC scoring points", 4000, 100, 10000000, "points",
                          "Hypotheses are scored on this random subset of XYZ_S (the support of a "
                          "plane is estimated to about 1 %, which is enough to rank them); the "
-                         "winner is refitted on all of XYZ_S."),
-      ParamSpec::real("max_tilt", "Max ground tilt", 40, 0, 90, 1, "deg",
+                         "winner is refitted on all of XYZ_S."))
+      .add(&GroundPlaneParams::maxTiltDeg, ParamSpec::real("max_tilt", "Max ground tilt", 40, 0, 90, 1, "deg",
                       "Hypotheses whose normal is further than this from the sensor's up axis "
-                      "are not ground (walls of canopy, trunks)."),
-      ParamSpec::boolean("ransac_refit", "Least-squares refit", true,
+                      "are not ground (walls of canopy, trunks)."))
+      .add(&GroundPlaneParams::refit, ParamSpec::boolean("ransac_refit", "Least-squares refit", true,
                          "Refit the RANSAC plane by least squares on its inliers (the paper's "
-                         "'least square regression using a RANSAC algorithm')."),
-  };
+                         "'least square regression using a RANSAC algorithm')."))
+      .use(&GroundPlaneParams::seed, SamplingParams::bindings(), &SamplingParams::seed);
+  return bindings;
 }
 
 Eigen::Vector3f upAxis(InputFrame f) {

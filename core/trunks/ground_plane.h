@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "framework/cancel.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "trunks/trunk_types.h"
 
@@ -21,7 +22,8 @@ struct GroundPlaneParams {
   double maxTiltDeg = 40;    // max angle between the plane normal and the sensor's up axis
   bool refit = true;         // least-squares refit on all inliers of XYZ_S
   std::uint64_t seed = 1;
-  static ParamSpecList specs();
+  static const ParamBindings<GroundPlaneParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 // Throws orchard::Error when no plane with enough support exists (e.g. the

@@ -8,32 +8,32 @@
 
 namespace orchard::trunks {
 
-ParamSpecList PolarParams::specs() {
-  return {
-      ParamSpec::real("max_range", "Maximum range", 20, 2, 100, 0.5, "m",
-                      "Ground points farther than this are left out of the polar images."),
-      ParamSpec::integer("levels", "N - number of polar images", 2, 1, 4, "",
+const ParamBindings<PolarParams>& PolarParams::bindings() {
+  static const auto bindings = ParamBindings<PolarParams>()
+      .add(&PolarParams::maxRange, ParamSpec::real("max_range", "Maximum range", 20, 2, 100, 0.5, "m",
+                      "Ground points farther than this are left out of the polar images."))
+      .add(&PolarParams::levels, ParamSpec::integer("levels", "N - number of polar images", 2, 1, 4, "",
                          "Polar images from coarse (mu_1, theta_1) to fine (mu_N, theta_N); "
-                         "intermediate ones step geometrically (paper: 2)."),
-      ParamSpec::real("mu_1", "mu_1 - coarse range step", 0.5, 0.05, 5, 0.05, "m",
-                      "Range covered by one row of I_1 (paper: 0.5 m)."),
-      ParamSpec::real("theta_1", "theta_1 - coarse bearing step", 1.0, 0.05, 10, 0.05, "deg",
-                      "Bearing covered by one column of I_1 (paper: 1 deg)."),
-      ParamSpec::real("mu_n", "mu_N - fine range step", 0.05, 0.005, 5, 0.005, "m",
-                      "Range covered by one row of I_N (paper: 0.05 m)."),
-      ParamSpec::real("theta_n", "theta_N - fine bearing step", 0.1, 0.01, 10, 0.01, "deg",
-                      "Bearing covered by one column of I_N (paper: 0.1 deg)."),
-      ParamSpec::real("hole_angle", "Radial hole tolerance", 0.003, 0, 0.05, 0.0005, "rad",
+                         "intermediate ones step geometrically (paper: 2)."))
+      .add(&PolarParams::muCoarse, ParamSpec::real("mu_1", "mu_1 - coarse range step", 0.5, 0.05, 5, 0.05, "m",
+                      "Range covered by one row of I_1 (paper: 0.5 m)."))
+      .add(&PolarParams::thetaCoarse, ParamSpec::real("theta_1", "theta_1 - coarse bearing step", 1.0, 0.05, 10, 0.05, "deg",
+                      "Bearing covered by one column of I_1 (paper: 1 deg)."))
+      .add(&PolarParams::muFine, ParamSpec::real("mu_n", "mu_N - fine range step", 0.05, 0.005, 5, 0.005, "m",
+                      "Range covered by one row of I_N (paper: 0.05 m)."))
+      .add(&PolarParams::thetaFine, ParamSpec::real("theta_n", "theta_N - fine bearing step", 0.1, 0.01, 10, 0.01, "deg",
+                      "Bearing covered by one column of I_N (paper: 0.1 deg)."))
+      .add(&PolarParams::holeAngle, ParamSpec::real("hole_angle", "Radial hole tolerance", 0.003, 0, 0.05, 0.0005, "rad",
                       "Fill radial gaps enclosed by ground and shorter than hole_angle * r^2 / h "
                       "(h: sensor height), where sparse far ground leaves empty rows. 0 = the "
-                      "paper's literal images."),
-      ParamSpec::real("lateral_fill", "Lateral hole tolerance", 0.15, 0, 2, 0.05, "deg",
-                      "Fill gaps across bearing up to this wide (stereo dropouts). 0 = off."),
-      ParamSpec::boolean("fov_wall", "Wall off the field of view", true,
+                      "paper's literal images."))
+      .add(&PolarParams::lateralFillDeg, ParamSpec::real("lateral_fill", "Lateral hole tolerance", 0.15, 0, 2, 0.05, "deg",
+                      "Fill gaps across bearing up to this wide (stereo dropouts). 0 = off."))
+      .add(&PolarParams::fovWall, ParamSpec::boolean("fov_wall", "Wall off the field of view", true,
                          "Treat the bearings outside the sensor's view at each range as shape, so "
                          "that shadows near the side of the view are not open to the border (paper: "
-                         "off)."),
-  };
+                         "off)."));
+  return bindings;
 }
 
 void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg) {

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "framework/cancel.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "trunks/ground_extract.h"
 #include "trunks/trunk_types.h"
@@ -19,7 +20,8 @@ struct PolarParams {
   double holeAngle = 0.003;     // rad
   double lateralFillDeg = 0.15; // deg
   bool fovWall = true;          // outside the sensor's field of view is shape, not shadow
-  static ParamSpecList specs();
+  static const ParamBindings<PolarParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 // Resolution of level i (0-based) of n: geometric steps from coarse to fine.

@@ -6,15 +6,15 @@
 
 namespace orchard::trunks {
 
-ParamSpecList SamplingParams::specs() {
-  return {
-      ParamSpec::integer("seed", "Seed", 1, 0, 2147483647, "",
+const ParamBindings<SamplingParams>& SamplingParams::bindings() {
+  static const auto bindings = ParamBindings<SamplingParams>()
+      .add(&SamplingParams::seed, ParamSpec::integer("seed", "Seed", 1, 0, 2147483647, "",
                          "Seed of every random choice in the pipeline (sampling, RANSAC, coin "
-                         "exploration): the same input, parameters and seed give the same result."),
-      ParamSpec::integer("sample_size", "K_Sampling - sample size", 350000, 1000, 10000000, "points",
+                         "exploration): the same input, parameters and seed give the same result."))
+      .add(&SamplingParams::sampleSize, ParamSpec::integer("sample_size", "K_Sampling - sample size", 350000, 1000, 10000000, "points",
                          "Number of points randomly drawn from the cloud for the ground-plane fit "
-                         "and the density map (paper: 350000)."),
-  };
+                         "and the density map (paper: 350000)."));
+  return bindings;
 }
 
 namespace {

@@ -5,6 +5,7 @@
 
 #include "framework/cancel.h"
 #include "framework/cloud.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 
 namespace orchard::trunks {
@@ -12,7 +13,8 @@ namespace orchard::trunks {
 struct SamplingParams {
   std::uint64_t seed = 1;
   int sampleSize = 350000;  // K_Sampling
-  static ParamSpecList specs();
+  static const ParamBindings<SamplingParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 // K_Sampling finite points chosen uniformly without replacement, in cloud order

@@ -6,41 +6,42 @@
 
 namespace orchard::trunks {
 
-ParamSpecList SelectionParams::specs() {
-  return {
-      ParamSpec::integer("k_o", "K_O - density square", 11, 1, 101, "px",
+const ParamBindings<SelectionParams>& SelectionParams::bindings() {
+  static const auto bindings = ParamBindings<SelectionParams>()
+      .add(&SelectionParams::kO, ParamSpec::integer("k_o", "K_O - density square", 11, 1, 101, "px",
                          "Side of the square of M_D (pixels of I_N) summed into S_O around a "
-                         "candidate (paper: 11)."),
-      ParamSpec::real("t_o", "T_O - occupancy threshold", 200, 0, 100000, 5, "points",
-                      "A candidate is a tree if its score S_O exceeds this (paper: 200)."),
-      ParamSpec::choice("density_points", "Density map points", {"all", "above_ground"}, 1,
+                         "candidate (paper: 11)."))
+      .add(&SelectionParams::tO, ParamSpec::real("t_o", "T_O - occupancy threshold", 200, 0, 100000, 5, "points",
+                      "A candidate is a tree if its score S_O exceeds this (paper: 200)."))
+      .add(&SelectionParams::density, ParamSpec::choice("density_points", "Density map points", {"all", "above_ground"}, 1,
                         "Points of XYZ_S counted in M_D: all of them (paper), or only those above "
-                        "T_p, so that dense near ground cannot make a tree of an empty shadow."),
-      ParamSpec::real("range_exponent", "Range compensation", 1, 0, 3, 0.1, "",
+                        "T_p, so that dense near ground cannot make a tree of an empty shadow."))
+      .add(&SelectionParams::rangeExponent, ParamSpec::real("range_exponent", "Range compensation", 1, 0, 3, 0.1, "",
                       "S_O is multiplied by (r / reference_range)^exponent: a trunk at range r "
-                      "covers ~1/r as many sensor rows, so its raw S_O falls as 1/r. 0 = paper."),
-      ParamSpec::real("reference_range", "Reference range", 5, 0.5, 50, 0.5, "m",
-                      "Range at which the compensated score equals the raw S_O."),
-      ParamSpec::real("merge_distance", "Merge distance", 0.4, 0, 5, 0.05, "m",
+                      "covers ~1/r as many sensor rows, so its raw S_O falls as 1/r. 0 = paper."))
+      .add(&SelectionParams::referenceRange, ParamSpec::real("reference_range", "Reference range", 5, 0.5, 50, 0.5, "m",
+                      "Range at which the compensated score equals the raw S_O."))
+      .add(&SelectionParams::mergeDistance, ParamSpec::real("merge_distance", "Merge distance", 0.4, 0, 5, 0.05, "m",
                       "Stuck coins closer than this (chained) are one concavity bottom, one "
-                      "candidate."),
-      ParamSpec::choice("position", "Reported position", {"shadow_edge", "trunk_centre"}, 1,
+                      "candidate."))
+      .add(&SelectionParams::position, ParamSpec::choice("position", "Reported position", {"shadow_edge", "trunk_centre"}, 1,
                         "shadow_edge: the concavity bottom itself (paper); trunk_centre: the centre "
-                        "of the trunk found among the trunk-zone points near the bottom."),
-      ParamSpec::real("max_diameter", "Maximum trunk diameter", 1.0, 0.05, 10, 0.05, "m",
+                        "of the trunk found among the trunk-zone points near the bottom."))
+      .add(&SelectionParams::maxDiameter, ParamSpec::real("max_diameter", "Maximum trunk diameter", 1.0, 0.05, 10, 0.05, "m",
                       "A candidate whose estimated diameter is larger is not a trunk (a harvest "
-                      "bin, a wall of grass)."),
-      ParamSpec::real("min_diameter", "Minimum trunk diameter", 0.08, 0, 1, 0.01, "m",
+                      "bin, a wall of grass)."))
+      .add(&SelectionParams::minDiameter, ParamSpec::real("min_diameter", "Minimum trunk diameter", 0.08, 0, 1, 0.01, "m",
                       "A candidate whose estimated diameter is smaller is not a trunk (a stripe "
-                      "of flying pixels, a single branch)."),
-      ParamSpec::real("trunk_zone_low", "Trunk zone bottom", 0.55, 0, 5, 0.05, "m",
-                      "Lowest height of the points used to locate the trunk (above grass)."),
-      ParamSpec::real("trunk_zone_high", "Trunk zone top", 0.85, 0.1, 10, 0.05, "m",
-                      "Highest height of the points used to locate the trunk (below the canopy)."),
-      ParamSpec::real("refine_window", "Trunk search depth", 3, 0.1, 10, 0.1, "m",
+                      "of flying pixels, a single branch)."))
+      .add(&SelectionParams::trunkZoneLow, ParamSpec::real("trunk_zone_low", "Trunk zone bottom", 0.55, 0, 5, 0.05, "m",
+                      "Lowest height of the points used to locate the trunk (above grass)."))
+      .add(&SelectionParams::trunkZoneHigh, ParamSpec::real("trunk_zone_high", "Trunk zone top", 0.85, 0.1, 10, 0.05, "m",
+                      "Highest height of the points used to locate the trunk (below the canopy)."))
+      .add(&SelectionParams::refineWindow, ParamSpec::real("refine_window", "Trunk search depth", 3, 0.1, 10, 0.1, "m",
                       "Trunks are searched from 1 m before the concavity bottom to this far behind "
-                      "it (tall grass can hide a trunk's foot)."),
-  };
+                      "it (tall grass can hide a trunk's foot)."))
+      .use(&SelectionParams::tP, GroundExtractParams::bindings(), &GroundExtractParams::tP);
+  return bindings;
 }
 
 namespace {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "framework/cancel.h"
+#include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "trunks/ground_extract.h"
 #include "trunks/trunk_types.h"
@@ -38,7 +39,8 @@ struct SelectionParams {
   double tP = 0.25;              // from stage 3: AboveGround counts points higher than this
   double trunkZoneLow = 0.55, trunkZoneHigh = 0.85;  // m: heights where a trunk is bare
   double refineWindow = 3;       // m: trunks searched up to this far behind the bottom
-  static ParamSpecList specs();
+  static const ParamBindings<SelectionParams>& bindings();  // its parameters, each key once
+  static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
 struct Selection {

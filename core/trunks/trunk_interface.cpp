@@ -1,6 +1,8 @@
 #include "trunks/trunk_interface.h"
 
 #include <algorithm>
+#include <cmath>
+#include <iomanip>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <ostream>
@@ -21,14 +23,26 @@ const TrunkEvaluation& typed(const Evaluation& e) { return std::any_cast<const T
 
 // Table II's figures per band, for panels and sweep charts.
 MetricList trunkMetrics(const TrunkEvaluation& e) {
+  using B = Metric::Better;
+  const auto ratio = [](int a, int b) { return std::to_string(a) + " / " + std::to_string(b); };
   MetricList out;
   for (const BandCounts& b : e.bands) {
-    using B = Metric::Better;
-    out.push_back({b.name, "truths", "Number of tree", static_cast<double>(b.truths), B::Neither, false});
-    out.push_back({b.name, "precision", "Precision", b.precision(), B::Higher, true});
-    out.push_back({b.name, "recall", "Recall", b.recall(), B::Higher, true});
-    out.push_back({b.name, "f1", "F1", f1Score(b), B::Higher, true});
-    out.push_back({b.name, "error_mean", "Position error (m)", b.errorMean(), B::Lower, false});
+    std::ostringstream err;
+    err << std::fixed << std::setprecision(3);
+    if (!std::isfinite(b.errorMean())) err << "N/A";
+    else {
+      err << b.errorMean();
+      if (std::isfinite(b.errorStd())) err << " ± " << b.errorStd();
+      err << " m";
+    }
+    out.push_back({b.name, "precision", "Precision", b.precision(), B::Higher, true, ""});
+    out.push_back({b.name, "recall", "Recall", b.recall(), B::Higher, true, ""});
+    out.push_back({b.name, "truths", "Matched / truths", static_cast<double>(b.truths), B::Neither, false,
+                   ratio(b.matchedTruths, b.truths)});
+    out.push_back({b.name, "detections", "TP / detections", static_cast<double>(b.detections), B::Neither, false,
+                   ratio(b.truePositives, b.detections)});
+    out.push_back({b.name, "error_mean", "Position error", b.errorMean(), B::Lower, false, err.str()});
+    out.push_back({b.name, "f1", "F1", f1Score(b), B::Higher, true, ""});
   }
   return out;
 }
@@ -76,9 +90,11 @@ class TrunkFrameSet : public FrameSet {
         throw IoError(path, "cannot write image");
     }
     const std::string path = stem + "_density.png";
-    if (!cv::imwrite(path, drawDensityMap(f, static_cast<int>(lastParams_.integer("k_o")), 2)))
+    if (!cv::imwrite(path, drawDensityMap(f, SelectionParams::bindings().read(lastParams_).kO, 2)))
       throw IoError(path, "cannot write image");
   }
+
+  std::unique_ptr<FrameSet> clone() const override { return std::make_unique<TrunkFrameSet>(inputs_); }
 
   void release(std::size_t i) override {
     frames_.at(i).reset();
@@ -120,14 +136,13 @@ class TrunkInterface : public PipelineInterface {
     return std::find(clouds.begin(), clouds.end(), ext) != clouds.end();
   }
 
-  std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames, std::vector<std::string>* filesRead) const override {
-    Dataset d;
-    for (const FrameFiles& f : frames) {
+  std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames, std::vector<std::string>* filesRead,
+                                 std::vector<std::string>* skipped) const override {
+    return std::make_unique<TrunkFrameSet>(loadEachFrame(frames, skipped, [&](const FrameFiles& f) {
       for (const auto& [key, value] : f.companions)
         if (!value.empty()) throw Error(f.frame + ": the trunk pipeline takes no --" + key + " file");
-      d.frames.push_back({f.frame, f.truth});
-    }
-    return std::make_unique<TrunkFrameSet>(loadTrunkInputs(d, filesRead));
+      return std::move(loadTrunkInputs(Dataset{"", id(), {{f.frame, f.truth}}}, filesRead).front());
+    }));
   }
 
   std::string resultSummary(const nlohmann::json& r) const override {
@@ -168,8 +183,10 @@ class TrunkInterface : public PipelineInterface {
     s << "Total F1 " << f1Score(typed(p.evaluation).bands.back());
     return s.str();
   }
-  std::pair<std::pair<std::string, std::string>, std::pair<std::string, std::string>> tradeOff() const override {
-    return {{"Total", "recall"}, {"Total", "precision"}};
+  std::pair<MetricRef, MetricRef> tradeOff() const override { return {{"Total", "recall"}, {"Total", "precision"}}; }
+  MetricRef sweepScore() const override { return {"Total", "f1"}; }  // bestSweepPoint's
+  std::string defaultSweepKey() const override {
+    return SelectionParams::bindings().keyOf(&SelectionParams::tO);  // T_O: the paper's one threshold
   }
 
   void demo(const DemoRequest& r, std::ostream& out) const override {

@@ -12,69 +12,18 @@
 namespace orchard::trunks {
 namespace {
 
-// Each stage reads its typed parameters from the stage's view of the set; the
-// specs are described once, in the stage's own file.
-SamplingParams samplingParams(const StageParams& v) {
-  SamplingParams p;
-  p.seed = static_cast<std::uint64_t>(v.integer("seed"));
-  p.sampleSize = static_cast<int>(v.integer("sample_size"));
-  return p;
-}
-
-GroundPlaneParams groundParams(const StageParams& v) {
-  GroundPlaneParams p;
-  p.frame = v.choice("input_frame") == "optical" ? InputFrame::Optical : InputFrame::Body;
-  p.iterations = static_cast<int>(v.integer("ransac_iterations"));
-  p.threshold = v.real("ransac_threshold");
-  p.scorePoints = static_cast<int>(v.integer("ransac_score_points"));
-  p.maxTiltDeg = v.real("max_tilt");
-  p.refit = v.flag("ransac_refit");
-  p.seed = static_cast<std::uint64_t>(v.integer("seed"));
-  return p;
-}
-
-PolarParams polarParams(const StageParams& v) {
-  PolarParams p;
-  p.maxRange = v.real("max_range");
-  p.levels = static_cast<int>(v.integer("levels"));
-  p.muCoarse = v.real("mu_1");
-  p.thetaCoarse = v.real("theta_1");
-  p.muFine = v.real("mu_n");
-  p.thetaFine = v.real("theta_n");
-  p.holeAngle = v.real("hole_angle");
-  p.lateralFillDeg = v.real("lateral_fill");
-  p.fovWall = v.flag("fov_wall");
-  return p;
-}
-
-SelectionParams selectionParams(const StageParams& v) {
-  SelectionParams p;
-  p.kO = static_cast<int>(v.integer("k_o"));
-  p.tO = v.real("t_o");
-  p.density = v.choice("density_points") == "all" ? DensityPoints::All : DensityPoints::AboveGround;
-  p.rangeExponent = v.real("range_exponent");
-  p.referenceRange = v.real("reference_range");
-  p.mergeDistance = v.real("merge_distance");
-  p.position = v.choice("position") == "shadow_edge" ? TrunkPosition::ShadowEdge : TrunkPosition::TrunkCentre;
-  p.maxDiameter = v.real("max_diameter");
-  p.minDiameter = v.real("min_diameter");
-  p.tP = v.real("t_p");
-  p.trunkZoneLow = v.real("trunk_zone_low");
-  p.trunkZoneHigh = v.real("trunk_zone_high");
-  p.refineWindow = v.real("refine_window");
-  return p;
-}
-
+// Each stage gets its typed parameters from the bindings described next to
+// it (each key written once, in the stage's own file).
 std::vector<StageDef<TrunkFrame>> stages() {
   std::vector<StageDef<TrunkFrame>> s;
   s.push_back({"sampling", "1: Random sampling", SamplingParams::specs(), [](StageContext& c, TrunkFrame& f) {
                  if (!f.cloud || f.cloud->empty()) throw Error("trunk pipeline: the frame has no points");
-                 f.sample = randomSample(*f.cloud, samplingParams(c.params), c.cancel);
+                 f.sample = randomSample(*f.cloud, SamplingParams::bindings().read(c.params), c.cancel);
                  c.report.count("input points", static_cast<double>(f.cloud->size()));
                  c.report.count("sampled points", static_cast<double>(f.sample.size()));
                }});
   s.push_back({"ground", "2: RANSAC", GroundPlaneParams::specs(), [](StageContext& c, TrunkFrame& f) {
-                 const GroundPlaneParams p = groundParams(c.params);
+                 const GroundPlaneParams p = GroundPlaneParams::bindings().read(c.params);
                  f.plane = fitGroundPlane(f.sample, p, c.cancel);
                  f.groundFromInput = groundFromInput(f.plane, p.frame);
                  c.report.count("plane inliers", f.plane.sampleInliers);
@@ -82,21 +31,16 @@ std::vector<StageDef<TrunkFrame>> stages() {
                }});
   s.push_back({"extract", "3: Extract plane and rotate", GroundExtractParams::specs(),
                [](StageContext& c, TrunkFrame& f) {
-                 GroundExtractParams p;
-                 p.tP = c.params.real("t_p");
-                 f.ground = extractGround(*f.cloud, f.sample, f.groundFromInput, p, c.cancel);
+                 f.ground = extractGround(*f.cloud, f.sample, f.groundFromInput,
+                                          GroundExtractParams::bindings().read(c.params), c.cancel);
                  c.report.count("ground points", static_cast<double>(f.ground.indices.size()));
                }});
   s.push_back({"polar", "4: Polar images", PolarParams::specs(), [](StageContext& c, TrunkFrame& f) {
-                 f.polar = buildPolarImages(f.ground.polar, f.plane.d, polarParams(c.params), c.cancel, &f.ground.fov);
+                 f.polar = buildPolarImages(f.ground.polar, f.plane.d, PolarParams::bindings().read(c.params), c.cancel, &f.ground.fov);
                  c.report.count("filled pixels", f.polar.back().filledPixels);
                }});
   s.push_back({"concavity", "5: Concavity detection", ConcavityParams::specs(), [](StageContext& c, TrunkFrame& f) {
-                 ConcavityParams p;
-                 p.seed = static_cast<std::uint64_t>(c.params.integer("seed"));
-                 p.coinsPerFinal = static_cast<int>(c.params.integer("coins_per_final"));
-                 p.coinsPerColumn = static_cast<int>(c.params.integer("coins_per_column"));
-                 f.concavity = detectConcavities(f.polar, p, c.cancel);
+                 f.concavity = detectConcavities(f.polar, ConcavityParams::bindings().read(c.params), c.cancel);
                  std::size_t coins = 0;
                  for (const auto& L : f.concavity) coins += L.coins.size();
                  c.report.count("coins", static_cast<double>(coins));
@@ -104,7 +48,7 @@ std::vector<StageDef<TrunkFrame>> stages() {
                }});
   s.push_back({"selection", "6: Select tree", SelectionParams::specs(), [](StageContext& c, TrunkFrame& f) {
                  f.selection = selectTrees(f.concavity.back().finals, f.polar.back(), f.ground,
-                                           selectionParams(c.params), c.cancel);
+                                           SelectionParams::bindings().read(c.params), c.cancel);
                  int trees = 0;
                  for (const auto& d : f.selection.detections) trees += d.accepted;
                  c.report.count("candidates", static_cast<double>(f.selection.detections.size()));

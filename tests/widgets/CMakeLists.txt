@@ -19,7 +19,9 @@ set_tests_properties(widgets_cloud_view_offscreen PROPERTIES
 file(GLOB_RECURSE ORCHARD_WIDGET_UNIT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 list(REMOVE_ITEM ORCHARD_WIDGET_UNIT_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/test_cloud_view_offscreen.cpp")
 if(ORCHARD_WIDGET_UNIT_TESTS)
-  add_executable(orchard_widgets_tests ${ORCHARD_WIDGET_UNIT_TESTS})
+  # The tests' toy pipeline (tests/core/toy) shows a pipeline registered in
+  # the core alone getting the GUI's generated parameter panel.
+  add_executable(orchard_widgets_tests ${ORCHARD_WIDGET_UNIT_TESTS} ${PROJECT_SOURCE_DIR}/tests/core/toy/toy_pipeline.cpp)
   target_link_libraries(orchard_widgets_tests PRIVATE orchard_widgets Qt6::Test GTest::gtest_main orchard_warnings)
   if(TARGET orchardlab-cli)
     # The annotation round trip checks the GUI's exports with the CLI's eval.

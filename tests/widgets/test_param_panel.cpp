@@ -21,6 +21,7 @@
 #include "framework/params.h"
 #include "common/param_model.h"
 #include "common/param_panel.h"
+#include "registry/pipelines.h"
 #include "trunks/trunk_pipeline.h"
 
 using namespace orchard;
@@ -37,7 +38,7 @@ class ParamPanelTest : public ::testing::Test {
   void SetUp() override {
     ensureApp();
     model = std::make_unique<ParamModel>(trunks::trunkPipeline().defaultParams(), "trunks");
-    panel = std::make_unique<ParamPanel>(model.get(), gui::paramGroupsOf(trunks::trunkPipeline()));
+    panel = std::make_unique<ParamPanel>(model.get(), gui::paramGroupsOf(pipelineById("trunks")));
   }
   std::unique_ptr<ParamModel> model;
   std::unique_ptr<ParamPanel> panel;

@@ -19,7 +19,9 @@
 #include "apples/apple_annotation.h"
 #include "apples/apple_eval.h"
 #include "common/cloud_view.h"
+#include "common/dataset_scorer.h"
 #include "common/param_model.h"
+#include "registry/pipelines.h"
 #include "rgbd/rgbd_io.h"
 #include "synth/apple_camera.h"
 
@@ -46,11 +48,7 @@ constexpr double kRejectedMatch = 0.01;  // m, as the image view
 
 }  // namespace
 
-AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(apples::applePipeline().defaultParams(), "apples") {
-  datasetDebounce_ = new QTimer(this);
-  datasetDebounce_->setSingleShot(true);
-  datasetDebounce_->setInterval(300);  // a slider drag scores the dataset once, at the end
-  connect(datasetDebounce_, &QTimer::timeout, this, &AppleWorkbench::scoreDataset);
+AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(orchard::pipelineById("apples")) {
   image_ = new AppleImageView;
   cloud_ = new CloudView;
   auto* split = new QSplitter(Qt::Horizontal);
@@ -72,7 +70,8 @@ AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(apples::applePipeline().de
   metrics_->setOpenLinks(false);
   details_ = new QTabWidget;
   details_->addTab(table_, tr("Detections"));
-  details_->addTab(metrics_, tr("Metrics"));
+  wireScoring(details_, 1);  // Metrics (▲/▼) and Sweep
+  details_->addTab(metrics_, tr("Tables"));
   auto* history = new QUndoView(&undo_);
   history->setEmptyLabel(tr("<opened>"));
   details_->addTab(history, tr("History"));
@@ -86,22 +85,16 @@ AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(apples::applePipeline().de
   connect(image_, &AppleImageView::detectionSelected, this, &AppleWorkbench::selectDetection);
   connect(image_, &AppleImageView::addRequested, this, &AppleWorkbench::addAppleAt);
   connect(doc_, &AnnotationDocument::changed, this, &AppleWorkbench::showTruth);
-  connect(model_, &ParamModel::changed, this, [this] {
-    runner_.requestRun(model_->params());
-    datasetDebounce_->start();
-  });
+  connect(model_, &ParamModel::changed, this, [this] { runner_.requestRun(model_->params()); });
   connect(&runner_, &AppleRunner::finished, this, &AppleWorkbench::showRun);
   connect(&runner_, &AppleRunner::failed, this, &AppleWorkbench::failed);
 }
 
 // The window parents (and deletes) the views it took; the others are ours.
 AppleWorkbench::~AppleWorkbench() {
-  datasetCancel_.cancel();
   if (!views_->parent()) delete views_;
   if (!details_->parent()) delete details_;
 }
-
-std::vector<ParamGroup> AppleWorkbench::paramGroups() const { return paramGroupsOf(apples::applePipeline()); }
 
 QWidget* AppleWorkbench::detailView() { return details_; }
 
@@ -133,6 +126,7 @@ LoadedFrame AppleWorkbench::demoFrame() {
 void AppleWorkbench::setFrame(const LoadedFrame& f) {
   haveFrame_ = true;
   selectedTruth_ = selectedDetection_ = -1;
+  metricsPanel()->resetFrameBaseline();
   image_->setSelectedTruth(-1);
   openAnnotations(f);  // commits the previous frame
   if (f.rgbd) runner_.setRgbd(f.rgbd);
@@ -153,6 +147,7 @@ void AppleWorkbench::showRun(AppleSnapshotPtr s) {
   showCloud();
   showSpheres();
   showMetrics();
+  scoreFrame();
   // Like the paper's Table 4: each phase's time, then the counts.
   QStringList parts;
   for (const auto& st : s->report.stages)
@@ -245,16 +240,35 @@ void AppleWorkbench::showTruth() {
   showMetrics();
 }
 
-std::string AppleWorkbench::evaluationMarkdown(std::string* csv, nlohmann::json* json) const {
+std::string AppleWorkbench::frameMarkdown() const {
   if (!snapshot_) return {};
   std::vector<apples::DetectedApple> detected;
   for (const auto& a : snapshot_->apples) detected.push_back({a.centre, a.diameter, a.u, a.v});
   apples::AppleEvalOptions o;
   o.exhaustiveTruth = doc_->truth().exhaustive;
   const apples::AppleEvaluation e = apples::evaluateApples(detected, doc_->truth().apples, o);  // throws on NaN
-  if (csv) *csv = apples::appleEvaluationCsv(e);
-  if (json) *json = nlohmann::json::parse(apples::appleEvaluationJson(e));
   return apples::appleEvaluationMarkdown(e, tr("Apple detection performance").toStdString());
+}
+
+std::optional<orchard::Evaluation> AppleWorkbench::evaluateOpenFrame() const {
+  if (!snapshot_ || doc_->truth().apples.empty()) return std::nullopt;
+  std::vector<apples::DetectedApple> detected;
+  for (const auto& a : snapshot_->apples) detected.push_back({a.centre, a.diameter, a.u, a.v});
+  apples::AppleEvalOptions o;
+  o.exhaustiveTruth = doc_->truth().exhaustive;
+  return orchard::Evaluation(apples::evaluateApples(detected, doc_->truth().apples, o));
+}
+
+void AppleWorkbench::datasetScored(const DatasetScore& score) {
+  datasetText_.clear();
+  // One frame: its own tables say it all.
+  if (score.total && score.perFrame.size() >= 2)
+    datasetText_ = QString::fromStdString(pipeline().evaluationMarkdown(
+        *score.total, tr("Whole dataset (%1 of %2 frames annotated)")
+                          .arg(score.annotatedFrames)
+                          .arg(score.perFrame.size())
+                          .toStdString()));
+  showMetrics();
 }
 
 void AppleWorkbench::showMetrics() {
@@ -264,7 +278,7 @@ void AppleWorkbench::showMetrics() {
   }
   QString text;
   try {
-    text = QString::fromStdString(evaluationMarkdown(nullptr, nullptr));
+    text = QString::fromStdString(frameMarkdown());
   } catch (const std::exception& e) {
     metrics_->setPlainText(tr("No metrics: %1").arg(QString::fromStdString(e.what())));
     return;

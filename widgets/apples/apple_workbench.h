@@ -32,9 +32,7 @@ class AppleWorkbench : public AnnotatedWorkbench {
  public:
   AppleWorkbench();
   ~AppleWorkbench() override;
-  QString name() const override { return "apples"; }
   QString title() const override { return tr("Red and bicoloured apples in RGB-D (Biosystems Eng. 2016)"); }
-  std::vector<ParamGroup> paramGroups() const override;
   QWidget* mainView() override { return views_; }
   QWidget* detailView() override;
   void populateViewMenu(QMenu* menu) override;
@@ -43,7 +41,6 @@ class AppleWorkbench : public AnnotatedWorkbench {
   void setDemoMode(bool) override {}
   void demoTick() override {}
   void populateAnnotateMenu(QMenu* menu) override;
-  void setFrames(const QStringList& paths) override;  // apple_workbench_dataset.cpp
   nlohmann::json viewState() const override;
   void restoreViewState(const nlohmann::json& state) override;
 
@@ -72,10 +69,9 @@ class AppleWorkbench : public AnnotatedWorkbench {
   AppleImageView* imageView() const { return image_; }
   CloudView* cloudView() const { return cloud_; }
   QTableWidget* table() const { return table_; }
-  QTextBrowser* metricsView() const { return metrics_; }
+  QTextBrowser* metricsView() const { return metrics_; }  // the paper's tables (frame, dataset)
   AppleRunner& runner() { return runner_; }
   AppleSnapshotPtr lastSnapshot() const { return snapshot_; }
-  bool exportMetrics(const QString& path) override;
 
  private:
   void showRun(AppleSnapshotPtr snapshot);
@@ -84,16 +80,14 @@ class AppleWorkbench : public AnnotatedWorkbench {
   void showCloud();
   void showSpheres();
   void fillTable();
-  std::string evaluationMarkdown(std::string* csv, nlohmann::json* json) const;
+  std::string frameMarkdown() const;  // the paper's tables for the open frame (empty truth included)
   bool eventFilter(QObject* watched, QEvent* event) override;
-  // apple_workbench_dataset.cpp: the whole frame list scored in the background.
-  void scoreDataset();
-  void showDatasetScore(quint64 generation, const QString& markdown);
+  // Scoring through the pipeline interface (AnnotatedWorkbench).
+  std::optional<orchard::Evaluation> evaluateOpenFrame() const override;
+  void datasetScored(const DatasetScore& score) override;
+  void addFigures(orchard::MetricsExport& m, const QString& reportPath) override;
+  bool hasRun() const override { return snapshot_ != nullptr; }
 
-  std::vector<orchard::apples::AppleBatchInput> dataset_;  // the frames, loaded
-  quint64 datasetGeneration_ = 0;
-  orchard::CancelToken datasetCancel_;
-  QTimer* datasetDebounce_ = nullptr;
   QString datasetText_;  // the dataset's tables, under the frame's
 
   AppleRunner runner_;

@@ -92,29 +92,11 @@ void AppleWorkbench::populateAnnotateMenu(QMenu* menu) {
                           "detection to select it; drag to pan, wheel to zoom"));
 }
 
-bool AppleWorkbench::exportMetrics(const QString& path) {
-  if (!snapshot_) {
-    emit failed(tr("Nothing to export yet: the pipeline has not run"));
-    return false;
-  }
-  orchard::MetricsExport m;
-  m.title = tr("Apple detection performance").toStdString();
-  try {
-    m.provenance = provenance();
-    m.total.markdown = evaluationMarkdown(&m.total.csv, &m.total.json);
-    const std::string frame = QFileInfo(framePath_).fileName().toStdString();
-    m.frames.emplace_back(frame.empty() ? "frame" : frame, m.total);
-    // The annotated image beside the report, linked by relative path.
-    addFigure(m, path, tr("Colour image with filtered pixels, Hough circles, detections (green) and ground truth (blue)"),
-              "_image.png", image_->grab().toImage());
-    if (!cloud_->isPlaceholder())
-      addFigure(m, path, tr("3D view coloured by stage with the fitted spheres"), "_3d.png", cloud_->grabImage());
-    orchard::writeMetrics(m, path.toStdString());
-  } catch (const std::exception& e) {
-    emit failed(QString::fromStdString(e.what()));
-    return false;
-  }
-  return true;
+void AppleWorkbench::addFigures(orchard::MetricsExport& m, const QString& path) {
+  addFigure(m, path, tr("Colour image with filtered pixels, Hough circles, detections (green) and ground truth (blue)"),
+            "_image.png", image_->grab().toImage());
+  if (!cloud_->isPlaceholder())
+    addFigure(m, path, tr("3D view coloured by stage with the fitted spheres"), "_3d.png", cloud_->grabImage());
 }
 
 nlohmann::json AppleWorkbench::viewState() const {

@@ -10,9 +10,8 @@
 
 namespace orchard::gui {
 
-AnnotatedWorkbench::AnnotatedWorkbench(const orchard::ParamSet& defaults, const QString& pipeline)
-    : pipeline_(pipeline.toStdString()) {
-  model_ = new ParamModel(defaults, pipeline, this);
+AnnotatedWorkbench::AnnotatedWorkbench(const orchard::PipelineInterface& pipeline) : pipeline_(pipeline) {
+  model_ = new ParamModel(pipeline.defaultParams(), QString::fromStdString(pipeline.id()), this);
   model_->setUndoStack(&undo_);
   doc_ = new AnnotationDocument(&undo_, this);
   connect(model_, &ParamModel::error, this, &PipelineWorkbench::failed);
@@ -35,7 +34,7 @@ void AnnotatedWorkbench::populateExportMenu(QMenu* menu) {
 }
 
 nlohmann::json AnnotatedWorkbench::provenance() const {
-  return frameProvenance(framePath_, *doc_, model_->params(), pipeline_);
+  return frameProvenance(framePath_, *doc_, model_->params(), pipeline_.id());
 }
 
 bool AnnotatedWorkbench::exportTruth(const QString& path) {

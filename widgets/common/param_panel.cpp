@@ -21,6 +21,18 @@
 #include "common/param_model.h"
 
 namespace orchard::gui {
+
+std::vector<ParamGroup> paramGroupsOf(const orchard::PipelineInterface& pipeline) {
+  const orchard::ParamSet all = pipeline.defaultParams();
+  std::vector<ParamGroup> groups;
+  for (const orchard::StageInfo& stage : pipeline.stages()) {
+    if (stage.keys.empty()) continue;
+    ParamGroup g{QString::fromStdString(stage.label), {}};
+    for (const auto& key : stage.keys) g.specs.push_back(all.spec(key));
+    groups.push_back(std::move(g));
+  }
+  return groups;
+}
 namespace {
 
 using orchard::ParamSpec;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "framework/params.h"
-#include "framework/pipeline.h"
+#include "framework/pipeline_interface.h"
 
 class QAbstractButton;
 class QGridLayout;
@@ -25,13 +25,7 @@ struct ParamGroup {
 };
 
 // One group per stage that has parameters, in pipeline order.
-template <class Frame>
-std::vector<ParamGroup> paramGroupsOf(const orchard::Pipeline<Frame>& pipeline) {
-  std::vector<ParamGroup> groups;
-  for (const auto& stage : pipeline.stages())
-    if (!stage.params.empty()) groups.push_back({QString::fromStdString(stage.label), stage.params});
-  return groups;
-}
+std::vector<ParamGroup> paramGroupsOf(const orchard::PipelineInterface& pipeline);
 
 class ParamPanel : public QWidget {
   Q_OBJECT

@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/annotation_tool.h"
+#include "trunks/tree_selection.h"
 
 namespace orchard::gui {
 namespace {
@@ -285,7 +286,8 @@ void PolarView::addCandidates() {
     }
   }
   const auto& params = snapshot_->params;
-  const int kO = params.has("k_o") ? static_cast<int>(params.integer("k_o")) : 11;
+  using trunks::SelectionParams;
+  const int kO = params.specs().empty() ? SelectionParams{}.kO : SelectionParams::bindings().read(params).kO;
   const int half = kO / 2;
   const auto& dets = snapshot_->selection.detections;
   for (std::size_t i = 0; i < dets.size(); ++i) {

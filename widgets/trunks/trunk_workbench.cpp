@@ -8,18 +8,19 @@
 #include "common/annotation_document.h"
 #include "common/annotation_tool.h"
 #include "common/cloud_view.h"
-#include "trunks/metrics_panel.h"
+#include "common/metrics_panel.h"
 #include "trunks/detection_table.h"
 #include "common/param_model.h"
 #include "trunks/polar_view.h"
 #include "trunks/selection_link.h"
 #include "trunks/top_down_view.h"
 #include "synth/orchard_scene.h"
+#include "registry/pipelines.h"
 #include "trunks/trunk_pipeline.h"
 
 namespace orchard::gui {
 
-TrunkWorkbench::TrunkWorkbench() : AnnotatedWorkbench(trunks::trunkPipeline().defaultParams(), "trunks") {
+TrunkWorkbench::TrunkWorkbench() : AnnotatedWorkbench(orchard::pipelineById("trunks")) {
   tool_ = new AnnotationTool(doc_, this);
   polar_ = new PolarView;
   topDown_ = new TopDownView;
@@ -38,7 +39,7 @@ TrunkWorkbench::TrunkWorkbench() : AnnotatedWorkbench(trunks::trunkPipeline().de
   auto* history = new QUndoView(&undo_);
   history->setEmptyLabel(tr("<opened>"));
   details_->addTab(history, tr("History"));
-  wireScoring();
+  wireScoring(details_, 1);
   link_ = new SelectionLink(polar_, table_, cloud_, this);  // one selection across the three views
   connect(link_, &SelectionLink::selectionChanged, topDown_, &TopDownView::highlightDetection);
 
@@ -65,8 +66,6 @@ TrunkWorkbench::~TrunkWorkbench() {
   if (!details_->parent()) delete details_;
 }
 
-std::vector<ParamGroup> TrunkWorkbench::paramGroups() const { return paramGroupsOf(trunks::trunkPipeline()); }
-
 QWidget* TrunkWorkbench::detailView() { return details_; }
 
 LoadedFrame TrunkWorkbench::demoFrame() {
@@ -83,7 +82,7 @@ LoadedFrame TrunkWorkbench::demoFrame() {
 
 void TrunkWorkbench::setFrame(const LoadedFrame& f) {
   tool_->selectTruth(-1);
-  metrics_->resetFrameBaseline();
+  metricsPanel()->resetFrameBaseline();
   openAnnotations(f);  // commits the previous frame
   runner_.setFrame(f.cloud);
   runner_.runNow(model_->params());

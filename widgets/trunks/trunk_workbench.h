@@ -7,19 +7,23 @@
 #include "trunks/pipeline_runner.h"
 #include "trunks/trunk_batch.h"
 #include "common/annotated_workbench.h"
+#include "trunks/trunk_eval.h"
 
 class QTabWidget;
 
 namespace orchard::gui {
 
+// The misses (by the truth's index) and false positives (by the accepted
+// detection's index) of a frame's evaluation, nearest first, for the metrics
+// panel's error list; indices that fit neither list are skipped.
+std::vector<MetricsPanel::ErrorItem> trunkErrorItems(const orchard::TrunkEvaluation& evaluation,
+                                                     const std::vector<orchard::DetectedTrunk>& accepted,
+                                                     const orchard::FrameTruth& truth);
+
 class AnnotationDocument;
 class AnnotationTool;
 class CloudView;
-class DatasetScorer;
 class DetectionTable;
-class MetricsPanel;
-class SweepPanel;
-struct DatasetScore;
 class PolarView;
 class SelectionLink;
 class TopDownView;
@@ -30,9 +34,7 @@ class TrunkWorkbench : public AnnotatedWorkbench {
  public:
   TrunkWorkbench();
   ~TrunkWorkbench() override;
-  QString name() const override { return "trunks"; }
   QString title() const override { return tr("Trunks from shadows (Durand-Petiteville et al., RA-L 2018)"); }
-  std::vector<ParamGroup> paramGroups() const override;
   QWidget* mainView() override { return views_; }
   QWidget* detailView() override;
   void populateViewMenu(QMenu* menu) override;
@@ -41,7 +43,6 @@ class TrunkWorkbench : public AnnotatedWorkbench {
   void setDemoMode(bool on) override;
   void demoTick() override;
   void populateAnnotateMenu(QMenu* menu) override;
-  void setFrames(const QStringList& paths) override;
   nlohmann::json viewState() const override;
   void restoreViewState(const nlohmann::json& state) override;
 
@@ -54,23 +55,16 @@ class TrunkWorkbench : public AnnotatedWorkbench {
   AnnotationTool* annotationTool() const { return tool_; }
   SelectionLink* selection() const { return link_; }
   TrunkSnapshotPtr lastSnapshot() const { return snapshot_; }
-  MetricsPanel* metricsPanel() const { return metrics_; }
-  SweepPanel* sweepPanel() const { return sweep_; }
-  DatasetScorer* scorer() const { return scorer_; }
-  int datasetFrameCount() const { return static_cast<int>(datasetPaths_.size()); }
-  bool exportMetrics(const QString& path) override;
 
  private:
   void showRun(TrunkSnapshotPtr snapshot, const orchard::RunReport& report);
   void showTruth();
-  // trunk_workbench_scoring.cpp: live metrics of the frame and the dataset.
-  void wireScoring();
-  void loadDataset(const QStringList& paths);
-  void useDataset(quint64 generation, std::vector<trunks::TrunkBatchInput> inputs, QStringList paths);
-  void scoreFrame();
-  void showDatasetScore(const DatasetScore& score);
-  void jumpTo(double x, double y, bool missed, int index);
-  int currentDatasetIndex() const;
+  // trunk_workbench_scoring.cpp: the frame's evaluation and errors.
+  std::optional<orchard::Evaluation> evaluateOpenFrame() const override;
+  std::vector<MetricsPanel::ErrorItem> frameErrors(const orchard::Evaluation& evaluation) const override;
+  void jumpTo(const MetricsPanel::ErrorItem& error) override;
+  void addFigures(orchard::MetricsExport& m, const QString& reportPath) override;
+  bool hasRun() const override { return snapshot_ != nullptr; }
 
   TrunkRunner runner_;
   QWidget* views_ = nullptr;  // owns the polar, top-down and 3D views (a splitter)
@@ -83,12 +77,6 @@ class TrunkWorkbench : public AnnotatedWorkbench {
   SelectionLink* link_ = nullptr;
   AnnotationTool* tool_ = nullptr;
   TrunkSnapshotPtr snapshot_;
-  MetricsPanel* metrics_ = nullptr;
-  SweepPanel* sweep_ = nullptr;
-  DatasetScorer* scorer_ = nullptr;
-  QStringList datasetPaths_;     // frames the scorer holds, in its order
-  quint64 datasetGeneration_ = 0;
-  bool baselinePending_ = false;  // coalesces the changed() of one preset into one baseline
   bool fitted_ = false;
 };
 

@@ -11,7 +11,7 @@
 #include "common/annotation_document.h"
 #include "common/annotation_tool.h"
 #include "common/cloud_view.h"
-#include "trunks/dataset_scorer.h"
+#include "common/dataset_scorer.h"
 #include "eval/metrics_export.h"
 #include "trunks/trunk_eval.h"
 #include "framework/errors.h"
@@ -19,7 +19,7 @@
 #include "common/param_model.h"
 #include "trunks/polar_view.h"
 #include "trunks/selection_link.h"
-#include "trunks/sweep_panel.h"
+#include "common/sweep_panel.h"
 #include "trunks/top_down_view.h"
 #include "trunks/trunk_workbench.h"
 #include "trunks/trunk_batch.h"
@@ -88,52 +88,10 @@ void TrunkWorkbench::populateAnnotateMenu(QMenu* menu) {
                           "Shift+click in 3D: add a trunk"));
 }
 
-bool TrunkWorkbench::exportMetrics(const QString& path) {
-  if (!snapshot_) {
-    emit failed(tr("Nothing to export yet: the pipeline has not run"));
-    return false;
-  }
-  orchard::MetricsExport m;
-  m.title = tr("Tree detection performance").toStdString();
-  m.provenance = provenance();
-  const auto eval = orchard::evaluateTrunks(trunks::acceptedTrunks(snapshot_->selection.detections), doc_->truth());
-  const auto& score = scorer_->lastScore();
-  if (score && score->total && score->params.specs().size() == model_->params().specs().size()) {
-    // The dataset, scored at the current parameters, with each frame's table.
-    m.total = orchard::evaluationText(*score->total);
-    for (std::size_t i = 0; i < score->perFrame.size() && i < static_cast<std::size_t>(datasetPaths_.size()); ++i)
-      if (score->perFrame[i])
-        m.frames.emplace_back(QFileInfo(datasetPaths_[static_cast<int>(i)]).fileName().toStdString(),
-                              orchard::evaluationText(*score->perFrame[i]));
-    for (const QString& f : datasetPaths_) m.provenance["inputs"].push_back({{"file", f.toStdString()},
-                                                                          {"fnv1a64", orchard::fileHash(f.toStdString())}});
-  } else {
-    m.total = orchard::evaluationText(eval);
-    const std::string frame = QFileInfo(framePath_).fileName().toStdString();
-    m.frames.emplace_back(frame.empty() ? "frame" : frame, m.total);
-  }
-  // Annotated screenshots and plots beside the report, linked by relative path.
-  const QFileInfo info(path);
-  if (!sweep_->points().empty()) {
-    const QStringList charts = sweep_->saveCharts(info.absolutePath());
-    for (const QString& c : charts)
-      m.figures.emplace_back(tr("Sweep of %1").arg(sweep_->sweptKey()).toStdString(), QFileInfo(c).fileName().toStdString());
-    const QString csv = info.completeBaseName() + "_sweep.csv";
-    QFile out(info.dir().filePath(csv));
-    if (out.open(QIODevice::WriteOnly | QIODevice::Truncate)) out.write(sweep_->csv().toUtf8());
-    m.sections.emplace_back(tr("Sweep").toStdString(),
-                            tr("Values of %1 and their scores: %2").arg(sweep_->sweptKey(), csv).toStdString());
-  }
+void TrunkWorkbench::addFigures(orchard::MetricsExport& m, const QString& path) {
   addFigure(m, path, tr("Polar image with coins, candidates and ground truth"), "_polar.png", polar_->grab().toImage());
   addFigure(m, path, tr("Top-down view with detections and ground truth"), "_topdown.png", topDown_->grab().toImage());
   if (!cloud_->isPlaceholder()) addFigure(m, path, tr("3D view"), "_3d.png", cloud_->grabImage());
-  try {
-    orchard::writeMetrics(m, path.toStdString());
-  } catch (const orchard::Error& e) {
-    emit failed(QString::fromStdString(e.what()));
-    return false;
-  }
-  return true;
 }
 
 nlohmann::json TrunkWorkbench::viewState() const {

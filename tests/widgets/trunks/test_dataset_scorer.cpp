@@ -9,10 +9,12 @@
 #include <QSignalSpy>
 #include <QTest>
 
-#include "trunks/dataset_scorer.h"
+#include "common/dataset_scorer.h"
 #include "framework/cloud.h"
 #include "synth/orchard_scene.h"
+#include "registry/pipelines.h"
 #include "trunks/trunk_batch.h"
+#include "trunks/trunk_interface.h"
 #include "trunks/trunk_pipeline.h"
 
 using namespace orchard;
@@ -34,12 +36,22 @@ void settle(DatasetScorer& s) {
 
 DatasetScore lastOf(const QSignalSpy& spy) { return spy.last().at(0).value<DatasetScore>(); }
 
+// The scorer's evaluations are the trunk pipeline's own.
+const TrunkEvaluation& ev(const std::optional<Evaluation>& e) { return std::any_cast<const TrunkEvaluation&>(*e); }
+
+// Which stages a frame's run took from the cache (its results' "stages").
+std::vector<bool> reused(const nlohmann::json& results) {
+  std::vector<bool> out;
+  for (const auto& st : results["stages"]) out.push_back(st["reused"].get<bool>());
+  return out;
+}
+
 class ScorerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     ensureApp();
-    scorer = std::make_unique<DatasetScorer>();
-    scorer->setInputs(dataset());
+    scorer = std::make_unique<DatasetScorer>(pipelineById("trunks"));
+    scorer->setInputs(trunks::trunkFrameSet(dataset()));
     params = trunks::trunkPipeline().defaultParams();
   }
   DatasetScore scoreNow(const ParamSet& p) {
@@ -73,32 +85,32 @@ TEST_F(ScorerTest, ScoresLikeTheCoreBatch) {
   const auto batch = trunks::runTrunkBatch(dataset(), params, 1, {});
   ASSERT_TRUE(s.total);
   ASSERT_TRUE(batch.total);
-  expectSameCounts(*s.total, *batch.total);
+  expectSameCounts(ev(s.total), *batch.total);
   EXPECT_EQ(s.annotatedFrames, 2);
   ASSERT_EQ(s.perFrame.size(), 2u);
-  ASSERT_EQ(s.accepted.size(), 2u);
+  ASSERT_EQ(s.results.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     ASSERT_TRUE(s.perFrame[i]);
-    expectSameCounts(*s.perFrame[i], *batch.frames[i].evaluation);
+    expectSameCounts(ev(s.perFrame[i]), *batch.frames[i].evaluation);
     EXPECT_TRUE(s.frameErrors[i].isEmpty());
   }
   EXPECT_FALSE(s.rescoredOnly);
   EXPECT_EQ(s.generation, scorer->generation());
   EXPECT_GT(s.ms, 0);
-  EXPECT_GT(s.total->bands.back().truths, 0);
+  EXPECT_GT(ev(s.total).bands.back().truths, 0);
 }
 
 TEST_F(ScorerTest, ASelectionParameterChangeReusesEveryFramesUpstreamStages) {
   const DatasetScore first = scoreNow(params);
-  for (const auto& r : first.reports) EXPECT_EQ(r.firstRecomputed, 0);
+  for (const auto& r : first.results) EXPECT_FALSE(reused(r).front());
   params.set("t_o", 400);
   const DatasetScore second = scoreNow(params);
   const int stage = trunks::trunkPipeline().stageOf("t_o");
-  ASSERT_EQ(second.reports.size(), 2u);
-  for (const auto& r : second.reports) {
-    EXPECT_EQ(r.firstRecomputed, stage);
-    for (int i = 0; i < stage; ++i) EXPECT_TRUE(r.stages[static_cast<std::size_t>(i)].reused) << i;
-    EXPECT_FALSE(r.stages[static_cast<std::size_t>(stage)].reused);
+  ASSERT_EQ(second.results.size(), 2u);
+  for (const auto& r : second.results) {
+    const auto flags = reused(r);
+    for (int i = 0; i < stage; ++i) EXPECT_TRUE(flags[static_cast<std::size_t>(i)]) << i;
+    EXPECT_FALSE(flags[static_cast<std::size_t>(stage)]);
   }
   EXPECT_DOUBLE_EQ(second.params.value("t_o"), 400);
 }
@@ -151,12 +163,13 @@ TEST_F(ScorerTest, AnAnnotationEditRescoresWithoutRerunningThePipeline) {
   ASSERT_EQ(scored.count(), 1);
   const DatasetScore after = lastOf(scored);
   EXPECT_TRUE(after.rescoredOnly);
-  EXPECT_TRUE(after.reports.empty());
+  EXPECT_TRUE(after.results.empty());
   EXPECT_EQ(scorer->runCount(), runs);
   ASSERT_TRUE(after.total);
-  EXPECT_EQ(after.total->bands.back().truths, before.total->bands.back().truths + 1);
-  EXPECT_EQ(after.total->bands.back().matchedTruths, before.total->bands.back().matchedTruths);
-  EXPECT_EQ(after.accepted[0].size(), before.accepted[0].size());
+  EXPECT_EQ(ev(after.total).bands.back().truths, ev(before.total).bands.back().truths + 1);
+  EXPECT_EQ(ev(after.total).bands.back().matchedTruths, ev(before.total).bands.back().matchedTruths);
+  // The same detections: as many true and false detections as before.
+  EXPECT_EQ(ev(after.total).bands.back().detections, ev(before.total).bands.back().detections);
 
   // Unannotating a frame leaves it out of the total; the next run keeps the edit.
   scored.clear();
@@ -168,7 +181,7 @@ TEST_F(ScorerTest, AnAnnotationEditRescoresWithoutRerunningThePipeline) {
   params.set("t_o", 250);
   const DatasetScore rerun = scoreNow(params);
   EXPECT_EQ(rerun.annotatedFrames, 1);
-  EXPECT_EQ(rerun.perFrame[0]->bands.back().truths, after.perFrame[0]->bands.back().truths);
+  EXPECT_EQ(ev(rerun.perFrame[0]).bands.back().truths, ev(after.perFrame[0]).bands.back().truths);
 
   // A bad index is reported, not a crash.
   QSignalSpy failed(scorer.get(), &DatasetScorer::failed);
@@ -182,7 +195,7 @@ TEST_F(ScorerTest, AFrameThatFailsIsLeftOutAndNamed) {
   broken->points.assign(50, Eigen::Vector3f(1, 2, 3));  // no ground plane in 50 equal points
   broken->setUnorganized();
   inputs.push_back({"broken.pcd", broken, FrameTruth{}});
-  scorer->setInputs(inputs);
+  scorer->setInputs(trunks::trunkFrameSet(inputs));
   QSignalSpy failed(scorer.get(), &DatasetScorer::failed);
   const DatasetScore s = scoreNow(params);
   ASSERT_EQ(s.frameErrors.size(), 3u);

@@ -15,6 +15,7 @@
 #include "framework/cloud.h"
 #include "common/param_model.h"
 #include "common/param_panel.h"
+#include "registry/pipelines.h"
 #include "trunks/pipeline_runner.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_pipeline.h"
@@ -86,7 +87,7 @@ TEST_F(RunnerTest, FirstRunComputesEveryStageAndReturnsASnapshot) {
 TEST_F(RunnerTest, DraggingASliderRerunsOnceAfterTheDebounceFromThatStage) {
   runOnce();
   gui::ParamModel model(params, "trunks");
-  gui::ParamPanel panel(&model, gui::paramGroupsOf(trunks::trunkPipeline()));
+  gui::ParamPanel panel(&model, gui::paramGroupsOf(pipelineById("trunks")));
   QObject::connect(&model, &gui::ParamModel::changed, runner.get(),
                    [&](const QString&) { runner->requestRun(model.params()); });
   runner->setDebounceMs(80);

@@ -19,9 +19,11 @@
 #include <QXYSeries>
 
 #include "framework/cloud.h"
-#include "trunks/sweep_panel.h"
+#include "common/sweep_panel.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_pipeline.h"
+#include "registry/pipelines.h"
+#include "trunks/trunk_interface.h"
 #include "trunks/trunk_sweep.h"
 
 using namespace orchard;
@@ -40,9 +42,9 @@ class SweepPanelTest : public ::testing::Test {
   void SetUp() override {
     ensureApp();
     params = trunks::trunkPipeline().defaultParams();
-    panel = std::make_unique<SweepPanel>();
+    panel = std::make_unique<SweepPanel>(pipelineById("trunks"));
     panel->resize(1000, 700);
-    panel->setInputs(dataset());
+    panel->setInputs(*trunks::trunkFrameSet(dataset()));
     panel->setParams(params);
     panel->show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(panel.get()));
@@ -80,7 +82,7 @@ TEST_F(SweepPanelTest, ASweepRunsToCompletionAndGivesTheCoresPoints) {
   ASSERT_EQ(points.size(), 3u);
   for (std::size_t i = 0; i < points.size(); ++i) {
     EXPECT_DOUBLE_EQ(points[i].value, core[i].value);
-    const auto& a = points[i].evaluation.bands;
+    const auto& a = std::any_cast<const TrunkEvaluation&>(points[i].evaluation).bands;
     const auto& b = core[i].evaluation.bands;
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k) {
@@ -193,7 +195,7 @@ TEST_F(SweepPanelTest, TheRangeFollowsTheParametersSpec) {
 TEST_F(SweepPanelTest, ASweepWithoutGroundTruthFailsWithAMessage) {
   auto inputs = dataset();
   for (auto& in : inputs) in.truth.reset();
-  panel->setInputs(inputs);
+  panel->setInputs(*trunks::trunkFrameSet(inputs));
   ASSERT_TRUE(panel->setKey("t_o"));
   panel->setRange(100, 200, 100);
   QSignalSpy failed(panel.get(), &SweepPanel::sweepFailed);

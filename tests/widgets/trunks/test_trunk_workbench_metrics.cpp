@@ -13,11 +13,11 @@
 #include <fstream>
 
 #include "common/annotation_document.h"
-#include "trunks/dataset_scorer.h"
+#include "common/dataset_scorer.h"
 #include "io/cloud_io.h"
-#include "trunks/metrics_panel.h"
+#include "common/metrics_panel.h"
 #include "common/param_model.h"
-#include "trunks/sweep_panel.h"
+#include "common/sweep_panel.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_workbench.h"
 
@@ -26,7 +26,6 @@ using namespace orchard::gui;
 using orchard::gui::testing::ensureApp;
 namespace fs = std::filesystem;
 using Section = MetricsPanel::Section;
-using Column = MetricsPanel::Column;
 
 namespace {
 
@@ -70,10 +69,10 @@ TEST(TrunkWorkbenchMetrics, FrameAndDatasetMetricsFollowParameterChanges) {
   wb.setFrames(paths);
   ASSERT_TRUE(scored.wait(60000));
   MetricsPanel* m = wb.metricsPanel();
-  const int total = m->bandCount(Section::Dataset) - 1;
+  const int total = m->rowCount(Section::Dataset) - 1;
   ASSERT_GE(total, 1);
-  const QString datasetRecall = m->cellText(Section::Dataset, total, Column::Recall);
-  const QString frameRecall = m->cellText(Section::Frame, total, Column::Recall);
+  const QString datasetRecall = m->cellText(Section::Dataset, total, QStringLiteral("recall"));
+  const QString frameRecall = m->cellText(Section::Frame, total, QStringLiteral("recall"));
   EXPECT_FALSE(datasetRecall.isEmpty());
   EXPECT_NE(m->summaryText(Section::Dataset).indexOf("2"), -1) << m->summaryText(Section::Dataset).toStdString();
 
@@ -83,17 +82,17 @@ TEST(TrunkWorkbenchMetrics, FrameAndDatasetMetricsFollowParameterChanges) {
   ASSERT_TRUE(ran.wait(60000));
   ASSERT_TRUE(scored.wait(60000));
   QTest::qWait(50);
-  EXPECT_NE(m->cellText(Section::Dataset, total, Column::Recall), datasetRecall);
-  EXPECT_EQ(m->trend(Section::Dataset, total, Column::Recall), MetricsPanel::Trend::Worse);
-  EXPECT_EQ(m->trend(Section::Frame, total, Column::Recall), MetricsPanel::Trend::Worse);
-  EXPECT_NE(m->cellText(Section::Frame, total, Column::Recall), frameRecall);
+  EXPECT_NE(m->cellText(Section::Dataset, total, QStringLiteral("recall")), datasetRecall);
+  EXPECT_EQ(m->trend(Section::Dataset, total, QStringLiteral("recall")), MetricsPanel::Trend::Worse);
+  EXPECT_EQ(m->trend(Section::Frame, total, QStringLiteral("recall")), MetricsPanel::Trend::Worse);
+  EXPECT_NE(m->cellText(Section::Frame, total, QStringLiteral("recall")), frameRecall);
 
   // An annotation edit re-scores but keeps comparing with the previous
   // parameter set: the trend stays "worse", not "same".
   const int before = scored.count();
   ASSERT_TRUE(wb.annotations()->addTrunk(30.0, 0.0, 0.2));  // beyond range: only counts as a truth
   ASSERT_TRUE(scored.wait(60000) || scored.count() > before);
-  EXPECT_EQ(m->trend(Section::Dataset, total, Column::Recall), MetricsPanel::Trend::Worse);
+  EXPECT_EQ(m->trend(Section::Dataset, total, QStringLiteral("recall")), MetricsPanel::Trend::Worse);
 
   // Undo of the parameter brings the old values back, marked better.
   wb.undoStack()->undo();  // the annotation
@@ -101,9 +100,9 @@ TEST(TrunkWorkbenchMetrics, FrameAndDatasetMetricsFollowParameterChanges) {
   ASSERT_TRUE(ran.wait(60000));
   ASSERT_TRUE(scored.wait(60000));
   QTest::qWait(50);
-  EXPECT_EQ(m->cellText(Section::Dataset, total, Column::Recall).left(datasetRecall.indexOf(' ')),
+  EXPECT_EQ(m->cellText(Section::Dataset, total, QStringLiteral("recall")).left(datasetRecall.indexOf(' ')),
             datasetRecall.left(datasetRecall.indexOf(' ')));
-  EXPECT_EQ(m->trend(Section::Dataset, total, Column::Recall), MetricsPanel::Trend::Better);
+  EXPECT_EQ(m->trend(Section::Dataset, total, QStringLiteral("recall")), MetricsPanel::Trend::Better);
 }
 
 TEST(TrunkWorkbenchMetrics, SweepBestValueAppliesAndTheReportCarriesPlotsAndDataset) {

@@ -1,11 +1,11 @@
 #pragma once
-// Scores the whole dataset while the user tunes: every frame is run through
-// the trunk pipeline off the GUI thread and scored against its ground truth.
-// The worker keeps one TrunkFrame (the pipeline's cache) per frame between
-// runs, so a parameter change re-runs only the stages from that parameter's
-// on, on every frame. Same request discipline as TrunkRunner: requests are
-// debounced, a newer one cancels the running one, and a result whose
-// generation is not the newest is dropped.
+// Scores the whole dataset while the user tunes, for any pipeline: every
+// frame is run off the GUI thread and scored against its ground truth. The
+// worker holds the pipeline's FrameSet, whose frames keep their stage caches
+// between runs, so a parameter change re-runs only the stages from that
+// parameter's on, on every frame. Same request discipline as the pipeline
+// runners: requests are debounced, a newer one cancels the running one, and a
+// result whose generation is not the newest is dropped.
 //
 // Annotations change while the user works: updateTruth() re-scores the last
 // run's detections against the new truth without re-running the pipeline.
@@ -17,27 +17,26 @@
 #include <optional>
 #include <vector>
 
+#include <memory>
+#include <nlohmann/json.hpp>
+
 #include "annotation/frame_truth.h"
-#include "trunks/trunk_eval.h"
 #include "framework/cancel.h"
 #include "framework/params.h"
-#include "framework/pipeline.h"
-#include "trunks/trunk_batch.h"
-#include "trunks/trunk_pipeline.h"
+#include "framework/pipeline_interface.h"
 
 namespace orchard::gui {
 
 struct DatasetScore {
-  std::optional<orchard::TrunkEvaluation> total;                  // over the annotated frames
-  std::vector<std::optional<orchard::TrunkEvaluation>> perFrame;  // nullopt: no truth (or run failed)
-  std::vector<std::vector<orchard::DetectedTrunk>> accepted;      // per frame, ground frame
+  std::optional<orchard::Evaluation> total;                  // over the annotated frames
+  std::vector<std::optional<orchard::Evaluation>> perFrame;  // nullopt: no truth (or run failed)
   int annotatedFrames = 0;
   double ms = 0;  // wall time of the run (or re-score) in the worker
   quint64 generation = 0;
   orchard::ParamSet params;  // the values the detections come from
-  // Per frame, the pipeline's report (which stages were reused from the
-  // cache). Empty when only the truth changed (rescoredOnly).
-  std::vector<orchard::RunReport> reports;
+  // Per frame, the run's results JSON ("stages" tells which were reused from
+  // the cache). Empty when only the truth changed (rescoredOnly).
+  std::vector<nlohmann::json> results;
   bool rescoredOnly = false;
   // Per frame: empty, or why its pipeline run failed (e.g. no ground plane);
   // such a frame is left out of the scores rather than failing the dataset.
@@ -50,16 +49,16 @@ class DatasetScorer : public QObject {
   Q_OBJECT
 
  public:
-  explicit DatasetScorer(QObject* parent = nullptr);
+  explicit DatasetScorer(const orchard::PipelineInterface& pipeline, QObject* parent = nullptr);
   ~DatasetScorer() override;  // cancels and joins the worker thread
 
   // New inputs invalidate every frame's cache and make running results stale.
-  void setInputs(std::vector<orchard::trunks::TrunkBatchInput> inputs);
+  void setInputs(std::shared_ptr<orchard::FrameSet> frames);
   // One frame's ground truth changed (nullopt: no longer annotated). Re-scores
   // the last complete run without re-running the pipeline, unless a run is
   // about to start anyway (then that run uses the new truth).
   void updateTruth(int frameIndex, std::optional<orchard::FrameTruth> truth);
-  void setEvalOptions(const orchard::TrunkEvalOptions& options);
+  void setMatchRadius(double radius);  // default: the pipeline's
 
   // Debounced: the run starts debounceMs() after the last request.
   void requestScore(const orchard::ParamSet& params);
@@ -112,9 +111,11 @@ class DatasetScorerWorker : public QObject {
   Q_OBJECT
 
  public:
-  void setInputs(std::vector<orchard::trunks::TrunkBatchInput> inputs);
+  explicit DatasetScorerWorker(const orchard::PipelineInterface& pipeline)
+      : pipeline_(pipeline), radius_(pipeline.defaultMatchRadius()) {}
+  void setInputs(std::shared_ptr<orchard::FrameSet> frames);
   void setTruth(int frameIndex, std::optional<orchard::FrameTruth> truth);
-  void setEvalOptions(const orchard::TrunkEvalOptions& options) { options_ = options; }
+  void setMatchRadius(double radius) { radius_ = radius; }
   void run(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& cancel);
   void rescore(quint64 generation);
 
@@ -127,15 +128,14 @@ class DatasetScorerWorker : public QObject {
  private:
   DatasetScore score(quint64 generation) const;  // the committed run against the current truth
 
-  std::vector<orchard::trunks::TrunkBatchInput> inputs_;
-  std::vector<orchard::trunks::TrunkFrame> frames_;
-  orchard::TrunkEvalOptions options_;
-  // The last complete run: a cancelled run commits nothing, so a re-score
-  // never mixes detections of two parameter sets.
+  const orchard::PipelineInterface& pipeline_;
+  std::shared_ptr<orchard::FrameSet> frames_;
+  double radius_;
+  // Whether every frame holds the last complete run: a run cancelled part
+  // way leaves frames of two parameter sets, which are never re-scored (the
+  // newer run that cancelled it scores them).
   bool committed_ = false;
   orchard::ParamSet params_;
-  std::vector<std::vector<orchard::DetectedTrunk>> accepted_;
-  std::vector<orchard::RunReport> reports_;
   std::vector<QString> frameErrors_;
 };
 

@@ -1,19 +1,20 @@
 #pragma once
-// Sweeping one parameter over a range across the dataset, in the background:
-// the core's sweepTrunks runs in a worker thread (progress bar, Cancel), and
-// its points are plotted as a precision-recall curve (Total and the nearest
-// band) and as precision, recall and F1 against the value, with the best
-// value (bestSweepPoint: highest Total F1) marked and one click away.
+// Sweeping one parameter over a range across the dataset, in the background,
+// for any pipeline: the core's sweepParameter runs in a worker thread
+// (progress bar, Cancel), and its points are plotted as the pipeline's
+// trade-off curve (trunks: precision-recall, Total and the nearest band;
+// apples: TPR against FPR) and as its rates against the value, with the best
+// value (the pipeline's bestSweepPoint) marked and one click away.
 #include <QStringList>
 #include <QThread>
 #include <QWidget>
 #include <vector>
 
-#include "trunks/trunk_eval.h"
+#include <memory>
+
 #include "framework/cancel.h"
 #include "framework/params.h"
-#include "trunks/trunk_batch.h"
-#include "trunks/trunk_sweep.h"
+#include "framework/pipeline_interface.h"
 
 class QChart;
 class QChartView;
@@ -31,14 +32,15 @@ class SweepPanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit SweepPanel(QWidget* parent = nullptr);
+  explicit SweepPanel(const orchard::PipelineInterface& pipeline, QWidget* parent = nullptr);
   ~SweepPanel() override;  // cancels and joins the worker thread
 
   // New inputs make a running sweep stale: it is cancelled.
-  void setInputs(std::vector<orchard::trunks::TrunkBatchInput> inputs);
+  // The panel sweeps its own copy (FrameSet::clone), with its own caches.
+  void setInputs(const orchard::FrameSet& frames);
   // The current values: every parameter but the swept one keeps its value.
   void setParams(const orchard::ParamSet& params);
-  void setEvalOptions(const orchard::TrunkEvalOptions& options) { evalOptions_ = options; }
+  void setMatchRadius(double radius) { radius_ = radius; }
 
   // Selects the swept parameter (numeric keys only) and resets the range to
   // its spec's; false for an unknown or non-numeric key.
@@ -57,7 +59,7 @@ class SweepPanel : public QWidget {
   bool running() const { return running_; }
 
   // The last completed sweep.
-  const std::vector<orchard::trunks::SweepPoint>& points() const { return points_; }
+  const std::vector<orchard::SweepPoint>& points() const { return points_; }
   QString sweptKey() const { return sweptKey_; }
   int bestIndex() const { return best_; }  // -1: none
   QString statusText() const;
@@ -85,7 +87,7 @@ class SweepPanel : public QWidget {
 
  private:
   void onKeyChanged();
-  void onDone(quint64 generation, const std::vector<orchard::trunks::SweepPoint>& points);
+  void onDone(quint64 generation, const std::vector<orchard::SweepPoint>& points);
   void onFailed(quint64 generation, const QString& message);
   void onCancelled(quint64 generation);
   void onProgress(quint64 generation, int done, int total);
@@ -95,11 +97,16 @@ class SweepPanel : public QWidget {
   QChart* makePrChart() const;
   QChart* makeMetricChart() const;
   QString labelOf(const QString& key) const;
+  std::vector<orchard::MetricList> pointMetrics() const;
+  QString metricLabel(const orchard::PipelineInterface::MetricRef& ref) const;
+  QString tradeOffTitle() const;
 
-  std::vector<orchard::trunks::TrunkBatchInput> inputs_;
+  const orchard::PipelineInterface& pipeline_;
+  std::shared_ptr<orchard::FrameSet> frames_;
   orchard::ParamSet params_;
-  orchard::TrunkEvalOptions evalOptions_;
-  std::vector<orchard::trunks::SweepPoint> points_;
+  double radius_;
+  std::vector<orchard::SweepPoint> points_;
+  int sweptFrames_ = 0;
   QString sweptKey_, runningKey_;
   int best_ = -1;
   bool running_ = false;
@@ -121,22 +128,26 @@ class SweepWorker : public QObject {
   Q_OBJECT
 
  public:
+  explicit SweepWorker(const orchard::PipelineInterface& pipeline) : pipeline_(pipeline) {}
   struct Job {
-    std::vector<orchard::trunks::TrunkBatchInput> inputs;
+    std::shared_ptr<orchard::FrameSet> frames;  // used by this thread only while the job runs
     orchard::ParamSet params;
     std::string key;
-    orchard::trunks::SweepRange range;
-    orchard::TrunkEvalOptions evalOptions;
+    orchard::SweepRange range;
+    double matchRadius = 0;
   };
   void run(quint64 generation, const Job& job, const orchard::CancelToken& cancel);
 
  signals:
-  void done(quint64 generation, const std::vector<orchard::trunks::SweepPoint>& points);
+  void done(quint64 generation, const std::vector<orchard::SweepPoint>& points);
   void failed(quint64 generation, const QString& message);
   void cancelled(quint64 generation);
   void progress(quint64 generation, int done, int total);
+
+ private:
+  const orchard::PipelineInterface& pipeline_;
 };
 
 }  // namespace orchard::gui
 
-Q_DECLARE_METATYPE(std::vector<orchard::trunks::SweepPoint>)
+Q_DECLARE_METATYPE(std::vector<orchard::SweepPoint>)

@@ -1,4 +1,4 @@
-#include "trunks/sweep_panel.h"
+#include "common/sweep_panel.h"
 
 #include <QChart>
 #include <QChartView>
@@ -16,10 +16,10 @@
 #include <QSplitter>
 #include <QVBoxLayout>
 #include <QValueAxis>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include "framework/cloud.h"
 #include "framework/errors.h"
 
 namespace orchard::gui {
@@ -94,7 +94,7 @@ void SweepWorker::run(quint64 generation, const Job& job, const orchard::CancelT
   // A stage-6 sweep calls back thousands of times per second: forward a
   // change of at least 0.1 %, and the end, not every call.
   int lastPermille = -1;
-  const orchard::trunks::SweepProgress progressFn = [&](int done, int total) {
+  const orchard::SweepProgress progressFn = [&](int done, int total) {
     const int permille = total > 0 ? static_cast<int>(1000LL * done / total) : 1000;
     if (permille != lastPermille || done == total) {
       lastPermille = permille;
@@ -102,8 +102,8 @@ void SweepWorker::run(quint64 generation, const Job& job, const orchard::CancelT
     }
   };
   try {
-    auto points = orchard::trunks::sweepTrunks(job.inputs, job.params, job.key, job.range, job.evalOptions,
-                                               cancel, progressFn);
+    auto points = orchard::sweepParameter(pipeline_, *job.frames, job.params, job.key, job.range, job.matchRadius,
+                                          cancel, progressFn);
     emit done(generation, points);
   } catch (const orchard::Cancelled&) {
     emit cancelled(generation);
@@ -114,8 +114,9 @@ void SweepWorker::run(quint64 generation, const Job& job, const orchard::CancelT
 
 // ---------------------------------------------------------------------------
 
-SweepPanel::SweepPanel(QWidget* parent) : QWidget(parent) {
-  qRegisterMetaType<std::vector<orchard::trunks::SweepPoint>>();
+SweepPanel::SweepPanel(const orchard::PipelineInterface& pipeline, QWidget* parent)
+    : QWidget(parent), pipeline_(pipeline), radius_(pipeline.defaultMatchRadius()) {
+  qRegisterMetaType<std::vector<orchard::SweepPoint>>();
   keys_ = new QComboBox(this);
   from_ = new QDoubleSpinBox(this);
   to_ = new QDoubleSpinBox(this);
@@ -148,7 +149,7 @@ SweepPanel::SweepPanel(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(cancel_);
   buttons->addWidget(progress_, 1);
 
-  prView_ = new QChartView(emptyChart(tr("Precision–recall")), this);
+  prView_ = new QChartView(emptyChart(tradeOffTitle()), this);
   metricView_ = new QChartView(emptyChart(tr("Metrics versus parameter")), this);
   for (QChartView* v : {prView_, metricView_}) {
     v->setRenderHint(QPainter::Antialiasing);
@@ -177,25 +178,25 @@ SweepPanel::SweepPanel(QWidget* parent) : QWidget(parent) {
       emit applyValue(sweptKey_, points_[static_cast<std::size_t>(best_)].value);
   });
 
-  worker_ = new SweepWorker;
+  worker_ = new SweepWorker(pipeline_);
   worker_->moveToThread(&thread_);
   connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
   connect(worker_, &SweepWorker::done, this, &SweepPanel::onDone);
   connect(worker_, &SweepWorker::failed, this, &SweepPanel::onFailed);
   connect(worker_, &SweepWorker::cancelled, this, &SweepPanel::onCancelled);
   connect(worker_, &SweepWorker::progress, this, &SweepPanel::onProgress);
-  thread_.setObjectName(QStringLiteral("trunk-sweep"));
+  thread_.setObjectName(QStringLiteral("sweep"));
   thread_.start();
 }
 
 SweepPanel::~SweepPanel() {
-  token_.cancel();  // sweepTrunks notices between frames and at the stages' checks
+  token_.cancel();  // sweepParameter notices between frames and at the stages' checks
   thread_.quit();
   thread_.wait();
 }
 
-void SweepPanel::setInputs(std::vector<orchard::trunks::TrunkBatchInput> inputs) {
-  inputs_ = std::move(inputs);
+void SweepPanel::setInputs(const orchard::FrameSet& frames) {
+  frames_ = frames.clone();
   if (running_) {  // its points would belong to the old frames
     ++generation_;
     token_.cancel();
@@ -217,7 +218,7 @@ void SweepPanel::setParams(const orchard::ParamSet& params) {
   const QSignalBlocker block(keys_);
   keys_->clear();
   for (const QString& k : keys) keys_->addItem(labelOf(k), k);
-  const int at = keys_->findData(current.isEmpty() ? QStringLiteral("t_o") : current);
+  const int at = keys_->findData(current.isEmpty() ? QString::fromStdString(pipeline_.defaultSweepKey()) : current);
   keys_->setCurrentIndex(at >= 0 ? at : 0);
   onKeyChanged();
 }
@@ -277,7 +278,7 @@ bool SweepPanel::start() {
     setStatus(tr("No parameter to sweep: the panel has no parameter set."));
     return false;
   }
-  if (inputs_.empty()) {
+  if (!frames_ || frames_->size() == 0) {
     setStatus(tr("No frames to sweep over."));
     return false;
   }
@@ -290,8 +291,9 @@ bool SweepPanel::start() {
     setStatus(tr("More than 10,000 values: use a larger step."));
     return false;
   }
-  SweepWorker::Job job{inputs_, params_, k.toStdString(), orchard::trunks::SweepRange{a, b, st},
-                       evalOptions_};
+  SweepWorker::Job job{frames_, params_, k.toStdString(), orchard::SweepRange{a, b, st}, radius_};
+  sweptFrames_ = 0;
+  for (std::size_t i = 0; i < frames_->size(); ++i) sweptFrames_ += frames_->hasTruth(i);
   const int values = static_cast<int>(job.range.values().size());
   ++generation_;
   token_ = orchard::CancelToken();
@@ -333,14 +335,14 @@ void SweepPanel::onProgress(quint64 generation, int done, int total) {
   emit progressChanged(done, total);
 }
 
-void SweepPanel::onDone(quint64 generation, const std::vector<orchard::trunks::SweepPoint>& points) {
+void SweepPanel::onDone(quint64 generation, const std::vector<orchard::SweepPoint>& points) {
   if (generation != generation_) return;  // superseded (the frames changed)
   setRunning(false);
   points_ = points;
   sweptKey_ = runningKey_;
-  best_ = orchard::trunks::bestSweepPoint(points_);
+  best_ = pipeline_.bestSweepPoint(points_);
   progress_->setValue(progress_->maximum());
-  const int frames = points_.empty() ? 0 : points_.front().evaluation.frames;
+  const int frames = sweptFrames_;
   setStatus(tr("Swept %1 over %2 values on %3 annotated frames.")
                 .arg(labelOf(sweptKey_))
                 .arg(points_.size())
@@ -363,6 +365,25 @@ void SweepPanel::onCancelled(quint64 generation) {
   emit sweepCancelled();
 }
 
+// The points' figures, each as the pipeline lists them.
+std::vector<orchard::MetricList> SweepPanel::pointMetrics() const {
+  std::vector<orchard::MetricList> out;
+  for (const auto& p : points_) out.push_back(p.evaluation.has_value() ? pipeline_.metrics(p.evaluation) : orchard::MetricList{});
+  return out;
+}
+
+QString SweepPanel::metricLabel(const orchard::PipelineInterface::MetricRef& ref) const {
+  for (const auto& list : pointMetrics())
+    for (const auto& m : list)
+      if (m.group == ref.first && m.key == ref.second) return QString::fromStdString(m.label);
+  return QString::fromStdString(ref.second);
+}
+
+QString SweepPanel::tradeOffTitle() const {
+  const auto [x, y] = pipeline_.tradeOff();
+  return tr("%1–%2").arg(metricLabel(y), metricLabel(x));
+}
+
 void SweepPanel::replot() {
   // QChartView::setChart releases the old chart without deleting it.
   for (auto [view, chart] : {std::pair{prView_, makePrChart()}, std::pair{metricView_, makeMetricChart()}}) {
@@ -372,48 +393,60 @@ void SweepPanel::replot() {
   }
   useBest_->setEnabled(best_ >= 0);
   if (best_ < 0) {
-    bestLabel_->setText(tr("No value has a defined F1 (no detection or no truth)."));
+    bestLabel_->setText(tr("No value has a defined %1 (no detection or no truth).").arg(metricLabel(pipeline_.sweepScore())));
     return;
   }
   const auto& p = points_[static_cast<std::size_t>(best_)];
-  const auto& total = p.evaluation.bands.back();
   const auto& spec = params_.spec(sweptKey_.toStdString());
-  bestLabel_->setText(tr("Best %1 = %2: F1 %3 %, precision %4 %, recall %5 % (Total)")
-                          .arg(labelOf(sweptKey_), QString::fromStdString(spec.format(p.value)))
-                          .arg(100 * orchard::trunks::f1Score(total), 0, 'f', 1)
-                          .arg(100 * total.precision(), 0, 'f', 1)
-                          .arg(100 * total.recall(), 0, 'f', 1));
+  bestLabel_->setText(tr("Best %1 = %2: %3")
+                          .arg(labelOf(sweptKey_), QString::fromStdString(spec.format(p.value)),
+                               QString::fromStdString(pipeline_.bestSweepText(p))));
 }
 
 QChart* SweepPanel::makePrChart() const {
-  if (points_.empty()) return emptyChart(tr("Precision–recall"));
-  auto* chart = emptyChart(tr("Precision–recall over %1").arg(labelOf(sweptKey_)));
-  auto* x = axis(chart, Qt::AlignBottom, tr("Recall (%)"), 0, 100);
-  auto* y = axis(chart, Qt::AlignLeft, tr("Precision (%)"), 0, 100);
-  const auto& bands = points_.front().evaluation.bands;
-  auto* total = line(QString::fromStdString(bands.back().name));
-  auto* nearest = line(QString::fromStdString(bands.front().name));
+  if (points_.empty()) return emptyChart(tradeOffTitle());
+  const auto [xRef, yRef] = pipeline_.tradeOff();
+  auto* chart = emptyChart(tr("%1 over %2").arg(tradeOffTitle(), labelOf(sweptKey_)));
+  auto* x = axis(chart, Qt::AlignBottom, tr("%1 (%)").arg(metricLabel(xRef)), 0, 100);
+  auto* y = axis(chart, Qt::AlignLeft, tr("%1 (%)").arg(metricLabel(yRef)), 0, 100);
+  const auto metrics = pointMetrics();
+  // The trade-off of the whole (the pipeline's group) and of its first group
+  // (trunks: the nearest band) when that is another.
+  std::vector<std::string> groups{yRef.first};
+  for (const auto& list : metrics)
+    if (!list.empty() && list.front().group != yRef.first && groups.size() == 1) groups.push_back(list.front().group);
+  std::vector<QXYSeries*> series;
+  for (const auto& g : groups) series.push_back(line(QString::fromStdString(g)));
   auto* best = bestMarker(tr("best"));
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    const auto& e = points_[i].evaluation;
-    // Undefined precision or recall (no detection, no truth) has no place on the plot.
-    const auto add = [](QXYSeries* s, const orchard::BandCounts& b) {
-      if (std::isfinite(b.precision()) && std::isfinite(b.recall()))
-        s->append(100 * b.recall(), 100 * b.precision());
-    };
-    add(total, e.bands.back());
-    add(nearest, e.bands.front());
-    if (static_cast<int>(i) == best_) add(best, e.bands.back());
-  }
-  for (QAbstractSeries* s : {static_cast<QAbstractSeries*>(total), static_cast<QAbstractSeries*>(nearest),
-                             static_cast<QAbstractSeries*>(best)})
-    attach(chart, s, x, y);
+  for (std::size_t i = 0; i < metrics.size(); ++i)
+    for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+      // Undefined rates (no detection, no truth) have no place on the plot.
+      const double vx = orchard::metricValue(metrics[i], groups[gi], xRef.second);
+      const double vy = orchard::metricValue(metrics[i], groups[gi], yRef.second);
+      if (!std::isfinite(vx) || !std::isfinite(vy)) continue;
+      series[gi]->append(100 * vx, 100 * vy);
+      if (gi == 0 && static_cast<int>(i) == best_) best->append(100 * vx, 100 * vy);
+    }
+  for (QXYSeries* s : series) attach(chart, s, x, y);
+  attach(chart, best, x, y);
   return chart;
 }
 
 QChart* SweepPanel::makeMetricChart() const {
   if (points_.empty()) return emptyChart(tr("Metrics versus parameter"));
-  auto* chart = emptyChart(tr("Total precision, recall and F1 versus %1").arg(labelOf(sweptKey_)));
+  const auto score = pipeline_.sweepScore();
+  const std::string group = pipeline_.tradeOff().second.first;
+  const auto metrics = pointMetrics();
+  // Every rate of the pipeline's group, against the swept value.
+  std::vector<std::pair<std::string, std::string>> rates;  // key, label
+  for (const auto& list : metrics)
+    for (const auto& m : list)
+      if (m.group == group && m.percent &&
+          std::none_of(rates.begin(), rates.end(), [&m](const auto& r) { return r.first == m.key; }))
+        rates.emplace_back(m.key, m.label);
+  QStringList names;
+  for (const auto& r : rates) names << QString::fromStdString(r.second);
+  auto* chart = emptyChart(tr("%1 %2 versus %3").arg(QString::fromStdString(group), names.join(", "), labelOf(sweptKey_)));
   double lo = points_.front().value, hi = points_.back().value;
   if (!(hi > lo)) {  // one value: give the axis some width
     lo -= 1;
@@ -421,27 +454,26 @@ QChart* SweepPanel::makeMetricChart() const {
   }
   auto* x = axis(chart, Qt::AlignBottom, labelOf(sweptKey_), lo, hi);
   auto* y = axis(chart, Qt::AlignLeft, tr("%"), 0, 100);
-  auto* precision = line(tr("precision"));
-  auto* recall = line(tr("recall"));
-  auto* f1 = line(tr("F1"));
-  auto* best = bestMarker(tr("best F1"));
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    const auto& b = points_[i].evaluation.bands.back();
-    const double v = points_[i].value, f = orchard::trunks::f1Score(b);
-    if (std::isfinite(b.precision())) precision->append(v, 100 * b.precision());
-    if (std::isfinite(b.recall())) recall->append(v, 100 * b.recall());
-    if (std::isfinite(f)) f1->append(v, 100 * f);
-    if (static_cast<int>(i) == best_) best->append(v, 100 * f);
+  std::vector<QXYSeries*> series;
+  for (const auto& r : rates) series.push_back(line(QString::fromStdString(r.first)));
+  auto* best = bestMarker(tr("best %1").arg(metricLabel(score)));
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    const double v = points_[i].value;
+    for (std::size_t r = 0; r < rates.size(); ++r) {
+      const double m = orchard::metricValue(metrics[i], group, rates[r].first);
+      if (std::isfinite(m)) series[r]->append(v, 100 * m);
+    }
+    const double s = orchard::metricValue(metrics[i], score.first, score.second);
+    if (static_cast<int>(i) == best_ && std::isfinite(s)) best->append(v, 100 * s);
   }
-  for (QAbstractSeries* s : {static_cast<QAbstractSeries*>(precision), static_cast<QAbstractSeries*>(recall),
-                             static_cast<QAbstractSeries*>(f1), static_cast<QAbstractSeries*>(best)})
-    attach(chart, s, x, y);
+  for (QXYSeries* s : series) attach(chart, s, x, y);
+  attach(chart, best, x, y);
   return chart;
 }
 
 QString SweepPanel::csv() const {
   if (points_.empty()) return {};
-  return QString::fromStdString(orchard::trunks::sweepCsv(sweptKey_.toStdString(), points_));
+  return QString::fromStdString(pipeline_.sweepCsv(sweptKey_.toStdString(), points_));
 }
 
 QStringList SweepPanel::saveCharts(const QString& dir) {

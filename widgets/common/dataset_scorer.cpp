@@ -1,10 +1,8 @@
-#include "trunks/dataset_scorer.h"
+#include "common/dataset_scorer.h"
 
 #include <chrono>
 
-#include "framework/cloud.h"
 #include "framework/errors.h"
-#include "trunks/trunk_dataset_score.h"
 
 namespace orchard::gui {
 
@@ -16,38 +14,34 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-void DatasetScorerWorker::setInputs(std::vector<orchard::trunks::TrunkBatchInput> inputs) {
-  inputs_ = std::move(inputs);
-  frames_.clear();
-  frames_.resize(inputs_.size());
-  for (std::size_t i = 0; i < inputs_.size(); ++i) frames_[i].setCloud(inputs_[i].cloud);
+void DatasetScorerWorker::setInputs(std::shared_ptr<orchard::FrameSet> frames) {
+  frames_ = std::move(frames);
   committed_ = false;
-  accepted_.clear();
-  reports_.clear();
   frameErrors_.clear();
 }
 
 void DatasetScorerWorker::setTruth(int frameIndex, std::optional<orchard::FrameTruth> truth) {
   // The scorer checked the index against the inputs it last sent; inputs are
   // replaced only through this same queue, so it is still valid here.
-  if (frameIndex >= 0 && frameIndex < static_cast<int>(inputs_.size()))
-    inputs_[static_cast<std::size_t>(frameIndex)].truth = std::move(truth);
+  if (frames_ && frameIndex >= 0 && frameIndex < static_cast<int>(frames_->size()))
+    frames_->setTruth(static_cast<std::size_t>(frameIndex), truth);
 }
 
 DatasetScore DatasetScorerWorker::score(quint64 generation) const {
-  std::vector<std::optional<orchard::FrameTruth>> truths;
-  std::vector<bool> skip;
-  truths.reserve(inputs_.size());
-  for (std::size_t i = 0; i < inputs_.size(); ++i) {
-    truths.push_back(inputs_[i].truth);
-    skip.push_back(!frameErrors_[i].isEmpty());
-  }
-  const auto s = orchard::trunks::scoreTrunkDetections(accepted_, truths, options_, skip);
   DatasetScore out;
-  out.total = s.total;
-  out.perFrame = s.perFrame;
-  out.accepted = accepted_;
-  out.annotatedFrames = s.annotatedFrames;
+  const std::size_t n = frames_ ? frames_->size() : 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // A frame whose run failed counts as not annotated, so a broken frame
+    // cannot pass for one with every truth missed.
+    std::optional<orchard::Evaluation> e;
+    if (frameErrors_[i].isEmpty()) e = frames_->evaluate(i, radius_);
+    if (e) {
+      if (!out.total) out.total.emplace();
+      pipeline_.accumulate(*out.total, *e);
+      ++out.annotatedFrames;
+    }
+    out.perFrame.push_back(std::move(e));
+  }
   out.generation = generation;
   out.params = params_;
   out.frameErrors = frameErrors_;
@@ -61,32 +55,28 @@ void DatasetScorerWorker::run(quint64 generation, const orchard::ParamSet& param
     return;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const auto& pipeline = orchard::trunks::trunkPipeline();
-  const int n = static_cast<int>(frames_.size());
-  std::vector<std::vector<orchard::DetectedTrunk>> accepted(frames_.size());
-  std::vector<orchard::RunReport> reports(frames_.size());
-  std::vector<QString> errors(frames_.size());
+  const int n = frames_ ? static_cast<int>(frames_->size()) : 0;
+  std::vector<nlohmann::json> results(static_cast<std::size_t>(n));
+  std::vector<QString> errors(static_cast<std::size_t>(n));
+  committed_ = false;
   try {
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
       try {
-        reports[k] = pipeline.run(params, frames_[k], cancel);
-        accepted[k] = orchard::trunks::acceptedTrunks(frames_[k]);
+        results[k] = frames_->run(k, params, 1, cancel);
       } catch (const orchard::Cancelled&) {
         throw;
       } catch (const std::exception& e) {
         // One unreadable frame must not hide the others' scores.
-        errors[k] = QString::fromStdString(inputs_[k].name + ": " + e.what());
+        errors[k] = QString::fromStdString(frames_->name(k) + ": " + e.what());
       }
       emit progress(generation, i + 1, n);
     }
     committed_ = true;
     params_ = params;
-    accepted_ = std::move(accepted);
-    reports_ = std::move(reports);
     frameErrors_ = std::move(errors);
     DatasetScore out = score(generation);
-    out.reports = reports_;
+    out.results = std::move(results);
     out.ms = msSince(t0);
     emit done(generation, out);
   } catch (const orchard::Cancelled&) {
@@ -97,7 +87,7 @@ void DatasetScorerWorker::run(quint64 generation, const orchard::ParamSet& param
 }
 
 void DatasetScorerWorker::rescore(quint64 generation) {
-  if (!committed_) {  // nothing ran yet: the first run will score the new truth
+  if (!committed_) {  // nothing complete yet: the next run will score the new truth
     emit cancelled(generation);
     return;
   }
@@ -114,7 +104,7 @@ void DatasetScorerWorker::rescore(quint64 generation) {
 
 // ---------------------------------------------------------------------------
 
-DatasetScorer::DatasetScorer(QObject* parent) : QObject(parent) {
+DatasetScorer::DatasetScorer(const orchard::PipelineInterface& pipeline, QObject* parent) : QObject(parent) {
   qRegisterMetaType<DatasetScore>();
   debounce_.setSingleShot(true);
   // A little longer than the runner's: the dataset run is the slower of the
@@ -122,7 +112,7 @@ DatasetScorer::DatasetScorer(QObject* parent) : QObject(parent) {
   debounce_.setInterval(150);
   connect(&debounce_, &QTimer::timeout, this, &DatasetScorer::dispatch);
 
-  worker_ = new DatasetScorerWorker;
+  worker_ = new DatasetScorerWorker(pipeline);
   worker_->moveToThread(&thread_);
   connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
   connect(worker_, &DatasetScorerWorker::done, this, &DatasetScorer::onDone);
@@ -144,9 +134,9 @@ void DatasetScorer::supersede() {
   token_.cancel();
 }
 
-void DatasetScorer::setInputs(std::vector<orchard::trunks::TrunkBatchInput> inputs) {
+void DatasetScorer::setInputs(std::shared_ptr<orchard::FrameSet> inputs) {
   supersede();
-  frameCount_ = static_cast<int>(inputs.size());
+  frameCount_ = inputs ? static_cast<int>(inputs->size()) : 0;
   last_.reset();
   DatasetScorerWorker* w = worker_;
   QMetaObject::invokeMethod(
@@ -174,10 +164,10 @@ void DatasetScorer::updateTruth(int frameIndex, std::optional<orchard::FrameTrut
       worker_, [w, generation] { w->rescore(generation); }, Qt::QueuedConnection);
 }
 
-void DatasetScorer::setEvalOptions(const orchard::TrunkEvalOptions& options) {
+void DatasetScorer::setMatchRadius(double radius) {
   DatasetScorerWorker* w = worker_;
   QMetaObject::invokeMethod(
-      worker_, [w, options] { w->setEvalOptions(options); }, Qt::QueuedConnection);
+      worker_, [w, radius] { w->setMatchRadius(radius); }, Qt::QueuedConnection);
 }
 
 void DatasetScorer::requestScore(const orchard::ParamSet& params) {
