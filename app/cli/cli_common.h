@@ -46,6 +46,6 @@ int runCommandLine(int argc, char** argv);
 void addRunCommands(CLI::App& app);  // run, ID run, params, pipelines
 void addDatasetCommands(CLI::App& app);
 void addToolCommands(CLI::App& app);
-void addSynthAppleCommands(CLI::App& app);  // needs addToolCommands first (adds under `synth`)
+void addSynthCommands(CLI::App& app);  // `synth NAME` for every pipeline's scenes
 
 }  // namespace orchard::cli

@@ -14,7 +14,7 @@ int runCommandLine(int argc, char** argv) {
   app.set_version_flag("--version", orchard::orchardVersion() + " (" + orchard::orchardGitCommit() + ")");
   addRunCommands(app);
   addToolCommands(app);
-  addSynthAppleCommands(app);  // after addToolCommands: adds a scene under `synth`
+  addSynthCommands(app);
   addDatasetCommands(app);
   try {
     app.parse(argc, argv);

@@ -1,4 +1,4 @@
-// `synth orchard`, `sensor reobserve` and `demo`.
+// `sensor reobserve` and `demo`.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -14,40 +14,6 @@
 
 namespace orchard::cli {
 namespace {
-
-struct SynthOptions {
-  std::string layout = "plum-winter";
-  std::uint64_t seed = 1;
-  std::string out, gt;
-  OrchardSceneOptions scene;
-  bool optical = false;
-};
-
-void addSceneOptions(CLI::App& cmd, OrchardSceneOptions& s) {
-  cmd.add_option("--yaw", s.cameraYawDeg, "Camera heading relative to the rows, deg");
-  cmd.add_option("--pitch", s.cameraPitchDeg, "Camera downward pitch, deg");
-  cmd.add_option("--height", s.cameraHeight, "Camera height above ground, m")->check(CLI::Range(0.2, 10.0));
-  cmd.add_option("--lateral", s.cameraLateral, "Camera offset from the centre line between rows, m");
-  cmd.add_option("--slope", s.slopeDeg, "Ground slope, deg");
-  cmd.add_option("--grass", s.grassPatches, "Patches of tall grass")->check(CLI::Range(0, 1000));
-  cmd.add_option("--obstacles", s.obstacles, "Non-tree obstacles")->check(CLI::Range(0, 1000));
-  cmd.add_option("--width", s.camera.width, "Image width, pixels")->check(CLI::Range(16, 8192));
-  cmd.add_option("--height-px", s.camera.height, "Image height, pixels")->check(CLI::Range(16, 8192));
-  cmd.add_option("--noise", s.camera.noiseCoeff, "Depth noise: sigma = noise * range^2, m");
-}
-
-void runSynth(SynthOptions o) {
-  o.scene.layout = orchardLayout(o.layout);
-  o.scene.seed = o.seed;
-  o.scene.camera.opticalFrame = o.optical;
-  const SyntheticFrame frame = renderOrchard(o.scene);
-  saveCloud(frame.cloud, o.out);
-  if (!o.gt.empty()) saveFrameTruth(frame.truth, o.gt);
-  int visible = 0;
-  for (const auto& t : frame.truth.trunks) visible += t.visible;
-  std::cout << o.out << ": " << frame.cloud.countFinite() << " points; " << visible << " visible trunks of "
-            << frame.truth.trunks.size() << "\n";
-}
 
 struct ReobserveOptions {
   std::string in, out;
@@ -88,18 +54,6 @@ void runDemo(const DemoOptions& o) {
 }  // namespace
 
 void addToolCommands(CLI::App& app) {
-  auto* synth = app.add_subcommand("synth", "Synthetic scenes with exact ground truth");
-  synth->require_subcommand(1);
-  auto so = std::make_shared<SynthOptions>();
-  auto* orchardCmd = synth->add_subcommand("orchard", "Render an orchard seen by a virtual ZED stereo camera");
-  orchardCmd->add_option("--preset", so->layout, "Layout: plum-winter, plum-spring, walnut-spring, almond-spring, plum-v-winter");
-  orchardCmd->add_option("--seed", so->seed, "Seed");
-  orchardCmd->add_option("--out", so->out, "Cloud to write (.pcd .ply .xyz .las)")->required();
-  orchardCmd->add_option("--gt", so->gt, "Ground-truth JSON to write");
-  orchardCmd->add_flag("--optical", so->optical, "Write camera-optical axes (x right, y down, z forward)");
-  addSceneOptions(*orchardCmd, so->scene);
-  orchardCmd->callback([so] { runSynth(*so); });
-
   auto* sensor = app.add_subcommand("sensor", "Virtual sensors");
   sensor->require_subcommand(1);
   auto ro = std::make_shared<ReobserveOptions>();

@@ -1,7 +1,7 @@
 #pragma once
 // A dataset: the frames of one pipeline with their ground-truth sidecars, as a
 // folder-level file "orchardlab-dataset.json" (paths relative to it):
-//   {"schema_version": 1, "kind": "orchardlab-dataset", "pipeline": "trunks",
+//   {"schema_version": 1, "kind": "orchardlab-dataset", "pipeline": "<id>",
 //    "frames": [{"frame": "row1/scene_000.pcd", "truth": "row1/scene_000.truth.json"}]}
 // A folder without that file is a dataset too: its frame files, sorted by
 // name, each with the sidecar beside it ("scene.pcd" -> "scene.truth.json").

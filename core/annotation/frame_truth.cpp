@@ -9,6 +9,7 @@
 #include "framework/json_fields.h"
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
+#include "registry/pipelines.h"
 
 namespace orchard {
 namespace {
@@ -17,49 +18,6 @@ using nlohmann::json;
 using nlohmann::ordered_json;
 
 const char* kKind = "orchardlab-frame-truth";
-
-TrunkTruth readTrunk(const JsonFields& f) {
-  TrunkTruth t;
-  t.x = f.number("x");
-  t.y = f.number("y");
-  t.diameter = f.nonNegative("diameter");
-  // Older annotations carry no "visible": every listed trunk was meant to be seen.
-  t.visible = f.boolean("visible", true);
-  return t;
-}
-
-AppleVisibility visibilityFromText(const JsonFields& f) {
-  const std::string v = f.string("visibility", "unknown");
-  if (v == "full") return AppleVisibility::Full;
-  if (v == "partial") return AppleVisibility::Partial;
-  if (v == "unknown") return AppleVisibility::Unknown;
-  f.fail("visibility", "expected \"full\", \"partial\" or \"unknown\", got \"" + v + "\"");
-}
-
-const char* visibilityText(AppleVisibility v) {
-  switch (v) {
-    case AppleVisibility::Full: return "full";
-    case AppleVisibility::Partial: return "partial";
-    case AppleVisibility::Unknown: break;
-  }
-  return "unknown";
-}
-
-AppleTruth readApple(const JsonFields& f) {
-  AppleTruth a;
-  a.id = f.string("id", "");
-  a.kind = f.string("kind", "");
-  a.centre = f.vector3("centre");
-  a.centreKnown = f.boolean("centre_known", true);
-  a.diameter = f.nonNegative("diameter");
-  a.visibility = visibilityFromText(f);
-  if (f.has("box")) {
-    const std::vector<double> b = f.numbers("box", 4);
-    if (!(b[0] <= b[2] && b[1] <= b[3])) f.fail("box", "expected [u0, v0, u1, v1] with u0 <= u1, v0 <= v1");
-    a.box = ImageBox{b[0], b[1], b[2], b[3]};
-  }
-  return a;
-}
 
 RejectedDetection readRejected(const JsonFields& f) {
   RejectedDetection r;
@@ -76,15 +34,29 @@ std::vector<T> readList(const JsonFields& root, const char* key, Read read) {
   return out;
 }
 
-void requireFinite(bool ok, const std::string& where, const std::string& origin) {
+}  // namespace
+
+const char* visibilityText(AppleVisibility v) {
+  switch (v) {
+    case AppleVisibility::Full: return "full";
+    case AppleVisibility::Partial: return "partial";
+    case AppleVisibility::Unknown: break;
+  }
+  return "unknown";
+}
+
+std::optional<AppleVisibility> visibilityFromText(const std::string& v) {
+  if (v == "full") return AppleVisibility::Full;
+  if (v == "partial") return AppleVisibility::Partial;
+  if (v == "unknown") return AppleVisibility::Unknown;
+  return std::nullopt;
+}
+
+void requireSavable(bool ok, const std::string& where, const std::string& origin) {
   if (!ok) throw IoError(origin, "not saved: " + where + " has a non-finite or negative value");
 }
 
-ordered_json vec3(const Eigen::Vector3d& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
-
-bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
-
-}  // namespace
+nlohmann::ordered_json jsonVector3(const Eigen::Vector3d& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
 
 bool FrameTruth::operator==(const FrameTruth& o) const {
   if (frame != o.frame || source != o.source || exhaustive != o.exhaustive || trunks.size() != o.trunks.size() ||
@@ -119,15 +91,14 @@ FrameTruth frameTruthFromJson(const std::string& text, const std::string& origin
     // Schema 1: "frame" named the coordinate frame and had to be "ground".
     const std::string frame = root.string("frame", "ground");
     if (frame != "ground") root.fail("frame", "expected \"ground\", got \"" + frame + "\"");
-    if (!root.has("trunks")) root.fail("trunks", "missing");
   } else {
     const std::string kind = root.string("kind", kKind);
     if (kind != kKind) root.fail("kind", "expected \"" + std::string(kKind) + "\", got \"" + kind + "\"");
     truth.frame = root.string("frame", "");
     truth.exhaustive = root.boolean("exhaustive", true);
   }
-  truth.trunks = readList<TrunkTruth>(root, "trunks", readTrunk);
-  truth.apples = readList<AppleTruth>(root, "apples", readApple);
+  // Each pipeline reads the objects it owns, in registry order.
+  for (const PipelineInterface* p : pipelines()) p->readTruth(root, version, truth);
   truth.rejected = readList<RejectedDetection>(root, "rejected", readRejected);
   return truth;
 }
@@ -141,39 +112,12 @@ std::string frameTruthToJson(const FrameTruth& truth, const std::string& origin)
   root["frame"] = truth.frame;
   root["source"] = truth.source;
   root["exhaustive"] = truth.exhaustive;
-  auto trunks = ordered_json::array();
-  for (std::size_t i = 0; i < truth.trunks.size(); ++i) {
-    const TrunkTruth& t = truth.trunks[i];
-    // Refuse what the loader would reject (nlohmann writes NaN as null): a
-    // saved annotation must always load back.
-    requireFinite(std::isfinite(t.x) && std::isfinite(t.y) && std::isfinite(t.diameter) && t.diameter >= 0,
-                  "trunks[" + std::to_string(i) + "]", origin);
-    trunks.push_back({{"x", t.x}, {"y", t.y}, {"diameter", t.diameter}, {"visible", t.visible}});
-  }
-  root["trunks"] = std::move(trunks);
-  auto apples = ordered_json::array();
-  for (std::size_t i = 0; i < truth.apples.size(); ++i) {
-    const AppleTruth& a = truth.apples[i];
-    const bool boxOk = !a.box || (std::isfinite(a.box->u0) && std::isfinite(a.box->v0) &&
-                                  std::isfinite(a.box->u1) && std::isfinite(a.box->v1));
-    requireFinite(finite3(a.centre) && std::isfinite(a.diameter) && a.diameter >= 0 && boxOk,
-                  "apples[" + std::to_string(i) + "]", origin);
-    ordered_json e;
-    e["id"] = a.id;
-    e["kind"] = a.kind;
-    e["centre"] = vec3(a.centre);
-    e["centre_known"] = a.centreKnown;
-    e["diameter"] = a.diameter;
-    e["visibility"] = visibilityText(a.visibility);
-    if (a.box) e["box"] = ordered_json::array({a.box->u0, a.box->v0, a.box->u1, a.box->v1});
-    apples.push_back(std::move(e));
-  }
-  root["apples"] = std::move(apples);
+  for (const PipelineInterface* p : pipelines()) p->writeTruth(truth, root, origin);
   auto rejected = ordered_json::array();
   for (std::size_t i = 0; i < truth.rejected.size(); ++i) {
     const RejectedDetection& r = truth.rejected[i];
-    requireFinite(finite3(r.position), "rejected[" + std::to_string(i) + "]", origin);
-    rejected.push_back({{"object", r.object}, {"position", vec3(r.position)}});
+    requireSavable(r.position.allFinite(), "rejected[" + std::to_string(i) + "]", origin);
+    rejected.push_back({{"object", r.object}, {"position", jsonVector3(r.position)}});
   }
   root["rejected"] = std::move(rejected);
   return root.dump(2) + "\n";

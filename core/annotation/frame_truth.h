@@ -5,9 +5,11 @@
 //    "frame": "scene.pcd",                  file name of the frame, relative to the sidecar
 //    "source": "...",                       what produced it (generator and seed, annotator...)
 //    "exhaustive": true,                    false: only some objects are labelled
-//    "trunks": [{"x", "y", "diameter", "visible"}],       ground frame, m
-//    "apples": [{"id", "kind", "centre": [x, y, z], "centre_known", "diameter",
-//                "visibility": "full"|"partial"|"unknown", "box": [u0, v0, u1, v1]}],
+//    ... each pipeline's objects under its own key, read and written by the
+//        pipeline (PipelineInterface::readTruth/writeTruth), in registry order:
+//        trunks/trunk_truth_json.h  [{"x", "y", "diameter", "visible"}], ground frame, m
+//        apples/apple_truth_json.h  [{"id", "kind", "centre": [x, y, z], "centre_known",
+//                 "diameter", "visibility": "full"|"partial"|"unknown", "box": [u0, v0, u1, v1]}]
 //    "rejected": [{"object": "trunk"|"apple", "position": [x, y, z]}]}
 // Trunks live in the ground frame of the trunk pipeline (origin on the ground
 // below the sensor, x along the heading, y left, z up); apples in the camera
@@ -19,6 +21,8 @@
 // Schema 1 files (trunks only, "frame": "ground") still load. A file from a
 // newer schema, or one that does not parse, is refused with an IoError naming
 // the file and the problem -- and never overwritten by the loader.
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,6 +69,15 @@ std::string frameTruthToJson(const FrameTruth& truth, const std::string& origin)
 // object "rejected-trunk"/"rejected-apple"). For spreadsheets; the sidecar
 // stays the format that loads back.
 std::string frameTruthCsv(const FrameTruth& truth);
+
+// For the pipelines' parts of the sidecar (PipelineInterface::writeTruth):
+// IoError naming `origin` and `where` unless ok; a vector as a JSON array.
+void requireSavable(bool ok, const std::string& where, const std::string& origin);
+nlohmann::ordered_json jsonVector3(const Eigen::Vector3d& v);
+// The text of a visibility ("full", "partial", "unknown") and back (nullopt
+// for other text).
+const char* visibilityText(AppleVisibility v);
+std::optional<AppleVisibility> visibilityFromText(const std::string& text);
 
 // "dir/scene.pcd" -> "dir/scene.truth.json"
 std::string sidecarPathFor(const std::string& framePath);

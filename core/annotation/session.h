@@ -2,7 +2,7 @@
 // A session ("project") file, *.orchardlab: everything needed to reopen a piece
 // of work -- the pipeline, the frames (or the dataset they came from), the
 // current frame, the parameter values and seed, and the GUI's view state.
-//   {"schema_version": 1, "kind": "orchardlab-session", "pipeline": "trunks",
+//   {"schema_version": 1, "kind": "orchardlab-session", "pipeline": "<id>",
 //    "dataset": "data/orchardlab-dataset.json" | "", "frames": ["data/a.pcd", ...],
 //    "current": 0, "params": {preset}, "view": {...}}
 // Paths are written relative to the session file, so a project folder can be

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "framework/batch_json.h"
+#include "apples/apple_interface.h"
 
 #include "framework/errors.h"
 
@@ -20,37 +20,28 @@ std::vector<DetectedApple> detectedApples(const AppleFrame& frame) {
   return out;
 }
 
-nlohmann::json AppleBatchResult::toJson() const {
-  return batchResultJson(frames, total, [](const auto& e) { return appleEvaluationJson(e); });
+namespace {
+BatchResult erased(const AppleBatchResult& r) {
+  BatchResult out;
+  for (const auto& f : r.frames)
+    out.frames.push_back({f.name, f.results, f.evaluation ? std::optional<Evaluation>(*f.evaluation) : std::nullopt});
+  if (r.total) out.total = *r.total;
+  return out;
 }
+}  // namespace
 
+nlohmann::json AppleBatchResult::toJson() const { return batchJson(appleInterface(), erased(*this)); }
+
+// The generic batch (framework/pipeline_interface.h) on frames in memory.
 AppleBatchResult runAppleBatch(const std::vector<AppleBatchInput>& inputs, const ParamSet& params, int repeat,
-                               const AppleEvalOptions& evalOptions, const CancelToken& cancel,
-                               const AppleFrameCallback& onFrame) {
-  const ApplePipeline& pipeline = applePipeline();
+                               const AppleEvalOptions& evalOptions, const CancelToken& cancel) {
+  auto frames = appleFrameSet(inputs, evalOptions);
+  const BatchResult r = runBatch(appleInterface(), *frames, params, repeat, evalOptions.matchRadius, cancel);
   AppleBatchResult out;
-  for (const auto& in : inputs) {
-    AppleFrame frame;
-    in.frame.applyTo(frame);
-    const RepeatedRun timed = pipeline.runRepeated(params, frame, repeat, cancel);
-    AppleFrameOutcome outcome{in.name, appleResultsJson(frame, timed.report), std::nullopt};
-    outcome.results["timings_ms"]["total"] = timed.medianTotalMs;
-    outcome.results["repeat"] = timed.repeat;
-    if (in.truth) {
-      AppleEvalOptions o = evalOptions;
-      o.exhaustiveTruth = evalOptions.exhaustiveTruth && in.truthExhaustive;
-      outcome.evaluation = evaluateApples(detectedApples(frame), *in.truth, o);
-      if (out.total) out.total->accumulate(*outcome.evaluation);
-      else out.total = outcome.evaluation;
-    }
-    if (onFrame) onFrame(in, frame);
-    out.frames.push_back(std::move(outcome));
-  }
-  if (out.total) {  // the total keeps no per-frame indices
-    out.total->matches.clear();
-    out.total->falsePositiveIndices.clear();
-    out.total->missed.clear();
-  }
+  for (const auto& f : r.frames)
+    out.frames.push_back({f.name, f.results,
+                          f.evaluation ? std::optional(std::any_cast<const AppleEvaluation&>(*f.evaluation)) : std::nullopt});
+  if (r.total) out.total = std::any_cast<const AppleEvaluation&>(*r.total);
   return out;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Running the apple pipeline over several frames with optional ground truth:
-// the controller shared by `orchardlab-cli apples run`, tests, benchmarks and
-// (later) the GUI's dataset metrics. Qt-free.
+// typed results for tests and benchmarks, over the generic batch that the CLI
+// and the GUI run (framework/pipeline_interface.h). Qt-free.
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -43,13 +43,9 @@ struct AppleBatchResult {
 
 std::vector<DetectedApple> detectedApples(const AppleFrame& frame);
 
-// Called after each frame has run (e.g. to draw it), with its final state.
-using AppleFrameCallback = std::function<void(const AppleBatchInput&, const AppleFrame&)>;
-
 // repeat >= 1 runs the whole pipeline that many times per frame (cache cleared
 // each time) and reports each stage's median time.
 AppleBatchResult runAppleBatch(const std::vector<AppleBatchInput>& inputs, const ParamSet& params, int repeat,
-                               const AppleEvalOptions& evalOptions, const CancelToken& cancel = {},
-                               const AppleFrameCallback& onFrame = {});
+                               const AppleEvalOptions& evalOptions, const CancelToken& cancel = {});
 
 }  // namespace orchard::apples

@@ -9,9 +9,11 @@
 
 #include "annotation/frame_truth.h"
 #include "apples/apple_clustering.h"
-#include "apples/apple_dataset.h"
+#include "apples/apple_sweep.h"
 #include "apples/apple_inputs.h"
 #include "apples/apple_overlay.h"
+#include "apples/apple_scenes.h"
+#include "apples/apple_truth_json.h"
 #include "framework/errors.h"
 #include "synth/apple_camera.h"
 
@@ -38,8 +40,8 @@ MetricList appleMetrics(const AppleEvaluation& e) {
 
 class AppleFrameSet : public FrameSet {
  public:
-  explicit AppleFrameSet(std::vector<AppleBatchInput> inputs)
-      : inputs_(std::move(inputs)), frames_(inputs_.size()), ran_(inputs_.size(), false) {}
+  AppleFrameSet(std::vector<AppleBatchInput> inputs, const AppleEvalOptions& options)
+      : inputs_(std::move(inputs)), frames_(inputs_.size()), ran_(inputs_.size(), false), options_(options) {}
 
   std::size_t size() const override { return inputs_.size(); }
   std::string name(std::size_t i) const override { return inputs_.at(i).name; }
@@ -67,9 +69,9 @@ class AppleFrameSet : public FrameSet {
 
   std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const override {
     if (!ran_.at(i) || !inputs_[i].truth) return std::nullopt;
-    AppleEvalOptions o;
+    AppleEvalOptions o = options_;
     o.matchRadius = matchRadius;
-    o.exhaustiveTruth = inputs_[i].truthExhaustive;
+    o.exhaustiveTruth = options_.exhaustiveTruth && inputs_[i].truthExhaustive;
     return Evaluation(evaluateApples(detectedApples(*frames_[i]), *inputs_[i].truth, o));
   }
 
@@ -87,7 +89,7 @@ class AppleFrameSet : public FrameSet {
     if (!cv::imwrite(path, img)) throw IoError(path, "cannot write image");
   }
 
-  std::unique_ptr<FrameSet> clone() const override { return std::make_unique<AppleFrameSet>(inputs_); }
+  std::unique_ptr<FrameSet> clone() const override { return std::make_unique<AppleFrameSet>(inputs_, options_); }
 
   void release(std::size_t i) override {
     frames_.at(i).reset();
@@ -105,6 +107,7 @@ class AppleFrameSet : public FrameSet {
   std::vector<AppleBatchInput> inputs_;
   std::vector<std::unique_ptr<AppleFrame>> frames_;
   std::vector<bool> ran_;
+  AppleEvalOptions options_;
 };
 
 class AppleInterface : public PipelineInterface {
@@ -148,7 +151,7 @@ class AppleInterface : public PipelineInterface {
 
   std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames, std::vector<std::string>* filesRead,
                                  std::vector<std::string>* skipped) const override {
-    return std::make_unique<AppleFrameSet>(loadEachFrame(frames, skipped, [&](const FrameFiles& f) {
+    return appleFrameSet(loadEachFrame(frames, skipped, [&](const FrameFiles& f) {
       AppleInputFiles in;
       in.frame = f.frame;
       std::error_code ec;
@@ -180,7 +183,10 @@ class AppleInterface : public PipelineInterface {
     }
     std::any_cast<AppleEvaluation&>(total).accumulate(typed(frame));
   }
-  EvaluationText evaluationText(const Evaluation& e) const override { return appleEvaluationText(typed(e)); }
+  EvaluationText evaluationText(const Evaluation& e) const override {
+    const AppleEvaluation& a = typed(e);
+    return {appleEvaluationMarkdown(a, ""), appleEvaluationCsv(a), nlohmann::json::parse(appleEvaluationJson(a))};
+  }
   std::string evaluationMarkdown(const Evaluation& e, const std::string& title) const override {
     return appleEvaluationMarkdown(typed(e), title);
   }
@@ -205,6 +211,15 @@ class AppleInterface : public PipelineInterface {
 
   // Apples on the synthetic trees (seeds 1..4, 640x480 Kinect-like camera):
   // Table 1/2 and Table 3 of the paper's layout.
+  std::vector<SceneWriter> scenes() const override { return {appleTreeSceneWriter()}; }
+
+  void readTruth(const JsonFields& root, long long version, FrameTruth& truth) const override {
+    readAppleTruths(root, truth);
+  }
+  void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const override {
+    writeAppleTruths(truth, root, origin);
+  }
+
   void demo(const DemoRequest& r, std::ostream& out) const override {
     std::vector<AppleBatchInput> inputs;
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -236,10 +251,15 @@ class AppleInterface : public PipelineInterface {
 
 }  // namespace
 
-std::unique_ptr<FrameSet> appleFrameSet(std::vector<AppleBatchInput> inputs) {
-  return std::make_unique<AppleFrameSet>(std::move(inputs));
+std::unique_ptr<FrameSet> appleFrameSet(std::vector<AppleBatchInput> inputs, const AppleEvalOptions& options) {
+  return std::make_unique<AppleFrameSet>(std::move(inputs), options);
 }
 
 std::unique_ptr<PipelineInterface> makeApplePipelineInterface() { return std::make_unique<AppleInterface>(); }
+
+const PipelineInterface& appleInterface() {
+  static const AppleInterface pipeline;
+  return pipeline;
+}
 
 }  // namespace orchard::apples

@@ -11,7 +11,11 @@ namespace orchard::apples {
 
 std::unique_ptr<PipelineInterface> makeApplePipelineInterface();
 
-// Frames already in memory (the demo, tests) as a FrameSet.
-std::unique_ptr<FrameSet> appleFrameSet(std::vector<AppleBatchInput> inputs);
+// Frames already in memory (the demo, tests) as a FrameSet; `options` give
+// the kinds ignored and whether truths are exhaustive (the match radius is
+// each evaluate()'s).
+std::unique_ptr<FrameSet> appleFrameSet(std::vector<AppleBatchInput> inputs, const AppleEvalOptions& options = {});
+// The apple pipeline's interface (the one the registry lists).
+const PipelineInterface& appleInterface();
 
 }  // namespace orchard::apples

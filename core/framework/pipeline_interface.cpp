@@ -17,6 +17,9 @@ Evaluation PipelineInterface::scoreResults(const nlohmann::json&, const FrameTru
   throw Error("the " + id() + " pipeline does not score results files; run `eval DATASET` instead");
 }
 
+void PipelineInterface::readTruth(const JsonFields&, long long, FrameTruth&) const {}
+void PipelineInterface::writeTruth(const FrameTruth&, nlohmann::ordered_json&, const std::string&) const {}
+
 int BatchResult::annotated() const {
   int n = 0;
   for (const auto& f : frames) n += f.evaluation.has_value();

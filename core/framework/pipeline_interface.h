@@ -35,6 +35,7 @@
 namespace orchard {
 
 struct FrameTruth;
+class JsonFields;
 
 // One frame as the user names it: the frame file, its ground truth (a sidecar
 // or --gt; it may not exist yet) and companion files by the pipeline's keys
@@ -123,6 +124,20 @@ struct DemoRequest {
   std::string outDir;            // also write the scenes here when not empty
 };
 
+// A synthetic scene a pipeline can write (`orchardlab-cli synth NAME`): its
+// options are described like parameters (CLI flags --key, '_' as '-').
+struct SceneWriter {
+  std::string name, help;
+  std::string outHelp;  // what --out names: a file or a folder
+  ParamSpecList options;
+  // Writes the scene to `out`, its truth to `truth` (empty: the scene's own
+  // rule, or none), naming the frame `frameName` where the scene takes one
+  // (empty: its default). Returns a line for the user.
+  std::function<std::string(const ParamSet& options, const std::string& out, const std::string& truth,
+                            const std::string& frameName)>
+      write;
+};
+
 struct StageInfo {
   std::string id, label;
   std::vector<std::string> keys;  // the parameters it owns
@@ -148,7 +163,7 @@ class PipelineInterface {
   virtual ~PipelineInterface() = default;
 
   // Who it is.
-  virtual std::string id() const = 0;      // "trunks": CLI, presets, datasets, sessions
+  virtual std::string id() const = 0;      // CLI, presets, datasets, sessions: lower case, one word
   virtual std::string title() const = 0;   // "Trunks from shadows"
   virtual std::string paper() const = 0;   // the publication it implements
   virtual std::string inputs() const = 0;  // what a frame is, for `pipelines` and help
@@ -199,6 +214,15 @@ class PipelineInterface {
 
   // The built-in demo: synthetic scenes run and scored, printed to `out`.
   virtual void demo(const DemoRequest& request, std::ostream& out) const = 0;
+  // Its part of the ground-truth sidecar (annotation/frame_truth.h): the
+  // objects it owns, under its keys. readTruth throws the JsonFields error
+  // naming the file, entry and field; writeTruth refuses (IoError naming
+  // `origin`) values that would not load back. Default: it owns none.
+  virtual void readTruth(const JsonFields& root, long long schemaVersion, FrameTruth& truth) const;
+  virtual void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const;
+
+  // The synthetic scenes it can write (none by default).
+  virtual std::vector<SceneWriter> scenes() const { return {}; }
 };
 
 // A batch: every frame run once (or `repeat` times for timings), the

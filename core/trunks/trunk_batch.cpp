@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "framework/batch_json.h"
+#include "trunks/trunk_interface.h"
 #include "framework/cloud.h"
 
 namespace orchard::trunks {
@@ -16,28 +16,28 @@ std::vector<DetectedTrunk> acceptedTrunks(const std::vector<TrunkDetection>& det
 
 std::vector<DetectedTrunk> acceptedTrunks(const TrunkFrame& frame) { return acceptedTrunks(frame.selection.detections); }
 
-nlohmann::json TrunkBatchResult::toJson() const {
-  return batchResultJson(frames, total, [](const auto& e) { return evaluationJson(e); });
+namespace {
+BatchResult erased(const TrunkBatchResult& r) {
+  BatchResult out;
+  for (const auto& f : r.frames)
+    out.frames.push_back({f.name, f.results, f.evaluation ? std::optional<Evaluation>(*f.evaluation) : std::nullopt});
+  if (r.total) out.total = *r.total;
+  return out;
 }
+}  // namespace
 
+nlohmann::json TrunkBatchResult::toJson() const { return batchJson(trunkInterface(), erased(*this)); }
+
+// The generic batch (framework/pipeline_interface.h) on frames in memory.
 TrunkBatchResult runTrunkBatch(const std::vector<TrunkBatchInput>& inputs, const ParamSet& params,
                                int repeat, const TrunkEvalOptions& evalOptions, const CancelToken& cancel) {
-  const TrunkPipeline& pipeline = trunkPipeline();
+  auto frames = trunkFrameSet(inputs, evalOptions);
+  const BatchResult r = runBatch(trunkInterface(), *frames, params, repeat, evalOptions.matchRadius, cancel);
   TrunkBatchResult out;
-  for (const auto& in : inputs) {
-    TrunkFrame frame;
-    frame.setCloud(in.cloud);
-    const RepeatedRun timed = pipeline.runRepeated(params, frame, repeat, cancel);
-    TrunkFrameOutcome outcome{in.name, trunkResultsJson(frame, timed.report), std::nullopt};
-    outcome.results["timings_ms"]["total"] = timed.medianTotalMs;
-    outcome.results["repeat"] = timed.repeat;
-    if (in.truth) {
-      outcome.evaluation = evaluateTrunks(acceptedTrunks(frame), *in.truth, evalOptions);
-      if (out.total) out.total->accumulate(*outcome.evaluation);
-      else out.total = outcome.evaluation;
-    }
-    out.frames.push_back(std::move(outcome));
-  }
+  for (const auto& f : r.frames)
+    out.frames.push_back({f.name, f.results,
+                          f.evaluation ? std::optional(std::any_cast<const TrunkEvaluation&>(*f.evaluation)) : std::nullopt});
+  if (r.total) out.total = std::any_cast<const TrunkEvaluation&>(*r.total);
   return out;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
-// Running the trunk pipeline over several frames with optional ground truth:
-// the controller shared by `orchardlab-cli trunks run`, the demo, sweeps and the
-// GUI's dataset metrics. Qt-free.
+// Running the trunk pipeline over several frames with optional ground truth,
+// typed results for tests and benchmarks, over the generic batch that the CLI
+// and the GUI run (framework/pipeline_interface.h). Qt-free.
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -9,10 +9,11 @@
 #include <sstream>
 
 #include "annotation/frame_truth.h"
+#include "trunks/trunk_scenes.h"
+#include "trunks/trunk_truth_json.h"
 #include "framework/errors.h"
 #include "io/cloud_io.h"
 #include "synth/orchard_scene.h"
-#include "trunks/trunk_dataset.h"
 #include "trunks/trunk_overlay.h"
 #include "trunks/trunk_sweep.h"
 
@@ -49,8 +50,8 @@ MetricList trunkMetrics(const TrunkEvaluation& e) {
 
 class TrunkFrameSet : public FrameSet {
  public:
-  explicit TrunkFrameSet(std::vector<TrunkBatchInput> inputs)
-      : inputs_(std::move(inputs)), frames_(inputs_.size()), ran_(inputs_.size(), false) {}
+  TrunkFrameSet(std::vector<TrunkBatchInput> inputs, const TrunkEvalOptions& options)
+      : inputs_(std::move(inputs)), frames_(inputs_.size()), ran_(inputs_.size(), false), options_(options) {}
 
   std::size_t size() const override { return inputs_.size(); }
   std::string name(std::size_t i) const override { return inputs_.at(i).name; }
@@ -72,7 +73,7 @@ class TrunkFrameSet : public FrameSet {
 
   std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const override {
     if (!ran_.at(i) || !inputs_[i].truth) return std::nullopt;
-    TrunkEvalOptions o;
+    TrunkEvalOptions o = options_;
     o.matchRadius = matchRadius;
     return Evaluation(evaluateTrunks(acceptedTrunks(*frames_[i]), *inputs_[i].truth, o));
   }
@@ -94,7 +95,7 @@ class TrunkFrameSet : public FrameSet {
       throw IoError(path, "cannot write image");
   }
 
-  std::unique_ptr<FrameSet> clone() const override { return std::make_unique<TrunkFrameSet>(inputs_); }
+  std::unique_ptr<FrameSet> clone() const override { return std::make_unique<TrunkFrameSet>(inputs_, options_); }
 
   void release(std::size_t i) override {
     frames_.at(i).reset();
@@ -112,6 +113,7 @@ class TrunkFrameSet : public FrameSet {
   std::vector<TrunkBatchInput> inputs_;
   std::vector<std::unique_ptr<TrunkFrame>> frames_;
   std::vector<bool> ran_;
+  TrunkEvalOptions options_;
   ParamSet lastParams_;
 };
 
@@ -138,10 +140,17 @@ class TrunkInterface : public PipelineInterface {
 
   std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames, std::vector<std::string>* filesRead,
                                  std::vector<std::string>* skipped) const override {
-    return std::make_unique<TrunkFrameSet>(loadEachFrame(frames, skipped, [&](const FrameFiles& f) {
+    return trunkFrameSet(loadEachFrame(frames, skipped, [&](const FrameFiles& f) {
       for (const auto& [key, value] : f.companions)
         if (!value.empty()) throw Error(f.frame + ": the trunk pipeline takes no --" + key + " file");
-      return std::move(loadTrunkInputs(Dataset{"", id(), {{f.frame, f.truth}}}, filesRead).front());
+      TrunkBatchInput in{f.frame, std::make_shared<PointCloud>(loadCloud(f.frame)), std::nullopt};
+      if (filesRead) filesRead->push_back(f.frame);
+      std::error_code ec;
+      if (!f.truth.empty() && std::filesystem::exists(f.truth, ec)) {
+        in.truth = loadFrameTruth(f.truth);
+        if (filesRead) filesRead->push_back(f.truth);
+      }
+      return in;
     }));
   }
 
@@ -189,6 +198,15 @@ class TrunkInterface : public PipelineInterface {
     return SelectionParams::bindings().keyOf(&SelectionParams::tO);  // T_O: the paper's one threshold
   }
 
+  std::vector<SceneWriter> scenes() const override { return {orchardSceneWriter()}; }
+
+  void readTruth(const JsonFields& root, long long version, FrameTruth& truth) const override {
+    readTrunkTruths(root, version, truth);
+  }
+  void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const override {
+    writeTrunkTruths(truth, root, origin);
+  }
+
   void demo(const DemoRequest& r, std::ostream& out) const override {
     const std::vector<std::string> layouts =
         r.scenes.empty() ? std::vector<std::string>{"plum-winter", "plum-spring", "walnut-spring", "almond-spring"}
@@ -230,10 +248,15 @@ class TrunkInterface : public PipelineInterface {
 
 }  // namespace
 
-std::unique_ptr<FrameSet> trunkFrameSet(std::vector<TrunkBatchInput> inputs) {
-  return std::make_unique<TrunkFrameSet>(std::move(inputs));
+std::unique_ptr<FrameSet> trunkFrameSet(std::vector<TrunkBatchInput> inputs, const TrunkEvalOptions& options) {
+  return std::make_unique<TrunkFrameSet>(std::move(inputs), options);
 }
 
 std::unique_ptr<PipelineInterface> makeTrunkPipelineInterface() { return std::make_unique<TrunkInterface>(); }
+
+const PipelineInterface& trunkInterface() {
+  static const TrunkInterface pipeline;
+  return pipeline;
+}
 
 }  // namespace orchard::trunks

@@ -5,39 +5,19 @@
 #include <sstream>
 
 #include "framework/errors.h"
+#include "trunks/trunk_interface.h"
 
 namespace orchard::trunks {
 
+// The generic sweep (framework/pipeline_interface.h) on frames in memory.
 std::vector<SweepPoint> sweepTrunks(const std::vector<TrunkBatchInput>& inputs, const ParamSet& params,
                                     const std::string& key, const SweepRange& range,
                                     const TrunkEvalOptions& evalOptions, const CancelToken& cancel,
                                     const SweepProgress& progress) {
-  const ParamSpec& spec = params.spec(key);  // throws for an unknown key
-  for (double v : range.values()) spec.validate(v);
-  // Frames nobody has annotated yet cannot be scored; the sweep uses the rest.
-  std::vector<const TrunkBatchInput*> scored;
-  for (const auto& in : inputs)
-    if (in.truth) scored.push_back(&in);
-  if (scored.empty()) throw Error("a sweep needs ground truth, and none of the " + std::to_string(inputs.size()) +
-                                  " frames has any");
-  const TrunkPipeline& pipeline = trunkPipeline();
-  std::vector<TrunkFrame> frames(scored.size());
-  for (std::size_t i = 0; i < scored.size(); ++i) frames[i].setCloud(scored[i]->cloud);
-  const std::vector<double> values = range.values();
-  const int total = static_cast<int>(values.size() * scored.size());
+  auto frames = trunkFrameSet(inputs, evalOptions);
   std::vector<SweepPoint> out;
-  ParamSet p = params;
-  for (double v : values) {
-    cancel.check();
-    p.set(key, v);
-    SweepPoint point{v, {}};
-    for (std::size_t i = 0; i < scored.size(); ++i) {
-      pipeline.run(p, frames[i], cancel);  // upstream of `key` comes from the cache
-      point.evaluation.accumulate(evaluateTrunks(acceptedTrunks(frames[i]), *scored[i]->truth, evalOptions));
-      if (progress) progress(static_cast<int>(out.size() * scored.size() + i + 1), total);
-    }
-    out.push_back(std::move(point));
-  }
+  for (const auto& p : sweepParameter(trunkInterface(), *frames, params, key, range, evalOptions.matchRadius, cancel, progress))
+    out.push_back({p.value, std::any_cast<const TrunkEvaluation&>(p.evaluation)});
   return out;
 }
 

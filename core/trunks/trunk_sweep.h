@@ -11,6 +11,7 @@
 #include "trunks/trunk_eval.h"
 #include "framework/cancel.h"
 #include "framework/params.h"
+#include "framework/pipeline_interface.h"
 #include "framework/sweep_range.h"
 #include "trunks/trunk_batch.h"
 
@@ -23,8 +24,7 @@ struct SweepPoint {
   TrunkEvaluation evaluation;  // accumulated over the frames
 };
 
-// Called after each (value, frame) run with the number done and the total.
-using SweepProgress = std::function<void(int done, int total)>;
+using orchard::SweepProgress;
 
 // Scores the inputs that have ground truth (an error if none has). Values
 // outside the parameter's range are an error naming the key; the sweep is

@@ -15,6 +15,7 @@
 #include <set>
 
 #include "common/cloud_view.h"
+#include "trunks/trunk_cloud.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_pipeline.h"
 #include "common/vtk_gl_widget.h"
@@ -126,7 +127,7 @@ TEST(RenderCloudView, PipelineFindsTrunksInTheTestScene) {
 
 TEST(RenderCloudView, RendersTheCloudNotABlankImage) {
   auto view = shownView();
-  view->setFrame(scene().frame);
+  showTrunkFrame(*view, scene().frame);
   view->setGroundTruth(scene().truth);
   ASSERT_FALSE(view->isPlaceholder()) << view->placeholderText().toStdString();
   const QImage img = view->grabImage();
@@ -141,7 +142,7 @@ TEST(RenderCloudView, RendersTheCloudNotABlankImage) {
 
 TEST(RenderCloudView, HeightAndStageColouringsDiffer) {
   auto view = shownView();
-  view->setFrame(scene().frame);
+  showTrunkFrame(*view, scene().frame);
   view->setColorMode(CloudView::ColorMode::Height);
   const QImage byHeight = view->grabImage();
   view->setColorMode(CloudView::ColorMode::Stage);
@@ -163,7 +164,7 @@ TEST(RenderCloudView, HeightAndStageColouringsDiffer) {
 
 TEST(RenderCloudView, CameraPresetsShowDifferentViews) {
   auto view = shownView();
-  view->setFrame(scene().frame);
+  showTrunkFrame(*view, scene().frame);
   const QImage sensor = view->grabImage();
   view->setCameraPreset(CloudView::CameraPreset::Top);
   const QImage top = view->grabImage();
@@ -178,7 +179,7 @@ TEST(RenderCloudView, CameraPresetsShowDifferentViews) {
 
 TEST(RenderCloudView, PointSizeChangesCoverage) {
   auto view = shownView();
-  view->setFrame(scene().frame);
+  showTrunkFrame(*view, scene().frame);
   view->setCameraPreset(CloudView::CameraPreset::Top);
   view->setPointSize(1);
   const double thin = stats(view->grabImage()).foreground;
@@ -196,7 +197,7 @@ TEST(RenderCloudView, DetectionsHighlightAndPickByClick) {
   for (std::uint32_t i : frame.ground.indices) nearGround.points.push_back(frame.cloud->points[i]);
   nearGround.setUnorganized();
   view->setCloud(nearGround, frame.groundFromInput);
-  view->setDetections(frame.selection.detections);
+  view->setDetections(orchard::gui::trunkMarks(frame.selection.detections));
   // Stage colours (brown, grey) contain neither green nor yellow.
   view->setColorMode(CloudView::ColorMode::Stage);
   view->setCameraPreset(CloudView::CameraPreset::Top);
@@ -236,7 +237,7 @@ TEST(RenderCloudView, DetectionsHighlightAndPickByClick) {
 
 TEST(RenderCloudView, MouseDragRotatesTheCamera) {
   auto view = shownView();
-  view->setFrame(scene().frame);
+  showTrunkFrame(*view, scene().frame);
   view->setCameraPreset(CloudView::CameraPreset::Top);
   const QImage before = view->grabImage();
   auto* gl = view->findChild<gui::VtkGlWidget*>();
@@ -256,7 +257,7 @@ TEST(RenderCloudView, MouseDragRotatesTheCamera) {
 TEST(RenderCloudView, NewFramesAndClearDoNotCrash) {
   auto view = shownView();
   for (int i = 0; i < 3; ++i) {
-    view->setFrame(scene().frame);
+    showTrunkFrame(*view, scene().frame);
     view->setGroundTruth(scene().truth);
     view->highlight(0);
     QApplication::processEvents();

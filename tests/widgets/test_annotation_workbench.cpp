@@ -22,7 +22,7 @@
 #include <sys/wait.h>
 
 #include "common/annotation_document.h"
-#include "common/annotation_tool.h"
+#include "trunks/annotation_tool.h"
 #include "trunks/trunk_eval.h"
 #include "io/cloud_io.h"
 #include "trunks/polar_view.h"

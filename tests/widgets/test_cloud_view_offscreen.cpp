@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "common/cloud_view.h"
+#include "trunks/trunk_cloud.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_pipeline.h"
 #include "common/vtk_gl_widget.h"
@@ -44,7 +45,7 @@ TEST(CloudViewOffscreen, ShowsThePlaceholderWithTheFrameCounts) {
   const trunks::TrunkFrame frame = smallFrame(&truth);
   CloudView view;
   view.resize(400, 300);
-  view.setFrame(frame);
+  showTrunkFrame(view, frame);
   view.setGroundTruth(truth);
   view.show();
   QApplication::processEvents();
@@ -70,7 +71,7 @@ TEST(CloudViewOffscreen, EverySetterWorksWithoutTheRenderer) {
   const trunks::TrunkFrame frame = smallFrame(nullptr);
   CloudView view;
   view.show();
-  view.setFrame(frame);
+  showTrunkFrame(view, frame);
   for (auto mode : {CloudView::ColorMode::Stage, CloudView::ColorMode::Rgb, CloudView::ColorMode::Height}) {
     view.setColorMode(mode);
     EXPECT_EQ(view.colorMode(), mode);

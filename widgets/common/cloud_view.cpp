@@ -62,7 +62,7 @@ void CloudView::showPlaceholder(const QString& why) {
 bool CloudView::isPlaceholder() const { return d_->stack->currentWidget() == d_->placeholder; }
 QString CloudView::placeholderText() const { return d_->placeholder->text(); }
 std::size_t CloudView::pointCount() const { return d_->points.size(); }
-const std::vector<trunks::TrunkDetection>& CloudView::detections() const { return d_->detections; }
+const std::vector<CylinderMark>& CloudView::detections() const { return d_->detections; }
 CloudView::ColorMode CloudView::colorMode() const { return d_->mode; }
 bool CloudView::cloudHasRgb() const { return !d_->rgb.empty(); }
 double CloudView::pointSize() const { return d_->pointSize; }
@@ -82,15 +82,6 @@ void CloudView::updatePlaceholderText() {
 
 void CloudView::requestRender() {
   if (d_->gl) d_->gl->update();
-}
-
-void CloudView::setFrame(const trunks::TrunkFrame& frame) {
-  if (!frame.cloud) {
-    clear();
-    return;
-  }
-  setCloud(*frame.cloud, frame.groundFromInput, frame.ground.indices);
-  setDetections(frame.selection.detections);
 }
 
 void CloudView::setCloud(const PointCloud& cloud, const Eigen::Isometry3f& groundFromInput,
@@ -161,7 +152,7 @@ void CloudView::rebuildColors() {
   requestRender();
 }
 
-void CloudView::setDetections(const std::vector<trunks::TrunkDetection>& detections) {
+void CloudView::setDetections(const std::vector<CylinderMark>& detections) {
   d_->detections = detections;
   d_->highlight = -1;  // indices of the old list mean nothing in the new one
   rebuildDetections();

@@ -15,10 +15,22 @@
 #include <vector>
 
 #include "annotation/frame_truth.h"
+#include <Eigen/Geometry>
+
 #include "framework/cloud.h"
-#include "trunks/trunk_pipeline.h"
+#include <Eigen/Geometry>
+
+#include "framework/cloud.h"
 
 namespace orchard::gui {
+
+// A detection drawn as a vertical cylinder standing on the ground (ground
+// frame, m): accepted green, rejected red, the highlighted one yellow.
+struct CylinderMark {
+  double x = 0, y = 0;
+  double diameter = 0;
+  bool accepted = true;
+};
 
 class CloudView : public QWidget {
   Q_OBJECT
@@ -37,15 +49,12 @@ class CloudView : public QWidget {
   explicit CloudView(QWidget* parent = nullptr);
   ~CloudView() override;
 
-  // Cloud, ground transform, XYZ_P indices and detections of a pipeline frame
-  // (the parts that exist: a frame before stage 2 shows the raw cloud).
-  void setFrame(const trunks::TrunkFrame& frame);
   // A cloud on its own. groundFromInput places it in the ground frame;
   // groundIndices (indices into cloud) are the points coloured as ground.
   void setCloud(const PointCloud& cloud,
                 const Eigen::Isometry3f& groundFromInput = Eigen::Isometry3f::Identity(),
                 const std::vector<std::uint32_t>& groundIndices = {});
-  void setDetections(const std::vector<trunks::TrunkDetection>& detections);
+  void setDetections(const std::vector<CylinderMark>& detections);
   void setGroundTruth(const FrameTruth& truth);
   void clear();
 
@@ -92,7 +101,7 @@ class CloudView : public QWidget {
   QString placeholderText() const;
 
   std::size_t pointCount() const;  // finite points drawn
-  const std::vector<trunks::TrunkDetection>& detections() const;
+  const std::vector<CylinderMark>& detections() const;
 
  signals:
   // The user clicked near detection `index` (it is highlighted already).

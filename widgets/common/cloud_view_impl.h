@@ -30,7 +30,7 @@ constexpr double kPickSlackPx = 6;
 
 // Drawn a little wider than the estimated trunk: a cylinder of the trunk's own
 // size sits inside the trunk's points and is hidden by them.
-inline double drawnRadius(const trunks::TrunkDetection& det) { return std::max(det.diameter / 2, 0.03) + 0.05; }
+inline double drawnRadius(const CylinderMark& det) { return std::max(det.diameter / 2, 0.03) + 0.05; }
 inline const std::string kCloudId = "cloud";
 
 inline std::string detectionId(int i) { return "detection_" + std::to_string(i); }
@@ -73,7 +73,7 @@ struct CloudView::Impl {
   std::vector<std::uint8_t> isGround;   // per point: in XYZ_P
   std::vector<std::uint32_t> rgb;       // per point, when the cloud has colour
   Eigen::Vector3f sensor = Eigen::Vector3f::Zero();  // sensor origin, ground frame
-  std::vector<trunks::TrunkDetection> detections;
+  std::vector<CylinderMark> detections;
   int shownDetections = 0;
   FrameTruth truth;
   int shownTruth = 0;

@@ -1,5 +1,7 @@
 #include "common/frame_list.h"
 
+#include "registry/pipelines.h"
+
 #include <QDir>
 #include <QFileInfo>
 
@@ -28,7 +30,7 @@ void FrameList::addPaths(const QStringList& paths) {
     QStringList files{p};
     if (QFileInfo(p).isDir() || p.endsWith(".json", Qt::CaseInsensitive)) {
       try {
-        files = framesIn(p, pipeline_);
+        files = framesIn(p, pipeline_.isEmpty() ? QString::fromStdString(orchard::pipelines().front()->id()) : pipeline_);
       } catch (const orchard::Error& e) {
         emit error(QString::fromStdString(e.what()));
         continue;

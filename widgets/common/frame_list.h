@@ -30,7 +30,7 @@ class FrameList : public QListWidget {
   void error(const QString& message);
 
  private:
-  QString pipeline_ = "trunks";
+  QString pipeline_;  // set by the window; empty: the first registered pipeline
 };
 
 }  // namespace orchard::gui

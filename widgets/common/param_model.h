@@ -19,7 +19,7 @@ class ParamModel : public QObject {
   Q_OBJECT
 
  public:
-  // `pipelineName` is written into saved presets ("trunks"), as the CLI does.
+  // `pipelineName` is written into saved presets (the pipeline id), as the CLI does.
   ParamModel(orchard::ParamSet params, QString pipelineName, QObject* parent = nullptr);
 
   const orchard::ParamSet& params() const { return params_; }

@@ -27,7 +27,7 @@ class PipelineWorkbench : public QObject {
 
  public:
   using QObject::QObject;
-  virtual QString name() const = 0;   // "trunks": the preset/CLI pipeline name
+  virtual QString name() const = 0;   // the pipeline id: presets, CLI, sessions
   virtual QString title() const = 0;  // "Trunks from shadows (RA-L 2018)"
   virtual ParamModel* model() = 0;
   virtual std::vector<ParamGroup> paramGroups() const = 0;

@@ -14,7 +14,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "common/annotation_tool.h"
+#include "trunks/annotation_tool.h"
 #include "trunks/tree_selection.h"
 
 namespace orchard::gui {

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/annotation_tool.h"
+#include "trunks/annotation_tool.h"
 
 namespace orchard::gui {
 namespace {

@@ -6,8 +6,9 @@
 #include <QUndoView>
 
 #include "common/annotation_document.h"
-#include "common/annotation_tool.h"
+#include "trunks/annotation_tool.h"
 #include "common/cloud_view.h"
+#include "trunks/trunk_cloud.h"
 #include "common/metrics_panel.h"
 #include "trunks/detection_table.h"
 #include "common/param_model.h"
@@ -115,7 +116,7 @@ void TrunkWorkbench::showRun(TrunkSnapshotPtr s, const orchard::RunReport& repor
     fitted_ = true;
   }
   cloud_->setCloud(*s->cloud, s->groundFromInput, s->groundIndices);
-  cloud_->setDetections(s->selection.detections);
+  cloud_->setDetections(trunkMarks(s->selection.detections));
   table_->setDetections(s->selection.detections);
   scoreFrame();
   // Like the paper's Table III: each stage's time, then the counts.

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/annotation_document.h"
-#include "common/annotation_tool.h"
+#include "trunks/annotation_tool.h"
 #include "common/cloud_view.h"
 #include "common/dataset_scorer.h"
 #include "eval/metrics_export.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "common/annotation_document.h"
-#include "common/annotation_tool.h"
+#include "trunks/annotation_tool.h"
 #include "trunks/polar_view.h"
 #include "trunks/top_down_view.h"
 #include "trunks/trunk_eval.h"

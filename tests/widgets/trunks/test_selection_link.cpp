@@ -8,6 +8,7 @@
 #include <QTableWidget>
 
 #include "common/cloud_view.h"
+#include "trunks/trunk_cloud.h"
 #include "trunks/detection_table.h"
 #include "trunks/pipeline_runner.h"
 #include "trunks/polar_view.h"
@@ -45,7 +46,7 @@ std::unique_ptr<Views> makeViews() {
   v->polar.setSnapshot(v->snapshot);
   v->table.setDetections(v->snapshot->selection.detections);
   v->cloud.setCloud(*v->snapshot->cloud, v->snapshot->groundFromInput, v->snapshot->groundIndices);
-  v->cloud.setDetections(v->snapshot->selection.detections);
+  v->cloud.setDetections(trunkMarks(v->snapshot->selection.detections));
   return v;
 }
 

@@ -1,4 +1,4 @@
-#include "common/annotation_tool.h"
+#include "trunks/annotation_tool.h"
 
 #include <QMouseEvent>
 #include <QWidget>

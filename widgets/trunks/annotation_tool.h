@@ -1,8 +1,9 @@
 #pragma once
-// The annotation gestures every view shares, in ground-frame metres: a view
-// converts its own coordinates (polar pixels, top-down metres, a 3D pick) and
-// calls these, so "press on a trunk and drag moves it", "double-click adds
-// one", Delete, +/- and the accept/reject keys behave the same everywhere.
+// The trunk annotation gestures every trunk view shares (polar, top-down,
+// 3D), in ground-frame metres: a view converts its own coordinates (polar
+// pixels, top-down metres, a 3D pick) and calls these, so "press on a trunk
+// and drag moves it", "double-click adds one", Delete, +/- and the
+// accept/reject keys behave the same everywhere.
 // All edits go through the AnnotationDocument (undoable, autosaved).
 #include <QHash>
 #include <QObject>

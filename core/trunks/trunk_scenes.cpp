@@ -1,0 +1,92 @@
+#include "trunks/trunk_scenes.h"
+
+#include "annotation/frame_truth.h"
+#include "framework/cloud.h"
+#include "framework/param_bindings.h"
+#include "io/cloud_io.h"
+#include "synth/orchard_scene.h"
+
+namespace orchard::trunks {
+namespace {
+
+// The scene's options as the command line sets them (flat: bindings name
+// members of one struct), turned into OrchardSceneOptions by sceneOptions().
+struct OrchardFlags {
+  int layout = 0;  // index into orchardLayoutNames()
+  std::uint64_t seed = 1;
+  bool optical = false;
+  double yaw = 0, pitch = 10, height = 1.0, lateral = 0, slope = 2, noise = 0.004;
+  int grass = 6, obstacles = 3, width = 1280, heightPx = 720;
+
+  static const ParamBindings<OrchardFlags>& bindings() {
+    const OrchardSceneOptions d;
+    static const auto b =
+        ParamBindings<OrchardFlags>()
+            .add(&OrchardFlags::layout, ParamSpec::choice("preset", "Layout", orchardLayoutNames(), 0,
+                                                          "Table I layout: plum, walnut or almond, winter or spring"))
+            .add(&OrchardFlags::seed, ParamSpec::integer("seed", "Seed", 1, 0, 2147483647, "", "Same seed, same scene"))
+            .add(&OrchardFlags::optical,
+                 ParamSpec::boolean("optical", "Optical axes", false,
+                                    "Write camera-optical axes (x right, y down, z forward)"))
+            .add(&OrchardFlags::yaw, ParamSpec::real("yaw", "Heading", d.cameraYawDeg, -180, 180, 1, "deg",
+                                                     "Camera heading relative to the rows"))
+            .add(&OrchardFlags::pitch, ParamSpec::real("pitch", "Pitch", d.cameraPitchDeg, -90, 90, 1, "deg",
+                                                       "Camera downward pitch"))
+            .add(&OrchardFlags::height, ParamSpec::real("height", "Height", d.cameraHeight, 0.2, 10, 0.05, "m",
+                                                        "Camera height above ground"))
+            .add(&OrchardFlags::lateral, ParamSpec::real("lateral", "Lateral offset", d.cameraLateral, -50, 50, 0.1,
+                                                         "m", "Camera offset from the centre line between rows"))
+            .add(&OrchardFlags::slope, ParamSpec::real("slope", "Slope", d.slopeDeg, -45, 45, 0.5, "deg", "Ground slope"))
+            .add(&OrchardFlags::grass, ParamSpec::integer("grass", "Grass patches", d.grassPatches, 0, 1000, "",
+                                                          "Patches of tall grass"))
+            .add(&OrchardFlags::obstacles, ParamSpec::integer("obstacles", "Obstacles", d.obstacles, 0, 1000, "",
+                                                              "Non-tree obstacles"))
+            .add(&OrchardFlags::width, ParamSpec::integer("width", "Image width", d.camera.width, 16, 8192, "px",
+                                                          "Image width"))
+            .add(&OrchardFlags::heightPx, ParamSpec::integer("height_px", "Image height", d.camera.height, 16, 8192,
+                                                             "px", "Image height"))
+            .add(&OrchardFlags::noise, ParamSpec::real("noise", "Depth noise", d.camera.noiseCoeff, 0, 1, 0.001, "m",
+                                                       "sigma = noise * range^2"));
+    return b;
+  }
+};
+
+OrchardSceneOptions sceneOptions(const OrchardFlags& f) {
+  OrchardSceneOptions o;
+  o.layout = orchardLayout(orchardLayoutNames().at(static_cast<std::size_t>(f.layout)));
+  o.seed = f.seed;
+  o.camera.opticalFrame = f.optical;
+  o.cameraYawDeg = f.yaw;
+  o.cameraPitchDeg = f.pitch;
+  o.cameraHeight = f.height;
+  o.cameraLateral = f.lateral;
+  o.slopeDeg = f.slope;
+  o.grassPatches = f.grass;
+  o.obstacles = f.obstacles;
+  o.camera.width = f.width;
+  o.camera.height = f.heightPx;
+  o.camera.noiseCoeff = f.noise;
+  return o;
+}
+
+}  // namespace
+
+SceneWriter orchardSceneWriter() {
+  SceneWriter w;
+  w.name = "orchard";
+  w.help = "Render an orchard seen by a virtual ZED stereo camera";
+  w.outHelp = "Cloud to write (.pcd .ply .xyz .las); --gt names the ground-truth JSON";
+  w.options = OrchardFlags::bindings().specs();
+  w.write = [](const ParamSet& options, const std::string& out, const std::string& truth, const std::string&) {
+    const SyntheticFrame frame = renderOrchard(sceneOptions(OrchardFlags::bindings().read(options)));
+    saveCloud(frame.cloud, out);
+    if (!truth.empty()) saveFrameTruth(frame.truth, truth);
+    int visible = 0;
+    for (const auto& t : frame.truth.trunks) visible += t.visible;
+    return out + ": " + std::to_string(frame.cloud.countFinite()) + " points; " + std::to_string(visible) +
+           " visible trunks of " + std::to_string(frame.truth.trunks.size());
+  };
+  return w;
+}
+
+}  // namespace orchard::trunks
