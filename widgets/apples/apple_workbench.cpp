@@ -259,6 +259,41 @@ std::optional<orchard::Evaluation> AppleWorkbench::evaluateOpenFrame() const {
   return orchard::Evaluation(apples::evaluateApples(detected, doc_->truth().apples, o));
 }
 
+// Misses by their box centre, false detections by their pixel, in image
+// order (top to bottom): where the user looks for them.
+std::vector<MetricsPanel::ErrorItem> AppleWorkbench::frameErrors(const orchard::Evaluation& evaluation) const {
+  const auto& e = std::any_cast<const apples::AppleEvaluation&>(evaluation);
+  const auto& truth = doc_->truth().apples;
+  std::vector<MetricsPanel::ErrorItem> out;
+  for (int i : e.missed) {
+    if (i < 0 || i >= static_cast<int>(truth.size())) continue;
+    const AppleTruth& t = truth[static_cast<std::size_t>(i)];
+    const double u = t.box ? 0.5 * (t.box->u0 + t.box->u1) : NAN, v = t.box ? 0.5 * (t.box->v0 + t.box->v1) : NAN;
+    out.push_back({tr("missed apple %1 (%2 mm) at pixel %3, %4")
+                       .arg(QString::fromStdString(t.id.empty() ? std::to_string(i) : t.id))
+                       .arg(t.diameter * 1000, 0, 'f', 0)
+                       .arg(u, 0, 'f', 0)
+                       .arg(v, 0, 'f', 0),
+                   u, v, true, i, std::isfinite(v) ? v : 0});
+  }
+  for (int i : e.falsePositiveIndices) {
+    if (!snapshot_ || i < 0 || i >= static_cast<int>(snapshot_->apples.size())) continue;
+    const auto& a = snapshot_->apples[static_cast<std::size_t>(i)];
+    out.push_back({tr("false positive %1 (%2 mm) at pixel %3, %4")
+                       .arg(i)
+                       .arg(a.diameter * 1000, 0, 'f', 0)
+                       .arg(a.u, 0, 'f', 0)
+                       .arg(a.v, 0, 'f', 0),
+                   a.u, a.v, false, i, std::isfinite(a.v) ? a.v : 0});
+  }
+  return out;
+}
+
+void AppleWorkbench::jumpTo(const MetricsPanel::ErrorItem& error) {
+  if (error.missed) selectApple(error.index);
+  else selectDetection(error.index);
+}
+
 void AppleWorkbench::datasetScored(const DatasetScore& score) {
   datasetText_.clear();
   // One frame: its own tables say it all.

@@ -84,6 +84,8 @@ class AppleWorkbench : public AnnotatedWorkbench {
   bool eventFilter(QObject* watched, QEvent* event) override;
   // Scoring through the pipeline interface (AnnotatedWorkbench).
   std::optional<orchard::Evaluation> evaluateOpenFrame() const override;
+  std::vector<MetricsPanel::ErrorItem> frameErrors(const orchard::Evaluation& evaluation) const override;
+  void jumpTo(const MetricsPanel::ErrorItem& error) override;  // selects the apple or the detection
   void datasetScored(const DatasetScore& score) override;
   void addFigures(orchard::MetricsExport& m, const QString& reportPath) override;
   bool hasRun() const override { return snapshot_ != nullptr; }

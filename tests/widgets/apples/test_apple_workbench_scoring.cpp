@@ -7,14 +7,18 @@
 #include "widgets/test_app.h"
 #include "cli_run.h"
 
+#include <QListWidget>
 #include <QPushButton>
+#include <QTabWidget>
 #include <QSignalSpy>
 #include <QTest>
 #include <QUndoStack>
 #include <filesystem>
 
 #include "apples/apple_eval.h"
+#include "apples/apple_runner.h"
 #include "apples/apple_workbench.h"
+#include "common/annotation_document.h"
 #include "common/dataset_scorer.h"
 #include "common/metrics_panel.h"
 #include "common/param_model.h"
@@ -123,3 +127,35 @@ TEST(AppleWorkbenchScoring, TheMetricsTabMarksTheDatasetWorseAfterAParameterChan
   EXPECT_TRUE(m->cellText(S::Dataset, all, "tpr").contains("▲"));
 }
 #endif
+
+// The current frame's misses and false detections are listed; clicking a
+// miss selects that apple in the image.
+TEST(AppleWorkbenchScoring, TheFramesErrorsAreListedAndAClickSelectsTheMissedApple) {
+  ensureApp();
+  AppleWorkbench wb;
+  QSignalSpy done(&wb.runner(), &AppleRunner::finished);
+  wb.setFrame(wb.demoFrame());
+  ASSERT_TRUE(done.wait(60000));
+  QTest::qWait(10);
+  MetricsPanel* m = wb.metricsPanel();
+  const auto e = apples::evaluateApples(
+      [&] {
+        std::vector<apples::DetectedApple> d;
+        for (const auto& a : wb.lastSnapshot()->apples) d.push_back({a.centre, a.diameter, a.u, a.v});
+        return d;
+      }(),
+      wb.annotations()->truth().apples);
+  ASSERT_FALSE(e.missed.empty()) << "the demo tree has green apples the colour filter drops";
+  EXPECT_EQ(m->errorCount(), static_cast<int>(e.missed.size() + e.falsePositiveIndices.size()));
+  EXPECT_TRUE(m->errorText(0).startsWith("missed apple")) << m->errorText(0).toStdString();
+  auto* details = qobject_cast<QTabWidget*>(wb.detailView());  // the Results dock's tabs
+  ASSERT_NE(details, nullptr);
+  details->setCurrentWidget(m);
+  details->resize(900, 600);
+  details->show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(details));
+  QListWidget* list = m->errorList();
+  QTest::mouseClick(list->viewport(), Qt::LeftButton, {}, list->visualItemRect(list->item(0)).center());
+  EXPECT_GE(wb.selectedApple(), 0);
+  EXPECT_NE(std::find(e.missed.begin(), e.missed.end(), wb.selectedApple()), e.missed.end());
+}
