@@ -20,29 +20,12 @@ std::vector<DetectedApple> detectedApples(const AppleFrame& frame) {
   return out;
 }
 
-namespace {
-BatchResult erased(const AppleBatchResult& r) {
-  BatchResult out;
-  for (const auto& f : r.frames)
-    out.frames.push_back({f.name, f.results, f.evaluation ? std::optional<Evaluation>(*f.evaluation) : std::nullopt});
-  if (r.total) out.total = *r.total;
-  return out;
-}
-}  // namespace
-
-nlohmann::json AppleBatchResult::toJson() const { return batchJson(appleInterface(), erased(*this)); }
-
 // The generic batch (framework/pipeline_interface.h) on frames in memory.
 AppleBatchResult runAppleBatch(const std::vector<AppleBatchInput>& inputs, const ParamSet& params, int repeat,
                                const AppleEvalOptions& evalOptions, const CancelToken& cancel) {
   auto frames = appleFrameSet(inputs, evalOptions);
-  const BatchResult r = runBatch(appleInterface(), *frames, params, repeat, evalOptions.matchRadius, cancel);
-  AppleBatchResult out;
-  for (const auto& f : r.frames)
-    out.frames.push_back({f.name, f.results,
-                          f.evaluation ? std::optional(std::any_cast<const AppleEvaluation&>(*f.evaluation)) : std::nullopt});
-  if (r.total) out.total = std::any_cast<const AppleEvaluation&>(*r.total);
-  return out;
+  const PipelineInterface& pipeline = appleInterface();
+  return typedBatch<AppleEvaluation>(pipeline, runBatch(pipeline, *frames, params, repeat, evalOptions.matchRadius, cancel));
 }
 
 }  // namespace orchard::apples

@@ -12,6 +12,7 @@
 #include "apples/apple_eval.h"
 #include "apples/apple_pipeline.h"
 #include "framework/params.h"
+#include "framework/pipeline_interface.h"
 
 namespace orchard::apples {
 
@@ -29,17 +30,7 @@ struct AppleBatchInput {
   bool truthExhaustive = true;  // false: only some fruits are labelled (FPR undefined)
 };
 
-struct AppleFrameOutcome {
-  std::string name;
-  nlohmann::json results;  // appleResultsJson, timings_ms = median over repeats
-  std::optional<AppleEvaluation> evaluation;
-};
-
-struct AppleBatchResult {
-  std::vector<AppleFrameOutcome> frames;
-  std::optional<AppleEvaluation> total;  // over the frames that have ground truth
-  nlohmann::json toJson() const;         // {"frames": [...], "evaluation": ...}
-};
+using AppleBatchResult = TypedBatchResult<AppleEvaluation>;
 
 std::vector<DetectedApple> detectedApples(const AppleFrame& frame);
 

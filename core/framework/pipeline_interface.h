@@ -247,6 +247,35 @@ nlohmann::json batchJson(const PipelineInterface& pipeline, const BatchResult& r
 MetricsExport batchMetricsExport(const PipelineInterface& pipeline, const BatchResult& result,
                                  const std::string& title, nlohmann::json provenance);
 
+// A batch with the pipeline's own evaluation type, for its tests and
+// benchmarks: typedBatch<TrunkEvaluation>(pipeline, runBatch(...)).
+template <class Eval>
+struct TypedBatchResult {
+  struct Frame {
+    std::string name;
+    nlohmann::json results;
+    std::optional<Eval> evaluation;
+  };
+  std::vector<Frame> frames;
+  std::optional<Eval> total;  // over the frames that have ground truth
+  nlohmann::json toJson() const { return batchJson(*pipeline, erased); }  // {"frames": [...], "evaluation": ...}
+
+  const PipelineInterface* pipeline = nullptr;
+  BatchResult erased;
+};
+template <class Eval>
+TypedBatchResult<Eval> typedBatch(const PipelineInterface& pipeline, BatchResult batch) {
+  TypedBatchResult<Eval> out;
+  const auto typed = [](const std::optional<Evaluation>& e) {
+    return e ? std::optional<Eval>(std::any_cast<const Eval&>(*e)) : std::nullopt;
+  };
+  for (const auto& f : batch.frames) out.frames.push_back({f.name, f.results, typed(f.evaluation)});
+  out.total = typed(batch.total);
+  out.pipeline = &pipeline;
+  out.erased = std::move(batch);
+  return out;
+}
+
 // Called after each (value, frame) run with the number done and the total.
 using SweepProgress = std::function<void(int done, int total)>;
 // Runs the annotated frames at each value of `key` (an error if none is

@@ -16,29 +16,12 @@ std::vector<DetectedTrunk> acceptedTrunks(const std::vector<TrunkDetection>& det
 
 std::vector<DetectedTrunk> acceptedTrunks(const TrunkFrame& frame) { return acceptedTrunks(frame.selection.detections); }
 
-namespace {
-BatchResult erased(const TrunkBatchResult& r) {
-  BatchResult out;
-  for (const auto& f : r.frames)
-    out.frames.push_back({f.name, f.results, f.evaluation ? std::optional<Evaluation>(*f.evaluation) : std::nullopt});
-  if (r.total) out.total = *r.total;
-  return out;
-}
-}  // namespace
-
-nlohmann::json TrunkBatchResult::toJson() const { return batchJson(trunkInterface(), erased(*this)); }
-
 // The generic batch (framework/pipeline_interface.h) on frames in memory.
 TrunkBatchResult runTrunkBatch(const std::vector<TrunkBatchInput>& inputs, const ParamSet& params,
                                int repeat, const TrunkEvalOptions& evalOptions, const CancelToken& cancel) {
   auto frames = trunkFrameSet(inputs, evalOptions);
-  const BatchResult r = runBatch(trunkInterface(), *frames, params, repeat, evalOptions.matchRadius, cancel);
-  TrunkBatchResult out;
-  for (const auto& f : r.frames)
-    out.frames.push_back({f.name, f.results,
-                          f.evaluation ? std::optional(std::any_cast<const TrunkEvaluation&>(*f.evaluation)) : std::nullopt});
-  if (r.total) out.total = std::any_cast<const TrunkEvaluation&>(*r.total);
-  return out;
+  const PipelineInterface& pipeline = trunkInterface();
+  return typedBatch<TrunkEvaluation>(pipeline, runBatch(pipeline, *frames, params, repeat, evalOptions.matchRadius, cancel));
 }
 
 }  // namespace orchard::trunks

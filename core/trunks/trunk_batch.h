@@ -10,6 +10,7 @@
 
 #include "trunks/trunk_eval.h"
 #include "framework/params.h"
+#include "framework/pipeline_interface.h"
 #include "trunks/trunk_pipeline.h"
 
 namespace orchard::trunks {
@@ -20,17 +21,7 @@ struct TrunkBatchInput {
   std::optional<FrameTruth> truth;
 };
 
-struct TrunkFrameOutcome {
-  std::string name;
-  nlohmann::json results;  // trunkResultsJson, timings_ms = median over repeats
-  std::optional<TrunkEvaluation> evaluation;
-};
-
-struct TrunkBatchResult {
-  std::vector<TrunkFrameOutcome> frames;
-  std::optional<TrunkEvaluation> total;  // over the frames that have ground truth
-  nlohmann::json toJson() const;         // {"frames": [...], "evaluation": ...}
-};
+using TrunkBatchResult = TypedBatchResult<TrunkEvaluation>;
 
 // Accepted detections, for scoring.
 std::vector<DetectedTrunk> acceptedTrunks(const TrunkFrame& frame);
