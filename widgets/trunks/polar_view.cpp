@@ -15,7 +15,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "trunks/annotation_tool.h"
-#include "trunks/tree_selection.h"
 
 namespace orchard::gui {
 namespace {
@@ -286,8 +285,7 @@ void PolarView::addCandidates() {
     }
   }
   const auto& params = snapshot_->params;
-  using trunks::SelectionParams;
-  const int kO = params.specs().empty() ? SelectionParams{}.kO : SelectionParams::bindings().read(params).kO;
+  const int kO = params.specs().empty() ? trunks::SelectionParams{}.kO : trunks::SelectionParams::bindings().read(params).kO;
   const int half = kO / 2;
   const auto& dets = snapshot_->selection.detections;
   for (std::size_t i = 0; i < dets.size(); ++i) {
