@@ -31,6 +31,10 @@ if(ORCHARD_REALDATA_TESTS)
   target_link_libraries(orchard_realdata_tests PRIVATE orchard_core GTest::gtest_main orchard_warnings)
   target_compile_definitions(orchard_realdata_tests PRIVATE
     ORCHARD_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  if(TARGET orchardlab-cli)
+    target_compile_definitions(orchard_realdata_tests PRIVATE ORCHARD_CLI="$<TARGET_FILE:orchardlab-cli>")
+    add_dependencies(orchard_realdata_tests orchardlab-cli)
+  endif()
   gtest_discover_tests(orchard_realdata_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "realdata")
 endif()
 

@@ -27,6 +27,29 @@ nlohmann::json readJson(const std::string& path) {
 
 }  // namespace
 
+// One command table: `run --pipeline trunks`, the alias `trunks run` and
+// `run` with the pipeline inferred from a cloud give the same detections.
+TEST(Cli, RunAndItsAliasGiveTheSameDetections) {
+  const std::string cloud = tmp("alias.pcd");
+  ASSERT_EQ(cli("synth orchard --preset plum-winter --seed 4 --width 640 --height-px 360 --out " + cloud).status, 0);
+  std::vector<nlohmann::json> results;
+  for (const std::string args : {"run --pipeline trunks ", "trunks run ", "run "}) {
+    const std::string out = tmp("alias_" + std::to_string(results.size()) + ".json");
+    const CliRun r = cli(args + cloud + " --out " + out);
+    ASSERT_EQ(r.status, 0) << args << r.output;
+    results.push_back(readJson(out));
+  }
+  ASSERT_FALSE(results[0]["frames"][0]["detections"].empty());
+  for (const auto& j : results) {
+    EXPECT_EQ(j["pipeline"], "trunks");
+    EXPECT_EQ(j["frames"][0]["detections"], results[0]["frames"][0]["detections"]);
+  }
+  const CliRun list = cli("pipelines");
+  ASSERT_EQ(list.status, 0) << list.output;
+  EXPECT_NE(list.output.find("trunks\tTrunks from shadows"), std::string::npos) << list.output;
+  EXPECT_NE(list.output.find("apples\tRed and bicoloured apples"), std::string::npos) << list.output;
+}
+
 TEST(Cli, SynthRunEvalRoundTrip) {
   const std::string cloud = tmp("scene.pcd"), gt = tmp("scene_gt.json"), out = tmp("results.json"), md = tmp("table.md");
   CliRun r = cli("synth orchard --preset walnut-spring --seed 3 --width 640 --height-px 360 --out " + cloud + " --gt " + gt);
