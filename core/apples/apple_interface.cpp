@@ -10,6 +10,7 @@
 #include "annotation/frame_truth.h"
 #include "apples/apple_clustering.h"
 #include "apples/apple_sweep.h"
+#include "apples/grap_truth.h"
 #include "apples/apple_inputs.h"
 #include "apples/apple_overlay.h"
 #include "apples/apple_scenes.h"
@@ -218,6 +219,16 @@ class AppleInterface : public PipelineInterface {
   }
   void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const override {
     writeAppleTruths(truth, root, origin);
+  }
+
+  // The GRAP annotations beside a frame: only some fruit are labelled.
+  std::optional<FrameTruth> truthBeside(const std::string& framePath, const RgbdFrame* rgbd) const override {
+    const GrapTruthFiles grap = findGrapTruthFiles(framePath);
+    if (!grap.complete()) return std::nullopt;
+    FrameTruth t;
+    t.apples = loadGrapTruth(grap, rgbd);
+    t.exhaustive = false;
+    return t;
   }
 
   void demo(const DemoRequest& r, std::ostream& out) const override {

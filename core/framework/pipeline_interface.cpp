@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "annotation/frame_truth.h"
 #include "framework/errors.h"
 
 namespace orchard {
@@ -19,6 +20,10 @@ Evaluation PipelineInterface::scoreResults(const nlohmann::json&, const FrameTru
 
 void PipelineInterface::readTruth(const JsonFields&, long long, FrameTruth&) const {}
 void PipelineInterface::writeTruth(const FrameTruth&, nlohmann::ordered_json&, const std::string&) const {}
+
+std::optional<FrameTruth> PipelineInterface::truthBeside(const std::string&, const RgbdFrame*) const {
+  return std::nullopt;
+}
 
 int BatchResult::annotated() const {
   int n = 0;

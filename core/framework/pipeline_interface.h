@@ -35,6 +35,7 @@
 namespace orchard {
 
 struct FrameTruth;
+struct RgbdFrame;
 class JsonFields;
 
 // One frame as the user names it: the frame file, its ground truth (a sidecar
@@ -220,6 +221,11 @@ class PipelineInterface {
   // `origin`) values that would not load back. Default: it owns none.
   virtual void readTruth(const JsonFields& root, long long schemaVersion, FrameTruth& truth) const;
   virtual void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const;
+
+  // Ground truth a frame comes with other than its sidecar (the GRAP
+  // recordings' annotations), for the GUI to offer until a sidecar exists;
+  // `rgbd` is the frame's images when it has them. Default: none.
+  virtual std::optional<FrameTruth> truthBeside(const std::string& framePath, const RgbdFrame* rgbd) const;
 
   // The synthetic scenes it can write (none by default).
   virtual std::vector<SceneWriter> scenes() const { return {}; }

@@ -337,4 +337,14 @@ std::optional<CameraIntrinsics> estimateIntrinsics(const PointCloud& cloud, doub
   return k;
 }
 
+RgbdFrame readRgbdFrameBeside(const std::string& colorPath) {
+  const RgbdPaths found = findRgbdCompanions(colorPath);
+  if (found.depth.empty())
+    throw IoError(colorPath, "no depth image: put STEM_D_depth_u16.png (for STEM_C.png), STEM_depth.png or "
+                             "STEM_depth.tiff beside it");
+  if (found.intrinsics.empty())
+    throw IoError(colorPath, "no intrinsics: put STEM.intrinsics.json or intrinsics.json beside it");
+  return readRgbdFrame(colorPath, found.depth, found.intrinsics);
+}
+
 }  // namespace orchard

@@ -52,6 +52,10 @@ struct RgbdPaths {
 };
 RgbdPaths findRgbdCompanions(const std::string& framePath);
 
+// A colour image's RGB-D frame with its depth and intrinsics found by the
+// naming rule; IoError naming the image and what is missing.
+RgbdFrame readRgbdFrameBeside(const std::string& colorPath);
+
 // True for image extensions readColorImage takes without PCL (.png .jpg .jpeg
 // .tif .tiff .bmp .ppm).
 bool isImagePath(const std::string& path);

@@ -5,9 +5,10 @@
 #include <QPointer>
 #include <QThread>
 
-#include "apples/apple_inputs.h"
+#include "annotation/frame_truth.h"
 #include "framework/errors.h"
 #include "io/cloud_io.h"
+#include "registry/pipelines.h"
 #include "rgbd/rgbd_io.h"
 
 namespace orchard::gui {
@@ -15,27 +16,21 @@ namespace orchard::gui {
 namespace {
 
 // A colour image is an RGB-D frame: its depth and intrinsics by the naming
-// rule. Truth that is not a sidecar (GRAP annotations) becomes the fallback
-// truth; a truth file that does not load never stops the frame from loading
-// (the annotation document reports a bad sidecar itself).
+// rule. Truth that is not a sidecar (GRAP annotations, found by the pipeline
+// that reads them) becomes the fallback truth; a truth file that does not
+// load never stops the frame from loading (the annotation document reports a
+// bad sidecar itself).
 void loadImageFrame(const QString& path, LoadedFrame& out) {
-  orchard::apples::AppleInputFiles files;
-  files.frame = path.toStdString();
-  orchard::apples::AppleBatchInput in;
-  try {
-    in = orchard::apples::loadAppleInput(files);
-  } catch (const std::exception&) {
-    files.findTruth = false;
-    in = orchard::apples::loadAppleInput(files);  // a frame that does not load throws from here
-  }
-  out.rgbd = in.frame.rgbd;
-  out.cloud = in.frame.cloud;
-  if (!out.cloud && out.rgbd) out.cloud = std::make_shared<const orchard::PointCloud>(orchard::rgbdToCloud(*out.rgbd));
-  if (in.truth) {
-    orchard::FrameTruth t;
-    t.apples = *in.truth;
-    t.exhaustive = in.truthExhaustive;
-    out.truth = t;
+  const std::string frame = path.toStdString();
+  auto rgbd = std::make_shared<const orchard::RgbdFrame>(orchard::readRgbdFrameBeside(frame));
+  out.rgbd = rgbd;
+  out.cloud = std::make_shared<const orchard::PointCloud>(orchard::rgbdToCloud(*rgbd));
+  for (const orchard::PipelineInterface* p : orchard::pipelines()) {
+    try {
+      if ((out.truth = p->truthBeside(frame, rgbd.get()))) return;
+    } catch (const std::exception&) {
+      // unreadable annotations: the frame opens without them
+    }
   }
 }
 

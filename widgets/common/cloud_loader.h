@@ -24,7 +24,7 @@ struct LoadedFrame {
   // sidecar exists yet.
   std::optional<orchard::FrameTruth> truth;
   // A colour image opened as an RGB-D frame (depth and intrinsics found by
-  // the core's naming rule, apples/apple_inputs.h); `cloud` is then its
+  // the core's naming rule, rgbd/rgbd_io.h); `cloud` is then its
   // organized camera-frame cloud. Null for point-cloud files.
   std::shared_ptr<const orchard::RgbdFrame> rgbd;
 };
