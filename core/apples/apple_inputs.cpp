@@ -22,13 +22,9 @@ AppleBatchInput loadAppleInput(const AppleInputFiles& in, std::vector<std::strin
   const std::string depth = !in.depth.empty() ? in.depth : found.depth;
   const std::string intrinsics = !in.intrinsics.empty() ? in.intrinsics : found.intrinsics;
   if (isImagePath(in.frame)) {
-    if (depth.empty())
-      throw IoError(in.frame, "no depth image: give --depth, or put STEM_D_depth_u16.png (for STEM_C.png), "
-                              "STEM_depth.png or STEM_depth.tiff beside it");
-    if (intrinsics.empty())
-      throw IoError(in.frame, "no intrinsics: give --intrinsics, or put STEM.intrinsics.json or intrinsics.json beside it");
-    out.frame.rgbd = std::make_shared<RgbdFrame>(readRgbdFrame(in.frame, depth, intrinsics));
-    note(in.frame), note(depth), note(intrinsics);
+    const RgbdPaths p = requireRgbdCompanions(in.frame, depth, intrinsics);
+    out.frame.rgbd = std::make_shared<RgbdFrame>(readRgbdFrame(in.frame, p.depth, p.intrinsics));
+    note(in.frame), note(p.depth), note(p.intrinsics);
   } else if (!depth.empty() && !intrinsics.empty()) {
     out.frame.rgbd = std::make_shared<RgbdFrame>(readRgbdFrame(in.frame, depth, intrinsics));
     note(in.frame), note(depth), note(intrinsics);

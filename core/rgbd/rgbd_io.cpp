@@ -337,14 +337,21 @@ std::optional<CameraIntrinsics> estimateIntrinsics(const PointCloud& cloud, doub
   return k;
 }
 
-RgbdFrame readRgbdFrameBeside(const std::string& colorPath) {
+RgbdPaths requireRgbdCompanions(const std::string& colorPath, const std::string& depth,
+                                const std::string& intrinsics) {
   const RgbdPaths found = findRgbdCompanions(colorPath);
-  if (found.depth.empty())
-    throw IoError(colorPath, "no depth image: put STEM_D_depth_u16.png (for STEM_C.png), STEM_depth.png or "
-                             "STEM_depth.tiff beside it");
-  if (found.intrinsics.empty())
-    throw IoError(colorPath, "no intrinsics: put STEM.intrinsics.json or intrinsics.json beside it");
-  return readRgbdFrame(colorPath, found.depth, found.intrinsics);
+  RgbdPaths out{colorPath, depth.empty() ? found.depth : depth, intrinsics.empty() ? found.intrinsics : intrinsics};
+  if (out.depth.empty())
+    throw IoError(colorPath, "no depth image: give --depth, or put STEM_D_depth_u16.png (for STEM_C.png), "
+                             "STEM_depth.png or STEM_depth.tiff beside it");
+  if (out.intrinsics.empty())
+    throw IoError(colorPath, "no intrinsics: give --intrinsics, or put STEM.intrinsics.json or intrinsics.json beside it");
+  return out;
+}
+
+RgbdFrame readRgbdFrameBeside(const std::string& colorPath) {
+  const RgbdPaths p = requireRgbdCompanions(colorPath);
+  return readRgbdFrame(colorPath, p.depth, p.intrinsics);
 }
 
 }  // namespace orchard

@@ -52,8 +52,11 @@ struct RgbdPaths {
 };
 RgbdPaths findRgbdCompanions(const std::string& framePath);
 
-// A colour image's RGB-D frame with its depth and intrinsics found by the
-// naming rule; IoError naming the image and what is missing.
+// A colour image's depth and intrinsics: the paths given, else the naming
+// rule's; IoError naming the image and what is missing.
+RgbdPaths requireRgbdCompanions(const std::string& colorPath, const std::string& depth = "",
+                                const std::string& intrinsics = "");
+// The image's RGB-D frame with those companions.
 RgbdFrame readRgbdFrameBeside(const std::string& colorPath);
 
 // True for image extensions readColorImage takes without PCL (.png .jpg .jpeg
