@@ -28,7 +28,11 @@ ParamSet ParamOptions::build(const ParamSet& defaults, const std::string& pipeli
   }
   for (const auto& kv : assignments)
     if (!lenient || p.has(kv.substr(0, kv.find('=')))) p.setAssignment(kv);
-  if (seed >= 0) p.set("seed", static_cast<double>(seed));  // every pipeline has a seed (ParamSet::set names a missing key)
+  if (seed >= 0 && !p.has("seed")) {
+    if (lenient) return p;
+    throw ParamError("--seed: the " + pipeline + " pipeline makes no random choice (it has no seed parameter)");
+  }
+  if (seed >= 0) p.set("seed", static_cast<double>(seed));
   return p;
 }
 

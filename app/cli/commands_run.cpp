@@ -1,5 +1,6 @@
 // `run --pipeline ID`, its aliases `ID run`, `params ID` and `pipelines`:
 // one command table over the registry, so a new pipeline needs no edit here.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +15,9 @@ struct RunOptions {
   std::string pipeline;  // empty: inferred from the inputs
   std::vector<std::string> frames, truths, metrics;
   std::map<std::string, std::vector<std::string>> companions;  // --depth, --intrinsics ...
+  std::map<std::string, std::vector<std::string>> outputs;     // --mask-out ... (one per frame)
+  std::map<std::string, std::string> paramValues;              // --matcher gf: a parameter by its own option
+  std::map<std::string, bool> paramFlags;                      // --full: a boolean parameter
   std::string out, dumpDir;
   int repeat = 1;
   double matchRadius = 0;  // 0: the pipeline's default
@@ -31,9 +35,27 @@ std::string perFrame(const std::vector<std::string>& v, std::size_t i, const Com
   return v[i];
 }
 
+// A parameter's option name: "max_disparity" -> "max-disparity".
+std::string optionName(std::string key) {
+  std::replace(key.begin(), key.end(), '_', '-');
+  return key;
+}
+
+// --KEY given for a pipeline that does not offer it is an error, not ignored.
+void requireOffered(const std::vector<std::string>& offered, const std::string& key, const PipelineInterface& p) {
+  if (std::find(offered.begin(), offered.end(), key) == offered.end())
+    throw Error("the " + p.id() + " pipeline takes no --" + optionName(key) + " option");
+}
+
 void runPipeline(const RunOptions& o) {
   const PipelineInterface& p = o.pipeline.empty() ? pipelineForFrames(o.frames) : pipelineById(o.pipeline);
-  const ParamSet params = o.params.build(p.defaultParams(), p.id());
+  ParamOptions withOptions = o.params;
+  const std::vector<std::string> offered = p.optionParams();
+  for (const auto& [key, value] : o.paramValues)
+    if (!value.empty()) requireOffered(offered, key, p), withOptions.assignments.push_back(key + "=" + value);
+  for (const auto& [key, on] : o.paramFlags)
+    if (on) requireOffered(offered, key, p), withOptions.assignments.push_back(key + "=true");
+  const ParamSet params = withOptions.build(p.defaultParams(), p.id());
   std::vector<FrameFiles> files = frameFiles(datasetFromArgs(o.frames, o.truths, p.id()), !o.noTruth);
   for (const auto& [key, values] : o.companions) {
     if (values.empty()) continue;
@@ -45,8 +67,19 @@ void runPipeline(const RunOptions& o) {
   std::vector<std::string> read;
   const auto frames = p.load(files, &read);
   const double radius = o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius();
+  std::vector<std::string> outputKeys;
+  for (const OutputFile& out : p.outputs()) outputKeys.push_back(out.key);
+  for (const auto& [key, paths] : o.outputs) {
+    if (paths.empty()) continue;
+    requireOffered(outputKeys, key, p);
+    if (paths.size() != frames->size())
+      throw Error("--" + key + " is given " + std::to_string(paths.size()) + " times for " +
+                  std::to_string(frames->size()) + " frames; give one per frame, in order");
+  }
   const BatchResult result = runBatch(p, *frames, params, o.repeat, radius, {}, [&](std::size_t i) {
     if (!o.dumpDir.empty()) frames->dumpImages(i, o.dumpDir);
+    for (const auto& [key, paths] : o.outputs)
+      if (!paths.empty()) frames->writeOutput(i, key, paths[i]);
   });
 
   for (const auto& f : result.frames) {
@@ -86,6 +119,25 @@ void addRunOptions(CLI::App* run, const std::shared_ptr<RunOptions>& o, const Pi
     if (fixed && p != fixed) continue;
     for (const CompanionFile& c : p->companions())
       if (!run->get_option_no_throw("--" + c.key)) run->add_option("--" + c.key, o->companions[c.key], c.help);
+  }
+  // Outputs and parameter options of every pipeline (or of the alias's).
+  for (const PipelineInterface* p : pipelines()) {
+    if (fixed && p != fixed) continue;
+    for (const OutputFile& f : p->outputs())
+      if (!run->get_option_no_throw("--" + f.key)) run->add_option("--" + f.key, o->outputs[f.key], f.help);
+    const ParamSet defaults = p->defaultParams();
+    for (const std::string& key : p->optionParams()) {
+      const std::string name = "--" + optionName(key);
+      if (run->get_option_no_throw(name)) continue;
+      const ParamSpec& spec = defaults.spec(key);
+      std::string help = spec.label + ": " + spec.help;
+      if (spec.type == ParamType::Bool) {
+        run->add_flag(name, o->paramFlags[key], help + " (same as --set " + key + "=true)");
+        continue;
+      }
+      auto* opt = run->add_option(name, o->paramValues[key], help + " (same as --set " + key + "=VALUE)");
+      if (spec.type == ParamType::Choice) opt->check(CLI::IsMember(spec.choices));
+    }
   }
   run->add_option("--out", o->out, "Results JSON (detections, timings_ms per stage, evaluation); - for stdout");
   run->add_option("--metrics", o->metrics, "Write the evaluation (.md, .html, .csv or .json, with provenance); repeatable");

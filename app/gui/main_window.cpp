@@ -25,6 +25,7 @@
 #include "common/session_io.h"
 #include "common/cloud_loader.h"
 #include "framework/errors.h"
+#include "registry/pipelines.h"
 #include "common/frame_list.h"
 #include "common/param_model.h"
 #include "common/param_panel.h"
@@ -227,6 +228,15 @@ void MainWindow::loadFrame(const QString& path) {
   // A frame only another pipeline reads (a colour image while the trunks are
   // shown) switches to that pipeline, which then loads it.
   const std::string file = path.toStdString();
+  // A file one pipeline claims (a stereo pair's first image) opens there.
+  for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i) {
+    const auto* p = orchard::findPipeline(workbenches_[static_cast<std::size_t>(i)]->name().toStdString());
+    if (i != active_ && p && p->claimsFrame(file)) {
+      activate(i);
+      if (frames_->currentPath() == path) return;  // activate() loaded it
+      break;
+    }
+  }
   if (!orchard::isFrameFile(active().name().toStdString(), file)) {
     for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i)
       if (orchard::isFrameFile(workbenches_[static_cast<std::size_t>(i)]->name().toStdString(), file)) {

@@ -18,8 +18,15 @@ Evaluation PipelineInterface::scoreResults(const nlohmann::json&, const FrameTru
   throw Error("the " + id() + " pipeline does not score results files; run `eval DATASET` instead");
 }
 
+void FrameSet::writeOutput(std::size_t, const std::string& key, const std::string& path) const {
+  throw IoError(path, "this pipeline writes no --" + key + " output");
+}
+
+std::any PipelineInterface::openFrame(const std::string&) const { return {}; }
+
 void PipelineInterface::readTruth(const JsonFields&, long long, FrameTruth&) const {}
 void PipelineInterface::writeTruth(const FrameTruth&, nlohmann::ordered_json&, const std::string&) const {}
+void PipelineInterface::saveTruthFiles(const FrameTruth&, const std::string&) const {}
 
 std::optional<FrameTruth> PipelineInterface::truthBeside(const std::string&, const RgbdFrame*) const {
   return std::nullopt;

@@ -55,6 +55,13 @@ struct CompanionFile {
   bool oneForAll = false;  // a single value may serve every frame (a camera's intrinsics)
 };
 
+// A file a run can write per frame besides the results JSON (the stereo
+// pipeline's --mask-out, --disparity-out); the CLI offers --KEY.
+struct OutputFile {
+  std::string key;
+  std::string help;
+};
+
 // A pipeline's evaluation of one frame or of several accumulated: opaque.
 using Evaluation = std::any;
 
@@ -92,6 +99,9 @@ class FrameSet {
   virtual std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const = 0;
   // Pictures of frame i's last run (intermediate results) into `dir`.
   virtual void dumpImages(std::size_t i, const std::string& dir) const = 0;
+  // Writes the output `key` (PipelineInterface::outputs) of frame i's last
+  // run to `path`; IoError naming it. Default: the pipeline has none.
+  virtual void writeOutput(std::size_t i, const std::string& key, const std::string& path) const;
   virtual void release(std::size_t i) = 0;
   // The same frames and truths without the caches (for another thread).
   virtual std::unique_ptr<FrameSet> clone() const = 0;
@@ -177,7 +187,16 @@ class PipelineInterface {
   // Its inputs. acceptsFrame decides by the file name alone (folder scans,
   // drag and drop, inferring the pipeline from the inputs).
   virtual bool acceptsFrame(const std::string& path) const = 0;
+  // The file is this pipeline's beyond doubt (a naming rule of its own
+  // matched), over pipelines that take any file of its type: the GUI opens
+  // it there whichever pipeline is shown. Default: no claim.
+  virtual bool claimsFrame(const std::string& path) const { return false; }
   virtual std::vector<CompanionFile> companions() const { return {}; }
+  // Files a run can write per frame (--KEY PATH).
+  virtual std::vector<OutputFile> outputs() const { return {}; }
+  // Parameters the CLI offers as options of their own (--matcher gf, --full)
+  // besides --set KEY=VALUE: the ones a user changes on every run.
+  virtual std::vector<std::string> optionParams() const { return {}; }
   // Loads the frames (IoError naming the file); filesRead collects every file
   // read, for provenance. With `skipped`, a frame that cannot be read is left
   // out and its error added there (the GUI's dataset: one bad file must not
@@ -221,11 +240,20 @@ class PipelineInterface {
   // `origin`) values that would not load back. Default: it owns none.
   virtual void readTruth(const JsonFields& root, long long schemaVersion, FrameTruth& truth) const;
   virtual void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const;
+  // Files its part of the sidecar refers to (the stereo masks' PNGs), written
+  // atomically beside the sidecar at `sidecarPath` before it. Default: none.
+  virtual void saveTruthFiles(const FrameTruth& truth, const std::string& sidecarPath) const;
 
   // Ground truth a frame comes with other than its sidecar (the GRAP
   // recordings' annotations), for the GUI to offer until a sidecar exists;
   // `rgbd` is the frame's images when it has them. Default: none.
   virtual std::optional<FrameTruth> truthBeside(const std::string& framePath, const RgbdFrame* rgbd) const;
+
+  // A frame the GUI opens that is neither a cloud nor an RGB-D frame (a
+  // stereo pair): the pipeline's own input, which its workbench casts back.
+  // Empty (default): the loader reads the file as a cloud or an RGB-D frame.
+  // Throws IoError naming the file.
+  virtual std::any openFrame(const std::string& path) const;
 
   // The synthetic scenes it can write (none by default).
   virtual std::vector<SceneWriter> scenes() const { return {}; }

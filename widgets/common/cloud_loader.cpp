@@ -34,6 +34,25 @@ void loadImageFrame(const QString& path, LoadedFrame& out) {
   }
 }
 
+// A frame one pipeline reads its own way (a stereo pair), with the truth
+// beside it; false when no pipeline does.
+bool loadPipelineFrame(const QString& path, LoadedFrame& out) {
+  const std::string frame = path.toStdString();
+  for (const orchard::PipelineInterface* p : orchard::pipelines()) {
+    if (!p->acceptsFrame(frame)) continue;
+    std::any input = p->openFrame(frame);
+    if (!input.has_value()) continue;
+    out.input = std::move(input);
+    try {
+      out.truth = p->truthBeside(frame, nullptr);
+    } catch (const std::exception&) {
+      // unreadable annotations: the frame opens without them
+    }
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 CloudLoader::CloudLoader(QObject* parent) : QObject(parent) { qRegisterMetaType<LoadedFrame>(); }
@@ -55,8 +74,9 @@ void CloudLoader::load(const QString& path) {
   QThread* thread = QThread::create([path, result, error] {
     try {
       result->path = path;
-      if (orchard::isImagePath(path.toStdString())) loadImageFrame(path, *result);
-      else result->cloud = std::make_shared<const orchard::PointCloud>(orchard::loadCloud(path.toStdString()));
+      const bool own = loadPipelineFrame(path, *result);
+      if (!own && orchard::isImagePath(path.toStdString())) loadImageFrame(path, *result);
+      else if (!own) result->cloud = std::make_shared<const orchard::PointCloud>(orchard::loadCloud(path.toStdString()));
       result->truthPath = truthPathFor(path);
     } catch (const std::exception& e) {  // IoError names the file; anything else too
       *error = QString::fromStdString(e.what());

@@ -4,6 +4,7 @@
 // themselves cannot be interrupted, so the thread finishes in the background).
 #include <QObject>
 #include <QString>
+#include <any>
 #include <memory>
 #include <optional>
 
@@ -27,6 +28,9 @@ struct LoadedFrame {
   // the core's naming rule, rgbd/rgbd_io.h); `cloud` is then its
   // organized camera-frame cloud. Null for point-cloud files.
   std::shared_ptr<const orchard::RgbdFrame> rgbd;
+  // A frame of another kind, read by the pipeline that takes it
+  // (PipelineInterface::openFrame: a stereo pair); `cloud` is then null.
+  std::any input;
 };
 
 class CloudLoader : public QObject {
