@@ -75,6 +75,7 @@ bool FrameTruth::operator==(const FrameTruth& o) const {
                   a.box->v1 != b.box->v1))
       return false;
   }
+  if (!(stereo == o.stereo)) return false;
   for (std::size_t i = 0; i < rejected.size(); ++i)
     if (rejected[i].object != o.rejected[i].object || rejected[i].position != o.rejected[i].position)
       return false;
@@ -126,7 +127,18 @@ std::string frameTruthToJson(const FrameTruth& truth, const std::string& origin)
 FrameTruth loadFrameTruth(const std::string& path) { return frameTruthFromJson(readFile(path), path); }
 
 void saveFrameTruth(const FrameTruth& truth, const std::string& path) {
-  writeFileAtomically(path, frameTruthToJson(truth, path));
+  const std::string json = frameTruthToJson(truth, path);  // refuses bad values before any file is written
+  for (const PipelineInterface* p : pipelines()) p->saveTruthFiles(truth, path);
+  writeFileAtomically(path, json);
+}
+
+bool StereoMaskTruth::operator==(const StereoMaskTruth& o) const {
+  const auto same = [](const cv::Mat& a, const cv::Mat& b) {
+    if (a.empty() || b.empty()) return a.empty() == b.empty();
+    return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(a != b) == 0;
+  };
+  return same(left, o.left) && same(right, o.right) && leftFile == o.leftFile && rightFile == o.rightFile &&
+         leftDisparity == o.leftDisparity && rightDisparity == o.rightDisparity;
 }
 
 std::string frameTruthCsv(const FrameTruth& truth) {

@@ -10,6 +10,8 @@
 //        trunks/trunk_truth_json.h  [{"x", "y", "diameter", "visible"}], ground frame, m
 //        apples/apple_truth_json.h  [{"id", "kind", "centre": [x, y, z], "centre_known",
 //                 "diameter", "visibility": "full"|"partial"|"unknown", "box": [u0, v0, u1, v1]}]
+//        stereo/stereo_truth_json.h {"left_mask": "x.left-mask.png", "right_mask", "left_disparity",
+//                 "right_disparity"}: trunk masks as PNGs beside the sidecar
 //    "rejected": [{"object": "trunk"|"apple", "position": [x, y, z]}]}
 // Trunks live in the ground frame of the trunk pipeline (origin on the ground
 // below the sensor, x along the heading, y left, z up); apples in the camera
@@ -27,6 +29,7 @@
 #include <vector>
 
 #include "annotation/apple_truth.h"
+#include "annotation/stereo_truth.h"
 
 namespace orchard {
 
@@ -48,6 +51,7 @@ struct FrameTruth {
   std::string source;  // what produced it
   std::vector<TrunkTruth> trunks;
   AppleTruthList apples;
+  StereoMaskTruth stereo;
   std::vector<RejectedDetection> rejected;
   // false: only some objects are labelled (the GRAP recordings label 26 of
   // a tree's apples), so an unmatched detection is "unlabelled", not false.

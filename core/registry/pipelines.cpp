@@ -2,6 +2,7 @@
 
 #include "apples/apple_interface.h"
 #include "framework/errors.h"
+#include "stereo/stereo_interface.h"
 #include "trunks/trunk_interface.h"
 
 namespace orchard {
@@ -12,6 +13,10 @@ std::vector<std::unique_ptr<PipelineInterface>>& registry() {
   static std::vector<std::unique_ptr<PipelineInterface>> all = [] {
     std::vector<std::unique_ptr<PipelineInterface>> v;
     v.push_back(trunks::makeTrunkPipelineInterface());
+    // Before apples: a stereo pair's first image follows a naming rule, while
+    // the apple pipeline takes any colour image, so inferring the pipeline
+    // from the files must ask the stereo one first.
+    v.push_back(stereo::makeStereoPipelineInterface());
     v.push_back(apples::makeApplePipelineInterface());
     return v;
   }();

@@ -320,7 +320,7 @@ TEST_F(TruthFiles, FolderWithoutDatasetFileIsScannedInNameOrder) {
 
 TEST_F(TruthFiles, DatasetErrorsNameFileAndField) {
   const std::string p = path(kDatasetFileName);
-  write(p, R"({"schema_version":1,"pipeline":"stereo","frames":[{"frame":"a.pcd"}]})");
+  write(p, R"({"schema_version":1,"pipeline":"lidar-sonar","frames":[{"frame":"a.pcd"}]})");  // no such pipeline
   EXPECT_THROW(loadDataset(p), IoError);
   write(p, R"({"schema_version":1,"pipeline":"trunks","frames":[{"truth":"a.json"}]})");
   try {

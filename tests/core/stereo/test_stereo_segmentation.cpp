@@ -102,6 +102,10 @@ TEST(StereoBrightPoints, DropsPixelsThreeSigmaAboveTheBoxMean) {
   for (int x = 0; x < 20; ++x) img.at<cv::Vec3b>(0, x) = cv::Vec3b(40, 50, static_cast<uchar>(60 + x));
   img.at<cv::Vec3b>(0, 20) = cv::Vec3b(250, 250, 250);
   const BrightResult r = removeBrightPoints(img, {{0, 21, 0, 1, 8, 1, 0}}, BrightParams{});
+  // A flat box (sigma 0) loses every pixel, as Eq. 4's strict "<" says
+  // (saturated sky is that flat).
+  const cv::Mat flat(1, 10, CV_8UC3, cv::Scalar(255, 255, 255));
+  EXPECT_EQ(cv::countNonZero(removeBrightPoints(flat, {{0, 10, 0, 1, 8, 1, 0}}, BrightParams{}).kept), 0);
   EXPECT_EQ(cv::countNonZero(r.kept), 20);
   EXPECT_EQ(r.removed.at<uchar>(0, 20), 255);
   EXPECT_EQ(r.kept.at<uchar>(0, 20), 0);
@@ -180,7 +184,10 @@ TEST(StereoSegmentation, FindsTheTrunkOfASimpleScene) {
   for (int y = 0; y < 288; ++y)
     for (int x = 0; x < 384; ++x)
       img.at<cv::Vec3b>(y, x) = y < 130 ? cv::Vec3b(235, 190, 140) : cv::Vec3b(static_cast<uchar>(40 + (x * 7 + y * 3) % 20), 130, 70);
-  img(cv::Rect(170, 0, 40, 230)).setTo(cv::Vec3b(45, 55, 65));
+  // Bark with texture: a perfectly flat box has sigma 0 and Eq. 4 drops all of it.
+  for (int y = 0; y < 230; ++y)
+    for (int x = 170; x < 210; ++x)
+      img.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<uchar>(40 + (x * 13 + y * 7) % 11), 55, static_cast<uchar>(60 + (x * 5 + y * 11) % 9));
   const Segmentation s = segmentTrunk(img, SegmentationParams{});
   const cv::Rect trunk(170, 0, 40, 230);
   const int inside = cv::countNonZero(s.mask(trunk));

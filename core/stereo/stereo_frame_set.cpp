@@ -1,0 +1,136 @@
+// The stereo pipeline's frames behind FrameSet: each frame keeps its typed
+// stage cache, its truth images and the annotation the GUI edits.
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "annotation/frame_truth.h"
+#include "framework/atomic_file.h"
+#include "framework/errors.h"
+#include "stereo/disparity_io.h"
+#include "stereo/stereo_eval.h"
+#include "stereo/stereo_interface.h"
+#include "stereo/stereo_pipeline.h"
+
+namespace orchard::stereo {
+namespace {
+
+void writePng(const std::string& path, const cv::Mat& image) {
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png)) throw IoError(path, "cannot encode the image");
+  writeFileAtomically(path, std::string(png.begin(), png.end()));
+}
+
+// A disparity map as colours (JET, 0 = dark blue, none = black).
+cv::Mat disparityPicture(const cv::Mat& d, int range) {
+  cv::Mat scaled;
+  d.convertTo(scaled, CV_8U, 255.0 / std::max(1, range));
+  cv::Mat colour;
+  cv::applyColorMap(scaled, colour, cv::COLORMAP_JET);
+  colour.setTo(cv::Scalar::all(0), d != d);
+  return colour;
+}
+
+class StereoFrameSet : public FrameSet {
+ public:
+  explicit StereoFrameSet(std::vector<std::shared_ptr<const StereoInput>> inputs) : inputs_(std::move(inputs)) {
+    for (const auto& in : inputs_) truths_.push_back(in->truth);
+    frames_.resize(inputs_.size());
+    ran_.assign(inputs_.size(), false);
+  }
+
+  std::size_t size() const override { return inputs_.size(); }
+  std::string name(std::size_t i) const override { return inputs_.at(i)->name; }
+  bool hasTruth(std::size_t i) const override { return truths_.at(i).any(); }
+  void setTruth(std::size_t i, const std::optional<FrameTruth>& truth) override {
+    truths_.at(i) = inputs_[i]->truth;
+    if (truth) applyAnnotation(truths_[i], *truth);
+  }
+
+  nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
+    StereoFrame& f = frame(i);
+    ran_[i] = false;
+    const RepeatedRun timed = repeat > 1 ? stereoPipeline().runRepeated(params, f, repeat, cancel)
+                                         : RepeatedRun{stereoPipeline().run(params, f, cancel), 0, 1};
+    nlohmann::json results = stereoResultsJson(f, timed.report);
+    results["timings_ms"]["total"] = repeat > 1 ? timed.medianTotalMs : timed.report.totalMs();
+    results["repeat"] = timed.repeat;
+    ran_[i] = true;
+    return results;
+  }
+
+  std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const override {
+    if (!ran_.at(i) || !truths_[i].any()) return std::nullopt;
+    StereoEvalOptions o;
+    o.delta = matchRadius;  // the pipeline's "match radius" is Eq. 12's delta, px
+    return Evaluation(evaluateStereo(*frames_[i], truths_[i], o));
+  }
+
+  void dumpImages(std::size_t i, const std::string& dir) const override {
+    if (!ran_.at(i)) return;
+    std::filesystem::create_directories(dir);
+    const StereoFrame& f = *frames_[i];
+    const std::string stem = (std::filesystem::path(dir) / std::filesystem::path(name(i)).stem()).string();
+    for (int side = 0; side < 2; ++side) {
+      const std::string s = side == 0 ? "_left" : "_right";
+      writePng(stem + s + "_mask.png", f.seg[side].mask);
+      writePng(stem + s + "_segmented.png", segmentedImage(side == 0 ? f.input->left : f.input->right, f.seg[side].mask));
+      if (!f.disparity[side].empty()) writePng(stem + s + "_disparity.png", disparityPicture(f.disparity[side], f.numDisparities));
+    }
+  }
+
+  void writeOutput(std::size_t i, const std::string& key, const std::string& path) const override {
+    if (!ran_.at(i)) throw IoError(path, "not written: " + name(i) + " did not run");
+    const StereoFrame& f = *frames_[i];
+    if (key == "mask-out") return writePng(path, f.seg[0].mask);  // the first image's final mask, 255 = trunk
+    if (key == "disparity-out") return writeDisparity(f.disparity[0], path);
+    FrameSet::writeOutput(i, key, path);
+  }
+
+  void release(std::size_t i) override {
+    frames_.at(i).reset();
+    ran_[i] = false;
+  }
+
+  std::unique_ptr<FrameSet> clone() const override {
+    auto copy = std::make_unique<StereoFrameSet>(inputs_);
+    copy->truths_ = truths_;
+    return copy;
+  }
+
+ private:
+  StereoFrame& frame(std::size_t i) {
+    if (!frames_.at(i)) {
+      frames_[i] = std::make_unique<StereoFrame>();
+      frames_[i]->setInput(inputs_[i]);
+    }
+    return *frames_[i];
+  }
+  std::vector<std::shared_ptr<const StereoInput>> inputs_;
+  std::vector<StereoTruthImages> truths_;
+  std::vector<std::unique_ptr<StereoFrame>> frames_;
+  std::vector<bool> ran_;
+};
+
+}  // namespace
+
+void applyAnnotation(StereoTruthImages& truth, const FrameTruth& annotation) {
+  const StereoMaskTruth& a = annotation.stereo;
+  const cv::Mat masks[2] = {a.left, a.right};
+  const std::optional<double> disparities[2] = {a.leftDisparity, a.rightDisparity};
+  for (int side = 0; side < 2; ++side) {
+    if (!masks[side].empty()) truth.mask[side] = masks[side] > 127;
+    // A typed disparity is the ISCC kind of truth: one value on the trunk.
+    if (disparities[side] && !truth.mask[side].empty()) {
+      truth.disparity[side] = cv::Mat(truth.mask[side].size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+      truth.disparity[side].setTo(cv::Scalar(*disparities[side]), truth.mask[side]);
+      truth.denseDisparity = false;
+    }
+  }
+}
+
+std::unique_ptr<FrameSet> stereoFrameSet(std::vector<std::shared_ptr<const StereoInput>> inputs) {
+  return std::make_unique<StereoFrameSet>(std::move(inputs));
+}
+
+}  // namespace orchard::stereo
