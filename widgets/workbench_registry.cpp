@@ -2,6 +2,7 @@
 // interface). A new pipeline adds its
 // workbench here; the window itself does not change.
 #include "apples/apple_workbench.h"
+#include "stereo/stereo_workbench.h"
 #include "trunks/trunk_workbench.h"
 #include "common/workbench.h"
 
@@ -10,6 +11,7 @@ namespace orchard::gui {
 std::vector<std::unique_ptr<PipelineWorkbench>> makeWorkbenches() {
   std::vector<std::unique_ptr<PipelineWorkbench>> out;
   out.push_back(std::make_unique<TrunkWorkbench>());
+  out.push_back(std::make_unique<StereoWorkbench>());
   out.push_back(std::make_unique<AppleWorkbench>());
   return out;
 }

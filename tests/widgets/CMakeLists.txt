@@ -73,6 +73,17 @@ if(TARGET orchardlab)
       "rm -f '${_shot}' && ${XVFB_RUN} -a -s '-screen 0 1920x1200x24' '$<TARGET_FILE:orchardlab>' --screenshot '${_shot}' && '$<TARGET_FILE:orchard_check_screenshot>' '${_shot}'")
     set_tests_properties(app_screenshot PROPERTIES LABELS "widgets" TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
   endif()
+  # A user's sequence on a stereo pair: the file switches the window to the
+  # stereo workbench, which segments and matches it; the pixels must show the
+  # truth outline and the segmented trunk (checked on the saved window).
+  add_executable(orchard_check_stereo_screenshot ${PROJECT_SOURCE_DIR}/tests/app/check_stereo_screenshot.cpp)
+  target_link_libraries(orchard_check_stereo_screenshot PRIVATE ${OpenCV_LIBS})
+  set(_pair "${CMAKE_CURRENT_BINARY_DIR}/stereo_pair")
+  if(XVFB_RUN)
+    add_test(NAME app_screenshot_stereo COMMAND sh -c
+      "rm -rf '${_pair}' && '$<TARGET_FILE:orchardlab-cli>' synth stereo --seed 4 --out '${_pair}' && ${XVFB_RUN} -a -s '-screen 0 1920x1200x24' '$<TARGET_FILE:orchardlab>' --screenshot '${_shot}.stereo.png' '${_pair}/stereo_s4_ref.png' && '$<TARGET_FILE:orchard_check_stereo_screenshot>' '${_shot}.stereo.png'")
+    set_tests_properties(app_screenshot_stereo PROPERTIES LABELS "widgets" TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+  endif()
   # Offscreen (no OpenGL): the app still runs the pipeline and saves the window.
   add_test(NAME app_screenshot_offscreen COMMAND sh -c
     "rm -f '${_shot}.offscreen.png' && '$<TARGET_FILE:orchardlab>' --screenshot '${_shot}.offscreen.png' && '$<TARGET_FILE:orchard_check_screenshot>' '${_shot}.offscreen.png' 100")

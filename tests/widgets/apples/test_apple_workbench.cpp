@@ -60,17 +60,17 @@ void press(QMenu& menu, const QKeySequence& key) {
 
 }  // namespace
 
-TEST(AppleWorkbench, RegistryListsTheTrunkAndTheApplePipelines) {
+TEST(AppleWorkbench, RegistryListsTheTrunkStereoAndApplePipelines) {
   ensureApp();
   const auto all = makeWorkbenches();
-  ASSERT_EQ(all.size(), 2u);
+  ASSERT_EQ(all.size(), 3u);
   EXPECT_EQ(all[0]->name(), "trunks");
-  EXPECT_EQ(all[1]->name(), "apples");
-  EXPECT_NE(all[1]->mainView(), nullptr);
-  EXPECT_NE(all[1]->detailView(), nullptr);
+  EXPECT_EQ(all[2]->name(), "apples");
+  EXPECT_NE(all[2]->mainView(), nullptr);
+  EXPECT_NE(all[2]->detailView(), nullptr);
   std::size_t specs = 0;
-  for (const auto& g : all[1]->paramGroups()) specs += g.specs.size();
-  EXPECT_EQ(specs, all[1]->model()->params().specs().size());
+  for (const auto& g : all[2]->paramGroups()) specs += g.specs.size();
+  EXPECT_EQ(specs, all[2]->model()->params().specs().size());
 }
 
 TEST(AppleWorkbench, RunsOnItsDemoTreeAndDrawsWhatTheCoreFound) {
