@@ -19,3 +19,11 @@ target_link_libraries(orchard_bench_apples PRIVATE orchard_core benchmark::bench
 target_include_directories(orchard_bench_apples PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_include_directories(orchard_bench_apples SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(orchard_bench_apples PRIVATE ORCHARD_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# The stereo pipeline (ISCC 2019): segmentation of one 384x288 image, the
+# matchers on an ISCC pair's segment and on a full Middlebury pair, against
+# OpenCV's StereoSGBM written as a user would (library defaults, the spec's
+# P1/P2), in the same run. Real data skipped when ../shared/data is missing.
+add_executable(orchard_bench_stereo bench_stereo.cpp)
+target_link_libraries(orchard_bench_stereo PRIVATE orchard_core benchmark::benchmark orchard_warnings)
+target_compile_definitions(orchard_bench_stereo PRIVATE ORCHARD_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -62,10 +62,10 @@ cv::Mat grey(const cv::Mat& bgr) {
 
 // ---- census-bm -----------------------------------------------------------
 
-const std::string kBmBlock = "census_bm_block";
-const std::string kBmWindow = "census_bm_window";
-const std::string kBmKernel = "census_bm_kernel";
-const std::string kBmSpeckle = "census_bm_speckle_window";
+constexpr const char* kBmBlock = "census_bm_block";
+constexpr const char* kBmWindow = "census_bm_window";
+constexpr const char* kBmKernel = "census_bm_kernel";
+constexpr const char* kBmSpeckle = "census_bm_speckle_window";
 
 cv::Mat matchCensusBm(const MatchInput& in, const ParamSet& p) {
   const int block = oddWindow(p, kBmBlock), window = oddWindow(p, kBmWindow);
@@ -107,14 +107,14 @@ ParamSpecList censusBmSpecs() {
 
 // ---- census-sgbm ---------------------------------------------------------
 
-const std::string kSgBlock = "census_sgbm_block";
-const std::string kSgKernel = "census_sgbm_kernel";
+constexpr const char* kSgBlock = "census_sgbm_block";
+constexpr const char* kSgKernel = "census_sgbm_kernel";
 const std::string kSgP1 = "census_sgbm_p1";
 const std::string kSgP2 = "census_sgbm_p2";
-const std::string kSgUniqueness = "census_sgbm_uniqueness";
+constexpr const char* kSgUniqueness = "census_sgbm_uniqueness";
 const std::string kSgDisp12 = "census_sgbm_disp12_max_diff";
-const std::string kSgSpeckleWindow = "census_sgbm_speckle_window";
-const std::string kSgSpeckleRange = "census_sgbm_speckle_range";
+constexpr const char* kSgSpeckleWindow = "census_sgbm_speckle_window";
+constexpr const char* kSgSpeckleRange = "census_sgbm_speckle_range";
 
 cv::Mat matchCensusSgbm(const MatchInput& in, const ParamSet& p) {
   const int block = oddWindow(p, kSgBlock);

@@ -16,7 +16,7 @@
 namespace orchard::stereo::detail {
 namespace {
 
-const std::string kRound = "centroid_round";
+constexpr const char* kRound = "centroid_round";
 
 // The centroid of the mask's largest 8-connected region: stray pieces (a
 // grass tuft above the border row, a far tree) would pull the centroid of the

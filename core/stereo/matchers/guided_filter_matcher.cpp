@@ -29,17 +29,17 @@
 namespace orchard::stereo::detail {
 namespace {
 
-const std::string kRadius = "gf_radius";
-const std::string kEps = "gf_eps";
-const std::string kAlpha = "gf_alpha";
-const std::string kTauColour = "gf_tau_colour";
-const std::string kTauGradient = "gf_tau_gradient";
-const std::string kLrCheck = "gf_lr_check";
-const std::string kFill = "gf_fill";
-const std::string kMedianRadius = "gf_median_radius";
-const std::string kMedianSigma = "gf_median_sigma";
-const std::string kMedianSpace = "gf_median_sigma_space";
-const std::string kMedianWeights = "gf_median_weights";
+constexpr const char* kRadius = "gf_radius";
+constexpr const char* kEps = "gf_eps";
+constexpr const char* kAlpha = "gf_alpha";
+constexpr const char* kTauColour = "gf_tau_colour";
+constexpr const char* kTauGradient = "gf_tau_gradient";
+constexpr const char* kLrCheck = "gf_lr_check";
+constexpr const char* kFill = "gf_fill";
+constexpr const char* kMedianRadius = "gf_median_radius";
+constexpr const char* kMedianSigma = "gf_median_sigma";
+constexpr const char* kMedianSpace = "gf_median_sigma_space";
+constexpr const char* kMedianWeights = "gf_median_weights";
 
 ParamSpecList specs() {
   ParamSpec radius = ParamSpec::integer(kRadius, "r - guided filter radius", 9, 1, 50, "px",

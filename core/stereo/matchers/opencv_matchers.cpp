@@ -27,12 +27,12 @@ ParamSpec oddBlock(const std::string& key, long long def, long long min, const s
 
 // ---- bm ------------------------------------------------------------------
 
-const std::string kBmBlock = "bm_block";
-const std::string kBmPrefilterCap = "bm_prefilter_cap";
-const std::string kBmTexture = "bm_texture_threshold";
-const std::string kBmUniqueness = "bm_uniqueness";
-const std::string kBmSpeckleWindow = "bm_speckle_window";
-const std::string kBmSpeckleRange = "bm_speckle_range";
+constexpr const char* kBmBlock = "bm_block";
+constexpr const char* kBmPrefilterCap = "bm_prefilter_cap";
+constexpr const char* kBmTexture = "bm_texture_threshold";
+constexpr const char* kBmUniqueness = "bm_uniqueness";
+constexpr const char* kBmSpeckleWindow = "bm_speckle_window";
+constexpr const char* kBmSpeckleRange = "bm_speckle_range";
 
 cv::Mat matchBm(const MatchInput& in, const ParamSet& p) {
   const int block = oddWindow(p, kBmBlock);

@@ -27,9 +27,9 @@
 namespace orchard::stereo::detail {
 namespace {
 
-const std::string kWindow = "lo_window";
-const std::string kOcclusion = "lo_occlusion";
-const std::string kFill = "lo_fill";
+constexpr const char* kWindow = "lo_window";
+constexpr const char* kOcclusion = "lo_occlusion";
+constexpr const char* kFill = "lo_fill";
 
 enum Move : uchar { kMatch = 0, kLeftOccluded = 1, kRightOccluded = 2 };
 

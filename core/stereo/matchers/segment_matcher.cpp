@@ -33,14 +33,14 @@
 namespace orchard::stereo::detail {
 namespace {
 
-const std::string kWindow = "sb_window";
-const std::string kOutside = "sb_outside_weight";
-const std::string kTruncation = "sb_truncation";
-const std::string kSegmentation = "sb_segmentation";
-const std::string kSpatial = "sb_meanshift_spatial";
-const std::string kColour = "sb_meanshift_colour";
-const std::string kGraphK = "sb_graph_k";
-const std::string kLrCheck = "sb_lr_check";
+constexpr const char* kWindow = "sb_window";
+constexpr const char* kOutside = "sb_outside_weight";
+constexpr const char* kTruncation = "sb_truncation";
+constexpr const char* kSegmentation = "sb_segmentation";
+constexpr const char* kSpatial = "sb_meanshift_spatial";
+constexpr const char* kColour = "sb_meanshift_colour";
+constexpr const char* kGraphK = "sb_graph_k";
+constexpr const char* kLrCheck = "sb_lr_check";
 const int kMinRegion = 20;  // px, EDISON's usual minimum region (also graph segmentation's min size)
 
 ParamSpecList specs() {
