@@ -80,6 +80,11 @@ void StereoImageView::setShowSegmented(bool on) {
   compose();
 }
 
+void StereoImageView::setShowRaw(bool on) {
+  raw_ = on;
+  compose();
+}
+
 void StereoImageView::setEpipolarRow(double row) {
   epipolarRow_ = row;
   update();
@@ -105,7 +110,13 @@ void StereoImageView::compose() {
   base_ = QImage();
   composed_ = QImage();
   if (snapshot_ && snapshot_->input) {
-    const cv::Mat& img = side_ == 0 ? snapshot_->input->left : snapshot_->input->right;
+    const orchard::stereo::StereoInput& in = *snapshot_->input;
+    if (raw_ && !(side_ == 0 ? in.leftRaw : in.rightRaw).empty()) {
+      composed_ = base_ = toQImage(side_ == 0 ? in.leftRaw : in.rightRaw);
+      update();
+      return;
+    }
+    const cv::Mat& img = side_ == 0 ? in.left : in.right;
     const orchard::stereo::Segmentation& seg = snapshot_->seg[side_];
     base_ = toQImage(segmented_ && !seg.mask.empty() ? orchard::stereo::segmentedImage(img, seg.mask) : img);
     composed_ = base_.copy();
@@ -151,7 +162,7 @@ void StereoImageView::paintEvent(QPaintEvent*) {
   const auto box = [&](int x0, int y0, int x1, int y1) {
     return QRectF(r.left() + x0 * sx, r.top() + y0 * sy, (x1 - x0) * sx, (y1 - y0) * sy);
   };
-  if (snapshot_) {
+  if (snapshot_ && !raw_) {
     const orchard::stereo::Segmentation& seg = snapshot_->seg[side_];
     if (layers_[Slices]) {
       p.setPen(QPen(QColor(255, 255, 255, 70), 1));

@@ -36,6 +36,10 @@ class StereoImageView : public QWidget {
   void setLayerVisible(Layer layer, bool visible);
   bool layerVisible(Layer layer) const { return layers_[static_cast<std::size_t>(layer)]; }
   void setShowSegmented(bool on);  // I_s instead of the image
+  // The image as read, before rectification (a pair with a calibration):
+  // the stages' layers are in rectified pixels, so they are not drawn then.
+  void setShowRaw(bool on);
+  bool showRaw() const { return raw_; }
   void setEpipolarRow(double row);  // image row; NaN hides it
   void setTool(Tool tool);
   Tool tool() const { return tool_; }
@@ -76,6 +80,7 @@ class StereoImageView : public QWidget {
   QImage base_, composed_;
   std::array<bool, LayerCount> layers_;
   bool segmented_ = false;
+  bool raw_ = false;
   double epipolarRow_ = std::numeric_limits<double>::quiet_NaN();
   Tool tool_ = Tool::Inspect;
   int brushRadius_ = 6;

@@ -192,6 +192,11 @@ void StereoWorkbench::populateViewMenu(QMenu* view) {
   connect(seg, &QAction::toggled, this, [this](bool on) {
     for (StereoImageView* v : images_) v->setShowSegmented(on);
   });
+  QAction* raw = view->addAction(tr("Show the images as &read (before rectification)"));
+  raw->setCheckable(true);
+  connect(raw, &QAction::toggled, this, [this](bool on) {
+    for (StereoImageView* v : images_) v->setShowRaw(on);
+  });
   QAction* blink = view->addAction(tr("&Blink left and right"), QKeySequence(Qt::Key_K));
   blink->setCheckable(true);
   connect(blink, &QAction::toggled, this, &StereoWorkbench::setBlink);

@@ -278,3 +278,31 @@ TEST(StereoWorkbench, TrunkDisparityFromTheMasksAndViewStateRoundTrip) {
   EXPECT_EQ(other.imageView(1)->tool(), StereoImageView::Tool::Eraser);
   other.restoreViewState({{"layers", "nonsense"}, {"tool", 99}});  // ignored or clamped, no crash
 }
+
+// A pair with a calibration is shown rectified; View > "as read" shows the
+// images before rectification (without the layers, which are in rectified
+// pixels).
+TEST(StereoWorkbench, ShowsTheRectifiedAndTheRawImages) {
+  ensureApp();
+  StereoWorkbench wb;
+  LoadedFrame f = wb.demoFrame();
+  auto in = std::make_shared<orchard::stereo::StereoInput>(
+      *std::any_cast<std::shared_ptr<const orchard::stereo::StereoInput>>(f.input));
+  cv::Mat flipped;
+  cv::flip(in->left, flipped, 0);  // "as read" differs from what is matched (a new buffer: left shares leftRaw's)
+  in->leftRaw = flipped;
+  in->rectified = true;
+  f.input = std::shared_ptr<const orchard::stereo::StereoInput>(in);
+  QSignalSpy done(&wb.runner(), &StereoRunner::finished);
+  wb.setFrame(f);
+  ASSERT_TRUE(done.wait(60000));
+  StereoImageView& v = *wb.imageView(0);
+  for (int l = 0; l < StereoImageView::LayerCount; ++l) v.setLayerVisible(static_cast<StereoImageView::Layer>(l), false);
+  const QImage rectified = v.composed();
+  v.setShowRaw(true);
+  const QImage raw = v.composed();
+  EXPECT_EQ(raw.pixel(10, 5), toQImage(in->leftRaw).pixel(10, 5));
+  EXPECT_NE(raw, rectified);
+  v.setShowRaw(false);
+  EXPECT_EQ(v.composed(), rectified);
+}
