@@ -59,11 +59,9 @@ class AppleFrameSet : public FrameSet {
   nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
     AppleFrame& f = frame(i);
     ran_[i] = false;
-    const RepeatedRun timed = repeat > 1 ? applePipeline().runRepeated(params, f, repeat, cancel)
-                                         : RepeatedRun{applePipeline().run(params, f, cancel), 0, 1};
+    const RepeatedRun timed = applePipeline().runTimed(params, f, repeat, cancel);
     nlohmann::json results = appleResultsJson(f, timed.report);
-    results["timings_ms"]["total"] = repeat > 1 ? timed.medianTotalMs : timed.report.totalMs();
-    results["repeat"] = timed.repeat;
+    addRepeatJson(timed, results);
     ran_[i] = true;
     return results;
   }

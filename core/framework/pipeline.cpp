@@ -26,6 +26,11 @@ std::uint64_t hashCombine(std::uint64_t seed, std::uint64_t value) {
   return x ^ (x >> 31);
 }
 
+void addRepeatJson(const RepeatedRun& run, nlohmann::json& results) {
+  results["timings_ms"]["total"] = run.medianTotalMs;
+  results["repeat"] = run.repeat;
+}
+
 void addRunReportJson(const RunReport& report, nlohmann::json& results) {
   nlohmann::json stages = nlohmann::json::array();
   nlohmann::json timings = nlohmann::json::object();

@@ -95,6 +95,9 @@ struct RepeatedRun {
   double medianTotalMs = 0;
   int repeat = 1;
 };
+// Sets results' "timings_ms"."total" (the median of the runs' totals, or the
+// one run's) and "repeat".
+void addRepeatJson(const RepeatedRun& run, nlohmann::json& results);
 
 template <class Frame>
 class Pipeline {
@@ -131,6 +134,16 @@ class Pipeline {
       out.report.stages[s].ms = medianOf(ms);
     }
     out.medianTotalMs = medianOf(totals);
+    return out;
+  }
+
+  // A frame's run for a batch: once with the cache (repeat <= 1), or
+  // `repeat` whole runs from scratch for timings (runRepeated).
+  RepeatedRun runTimed(const ParamSet& params, Frame& frame, int repeat, const CancelToken& cancel = {}) const {
+    if (repeat > 1) return runRepeated(params, frame, repeat, cancel);
+    RepeatedRun out;
+    out.report = run(params, frame, cancel);
+    out.medianTotalMs = out.report.totalMs();
     return out;
   }
 

@@ -50,11 +50,9 @@ class StereoFrameSet : public FrameSet {
   nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
     StereoFrame& f = frame(i);
     ran_[i] = false;
-    const RepeatedRun timed = repeat > 1 ? stereoPipeline().runRepeated(params, f, repeat, cancel)
-                                         : RepeatedRun{stereoPipeline().run(params, f, cancel), 0, 1};
+    const RepeatedRun timed = stereoPipeline().runTimed(params, f, repeat, cancel);
     nlohmann::json results = stereoResultsJson(f, timed.report);
-    results["timings_ms"]["total"] = repeat > 1 ? timed.medianTotalMs : timed.report.totalMs();
-    results["repeat"] = timed.repeat;
+    addRepeatJson(timed, results);
     ran_[i] = true;
     return results;
   }

@@ -61,11 +61,9 @@ class TrunkFrameSet : public FrameSet {
   nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
     TrunkFrame& f = frame(i);
     ran_[i] = false;
-    const RepeatedRun timed = repeat > 1 ? trunkPipeline().runRepeated(params, f, repeat, cancel)
-                                         : RepeatedRun{trunkPipeline().run(params, f, cancel), 0, 1};
+    const RepeatedRun timed = trunkPipeline().runTimed(params, f, repeat, cancel);
     nlohmann::json results = trunkResultsJson(f, timed.report);
-    results["timings_ms"]["total"] = repeat > 1 ? timed.medianTotalMs : timed.report.totalMs();
-    results["repeat"] = timed.repeat;
+    addRepeatJson(timed, results);
     ran_[i] = true;
     lastParams_ = params;
     return results;
