@@ -17,10 +17,13 @@ option(ORCHARD_BUILD_GUI "Build the Qt6 widgets and the GUI" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(OrchardCompiler)
+include(OrchardSanitizers)
 include(OrchardDependencies)
 include(OrchardVersion)
 
 add_subdirectory(core)
+# Coverage for the fuzzer inside the readers (cmake/OrchardSanitizers.cmake).
+orchard_fuzz_instrument(orchard_core)
 if(ORCHARD_BUILD_GUI)
   add_subdirectory(widgets)
 endif()
