@@ -44,6 +44,11 @@ if(ORCHARD_BUILD_GUI)
   add_subdirectory(widgets)
 endif()
 
+# libFuzzer targets (label: fuzz), only in a clang build with ORCHARD_FUZZ=ON.
+if(ORCHARD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 if(ORCHARD_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,0 +1,38 @@
+# libFuzzer targets for every reader of user files (ORCHARD_FUZZ=ON, clang).
+# One binary per format, so corpora stay separate: fuzz_<target> with its seed
+# corpus in corpus/<target>/ and minimized crashes in regressions/<target>/.
+# Each binary sets its own default -max_len (ORCHARD_FUZZ_MAX_LEN in its
+# source). ctest runs, per target (label "fuzz"):
+#   fuzz_<target>_regressions  every file of regressions/<target>/ once
+#   fuzz_<target>_smoke        $ORCHARD_FUZZ_SECONDS (default 30) s of fuzzing
+#                              on a scratch copy of the corpus; fails on any crash
+set(ORCHARD_FUZZ_TARGETS
+  cloud_pcd cloud_ply cloud_text cloud_las
+  rgbd_frame intrinsics_json intrinsics_yaml intrinsics_xml
+  stereo_calib_yaml stereo_calib_txt
+  frame_truth dataset session preset convex_objects)
+
+add_library(orchard_fuzz_common OBJECT fuzz_common.cpp)
+target_link_libraries(orchard_fuzz_common PUBLIC orchard_core)
+
+foreach(_t IN LISTS ORCHARD_FUZZ_TARGETS)
+  add_executable(fuzz_${_t} fuzz_${_t}.cpp)
+  target_link_libraries(fuzz_${_t} PRIVATE orchard_fuzz_common orchard_core orchard_warnings)
+  target_compile_options(fuzz_${_t} PRIVATE -fsanitize=fuzzer-no-link)
+  target_link_options(fuzz_${_t} PRIVATE -fsanitize=fuzzer)
+  add_test(NAME fuzz_${_t}_regressions
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_run.sh regressions $<TARGET_FILE:fuzz_${_t}>
+            ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${_t})
+  add_test(NAME fuzz_${_t}_smoke
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_run.sh smoke $<TARGET_FILE:fuzz_${_t}>
+            ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${_t} ${CMAKE_CURRENT_BINARY_DIR}/runs/${_t})
+  set_tests_properties(fuzz_${_t}_regressions fuzz_${_t}_smoke PROPERTIES LABELS "fuzz")
+  set_tests_properties(fuzz_${_t}_smoke PROPERTIES TIMEOUT 300
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+  set_tests_properties(fuzz_${_t}_regressions PROPERTIES TIMEOUT 120
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endforeach()
+
+# Writes the seed corpora (see make_seeds.cpp); not run by the tests.
+add_executable(orchard_fuzz_seeds make_seeds.cpp)
+target_link_libraries(orchard_fuzz_seeds PRIVATE orchard_core orchard_warnings)
