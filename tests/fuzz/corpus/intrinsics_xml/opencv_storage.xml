@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<opencv_storage>
+<camera_matrix type_id="opencv-matrix">
+  <rows>3</rows>
+  <cols>3</cols>
+  <dt>d</dt>
+  <data>
+    600. 0. 320. 0. 601. 240. 0. 0. 1.</data></camera_matrix>
+<image_width>640</image_width>
+<image_height>480</image_height>
+</opencv_storage>

@@ -1,0 +1,13 @@
+%YAML:1.0
+---
+units: mm
+P1: !!opencv-matrix
+   rows: 3
+   cols: 4
+   dt: d
+   data: [ 700., 0., 320., 0., 0., 700., 240., 0., 0., 0., 1., 0. ]
+P2: !!opencv-matrix
+   rows: 3
+   cols: 4
+   dt: d
+   data: [ 700., 0., 320., -84., 0., 700., 240., 0., 0., 0., 1., 0. ]
