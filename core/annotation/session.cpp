@@ -1,6 +1,8 @@
 #include "annotation/session.h"
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
@@ -40,8 +42,10 @@ Session loadSession(const std::string& path) {
     s.frames.push_back(resolve(base, (*frames)[i].get<std::string>()));
   }
   const double current = root.has("current") ? root.number("current") : 0;
+  // Range before the cast: a double outside int's range cast to int is undefined
+  // behaviour, and "current": 1e300 with no frames passed the bound above.
   if (current < 0 || (current >= static_cast<double>(s.frames.size()) && !s.frames.empty()) ||
-      current != static_cast<int>(current))
+      current > static_cast<double>(std::numeric_limits<int>::max()) || current != std::floor(current))
     root.fail("current", "expected a frame index below " + std::to_string(s.frames.size()));
   s.current = static_cast<int>(current);
   s.params = root.object("params", false).raw();
