@@ -12,11 +12,14 @@ set(ORCHARD_FUZZ_TARGETS
   stereo_calib_yaml stereo_calib_txt
   frame_truth dataset session preset convex_objects)
 
+# Every fuzz binary: `cmake --build . --target orchard_fuzz_targets`.
+add_custom_target(orchard_fuzz_targets)
 add_library(orchard_fuzz_common OBJECT fuzz_common.cpp)
 target_link_libraries(orchard_fuzz_common PUBLIC orchard_core)
 
 foreach(_t IN LISTS ORCHARD_FUZZ_TARGETS)
   add_executable(fuzz_${_t} fuzz_${_t}.cpp)
+  add_dependencies(orchard_fuzz_targets fuzz_${_t})
   target_link_libraries(fuzz_${_t} PRIVATE orchard_fuzz_common orchard_core orchard_warnings)
   target_compile_options(fuzz_${_t} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_${_t} PRIVATE -fsanitize=fuzzer)
