@@ -11,6 +11,7 @@
 
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
+#include "framework/image_file.h"
 
 namespace orchard::apples {
 namespace {
@@ -137,7 +138,7 @@ AppleTruthList loadGrapTruth(const GrapTruthFiles& files, const RgbdFrame* frame
   for (const auto& m : files.measures) readMeasures(m, measures);
   cv::Mat mask;
   if (!files.mask.empty() && frame) {
-    mask = cv::imread(files.mask, cv::IMREAD_GRAYSCALE);
+    mask = readImageFile(files.mask, cv::IMREAD_GRAYSCALE);
     if (mask.empty()) throw IoError(files.mask, "cannot decode mask image");
     if (mask.size() != frame->depth.size()) throw IoError(files.mask, "mask size differs from the frame's");
   }

@@ -6,7 +6,7 @@
 
 #include "convex/convex_eval.h"
 #include "convex/convex_pipeline.h"
-#include "framework/png_file.h"
+#include "framework/image_file.h"
 #include "framework/errors.h"
 
 namespace orchard::convex {

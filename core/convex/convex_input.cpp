@@ -12,7 +12,9 @@
 
 #include "apples/grap_truth.h"
 #include "convex/fruit_scenes.h"
+#include "framework/atomic_file.h"
 #include "framework/errors.h"
+#include "framework/image_file.h"
 #include "framework/json_fields.h"
 #include "io/cloud_io.h"
 #include "rgbd/rgbd_io.h"
@@ -63,7 +65,7 @@ ConvexFiles depthCompanions(const std::string& depthPath) {
 cv::Mat depthMetres(const std::string& path, double unit) {
   cv::Mat raw;
   try {
-    raw = cv::imread(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+    raw = readImageFile(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
   } catch (const cv::Exception&) {
     raw.release();
   }
@@ -83,7 +85,7 @@ ObjectLabels grapLabels(const std::string& colorPath, const cv::Size& size, std:
   const apples::GrapTruthFiles files = apples::findGrapTruthFiles(colorPath);
   if (!files.complete() || files.mask.empty()) return {};
   const AppleTruthList truth = apples::loadGrapTruth(files, nullptr);
-  const cv::Mat mask = cv::imread(files.mask, cv::IMREAD_GRAYSCALE);
+  const cv::Mat mask = readImageFile(files.mask, cv::IMREAD_GRAYSCALE);
   if (mask.empty()) throw IoError(files.mask, "cannot read the fruit mask");
   if (mask.size() != size) throw IoError(files.mask, "the fruit mask is not the depth image's size");
   if (filesRead) filesRead->insert(filesRead->end(), {files.annotations, files.labelmap, files.mask});
@@ -119,7 +121,7 @@ bool isDepthImageName(const std::string& path) {
 }
 
 ObjectLabels loadObjectLabels(const std::string& labelsPath, const cv::Size& expected) {
-  const cv::Mat raw = cv::imread(labelsPath, cv::IMREAD_UNCHANGED);
+  const cv::Mat raw = readImageFile(labelsPath, cv::IMREAD_UNCHANGED);
   if (raw.empty()) throw IoError(labelsPath, "cannot read the label image");
   if (raw.channels() != 1) throw IoError(labelsPath, "a label image has one channel (object id per pixel)");
   if (raw.size() != expected)
@@ -129,12 +131,11 @@ ObjectLabels loadObjectLabels(const std::string& labelsPath, const cv::Size& exp
   ObjectLabels labels;
   raw.convertTo(labels.ids, CV_32S);
   const std::string objectsPath = objectsPathFor(labelsPath);
-  std::ifstream in(objectsPath);
-  if (!in) throw IoError(objectsPath, "missing: the label image's objects (id, kind, shape)");
-  std::ostringstream text;
-  text << in.rdbuf();
+  if (!std::filesystem::exists(objectsPath))
+    throw IoError(objectsPath, "missing: the label image's objects (id, kind, shape)");
+  const std::string text = readFile(objectsPath);
   try {
-    const nlohmann::json objects = parseJsonStrict(text.str(), objectsPath);
+    const nlohmann::json objects = parseJsonStrict(text, objectsPath);
     if (!objects.is_array()) throw IoError(objectsPath, "expected an array of objects");
     for (const auto& o : objects) {
       const int id = o.at("id").get<int>();
@@ -177,7 +178,7 @@ ConvexInput loadConvexInput(const std::string& frame, const std::string& intrins
       }
     }
   } else {
-    cv::Mat probe = cv::imread(frame, cv::IMREAD_UNCHANGED);
+    cv::Mat probe = readImageFile(frame, cv::IMREAD_UNCHANGED);
     if (probe.empty()) throw IoError(frame, "cannot read the image");
     std::string colorPath;
     if (probe.channels() == 1 && (probe.depth() != CV_8U || isDepthImageName(frame))) {

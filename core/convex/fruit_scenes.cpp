@@ -13,7 +13,7 @@
 #include <set>
 
 #include "framework/atomic_file.h"
-#include "framework/png_file.h"
+#include "framework/image_file.h"
 #include "framework/errors.h"
 #include "framework/rng.h"
 

@@ -254,11 +254,7 @@ void ParamSet::applyJson(const nlohmann::json& preset, const std::string& origin
 }
 
 void ParamSet::loadPreset(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path, "cannot open preset");
-  std::ostringstream text;
-  text << in.rdbuf();
-  applyJson(parseJsonStrict(text.str(), path), path);
+  applyJson(parseJsonStrict(readFile(path), path), path);
 }
 
 void ParamSet::savePreset(const std::string& path, const std::string& pipeline) const {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/errors.h"
+#include "framework/input_limits.h"
 
 namespace orchard {
 
@@ -22,6 +23,7 @@ std::string utcTimestamp() {
 }
 
 std::string fileHash(const std::string& path) {
+  requireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path, "cannot open file");
   std::uint64_t h = 0xcbf29ce484222325ull;

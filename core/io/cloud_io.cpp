@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <sstream>
 
 #include "framework/errors.h"
+#include "framework/input_limits.h"
 
 namespace orchard {
 namespace {
@@ -36,17 +38,6 @@ std::string supportedList() {
   std::string s;
   for (const auto& e : supportedCloudExtensions()) s += (s.empty() ? "" : " ") + e;
   return s;
-}
-
-// Fails early with the two messages users understand best ("cannot open
-// file", "is a directory") instead of a format reader's parse error.
-void requireReadableFile(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw IoError(path, std::string("cannot open file: ") + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) throw IoError(path, "cannot open file: it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path, std::string("cannot open file: ") + std::strerror(errno));
 }
 
 // Guards the invariants every consumer relies on, whatever the reader did.
@@ -135,12 +126,122 @@ std::uint64_t checkAsciiBody(std::ifstream& in, const std::string& path, std::ui
   return found;
 }
 
+// True when a non-blank line follows: the header declared fewer points than
+// the body holds (a WIDTH of half the real count), which PCL would read
+// without a word, dropping the rest.
+bool moreLinesFollow(std::ifstream& in) {
+  for (std::string line; std::getline(in, line);)
+    if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+  return false;
+}
+
+// PCL's header loop does not stop at DATA: it goes on reading lines while
+// they are empty, comments or start with a header keyword, and parses those
+// too. Binary data whose first bytes read as "COLUMNS ..." (or "WIDTH",
+// "SIZE", ...) so redefines the fields after the size checks, and PCL then
+// reads past its buffer. Such a file is refused.
+void checkBinaryDoesNotReadAsHeader(std::ifstream& in, const std::string& path, std::uint64_t body,
+                                    std::uint64_t remain) {
+  static const char* kKeywords[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE",   "TYPE",
+                                    "COUNT",   "WIDTH",  "HEIGHT",  "VIEWPOINT", "POINTS", "DATA"};
+  std::string head(static_cast<std::size_t>(std::min<std::uint64_t>(remain, 1 << 16)), '\0');
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(body));
+  if (!in.read(head.data(), static_cast<std::streamsize>(head.size()))) return;  // the size checks report it
+  std::istringstream lines(head);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) continue;
+    std::istringstream words(line);
+    std::string first;
+    words >> first;
+    if (!first.empty() && first[0] == '#') continue;
+    for (const char* k : kKeywords)
+      if (first.rfind(k, 0) == 0)
+        throw IoError(path, "corrupt: the binary point data begins with '" + std::string(k) +
+                                "', which PCL would read as one more header line");
+    return;
+  }
+}
+
+bool zeroPadding(std::ifstream& in, std::uint64_t from, std::uint64_t bytes) {
+  if (bytes > 65536) return false;
+  std::string tail(bytes, '\0');
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(from));
+  if (!in.read(tail.data(), static_cast<std::streamsize>(bytes))) return false;
+  return tail.find_first_not_of('\0') == std::string::npos;
+}
+
+std::string moreDataThanDeclared(std::uint64_t declared, const char* what) {
+  return "the data holds more than the " + std::to_string(declared) + " " + what +
+         " the header declares (a wrong WIDTH/POINTS or element count?); refused rather than read in part";
+}
+
 std::uint64_t plyTypeSize(const std::string& t) {
   if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
   if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
   if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
   if (t == "double" || t == "float64") return 8;
   return 0;
+}
+
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0, record = 0;
+  bool fixed = true;  // no list properties, so the byte size is known
+  std::vector<std::pair<std::string, std::string>> props;  // type, name
+};
+
+// A value no scanner writes: NaN/inf, beyond 10^12 m, or a denormal-small
+// non-zero. Numbers read in the wrong byte order are almost all of this kind.
+template <typename T>
+bool implausible(T v) {
+  return !std::isfinite(v) || std::abs(v) > 1e12 || (v != 0 && std::abs(v) < 1e-20);
+}
+
+template <typename T>
+T decodeAs(const unsigned char* p, bool bigEndian) {
+  unsigned char b[sizeof(T)];
+  for (std::size_t i = 0; i < sizeof(T); ++i) b[i] = p[bigEndian ? sizeof(T) - 1 - i : i];
+  T v;
+  std::memcpy(&v, b, sizeof v);
+  return v;
+}
+
+// Mislabelled byte order is evident from float coordinates: read in the
+// declared order most are implausible, read in the other order almost none
+// are. Only then is the file refused; integer coordinates give no such sign.
+void checkPlyByteOrder(std::ifstream& in, const std::string& path, const std::string& format,
+                       const PlyElement& vertex) {
+  if (format == "ascii") return;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> coords;  // offset, size
+  std::uint64_t offset = 0;
+  for (const auto& [type, name] : vertex.props) {
+    const std::uint64_t size = plyTypeSize(type);
+    const bool real = type == "float" || type == "float32" || type == "double" || type == "float64";
+    if (real && (name == "x" || name == "y" || name == "z")) coords.emplace_back(offset, size);
+    offset += size;
+  }
+  if (coords.size() != 3) return;
+  const bool big = format == "binary_big_endian";
+  const std::uint64_t n = std::min<std::uint64_t>(vertex.count, 256);
+  std::vector<unsigned char> rec(vertex.record);
+  std::uint64_t bad = 0, badSwapped = 0, values = 0;
+  for (std::uint64_t i = 0; i < n && in.read(reinterpret_cast<char*>(rec.data()), static_cast<std::streamsize>(rec.size())); ++i)
+    for (const auto& [at, size] : coords) {
+      ++values;
+      if (size == 4) {
+        bad += implausible(decodeAs<float>(&rec[at], big));
+        badSwapped += implausible(decodeAs<float>(&rec[at], !big));
+      } else {
+        bad += implausible(decodeAs<double>(&rec[at], big));
+        badSwapped += implausible(decodeAs<double>(&rec[at], !big));
+      }
+    }
+  if (values > 0 && bad * 2 >= values && badSwapped * 20 < values)
+    throw IoError(path, std::string("the vertex coordinates read as ") + (big ? "little" : "big") +
+                            "-endian numbers, but the header says " + format +
+                            " (a mislabelled file?); refused rather than read as garbage");
 }
 
 }  // namespace
@@ -227,15 +328,29 @@ std::uint64_t checkPcdFile(const std::string& path) {
   if (points > 0x7FFFFFFFull || expected >= (1ull << 32))
     throw IoError(path, "too large for PCL's PCD reader (" + std::to_string(points) + " points)");
 
+  // After the checks against the file's bytes (whose messages say more):
+  // PCL holds the raw records and our decoded cloud (~20 bytes a point) at once.
+  const auto withinBudget = [&](std::uint64_t end) {
+    checkReaderAllocation(path, expected + points * 20, std::to_string(points) + " points");
+    return end;
+  };
   const std::uint64_t remain = fileSize - std::min(fileSize, body);
   if (encoding == "ascii") {
     const std::uint64_t found = checkAsciiBody(in, path, points, values, lines.size() + 1);
     if (found < points) throw IoError(path, truncated(points, found, "lines of point data"));
-    return fileSize;
+    if (moreLinesFollow(in)) throw IoError(path, moreDataThanDeclared(points, "points"));
+    return withinBudget(fileSize);
   }
+  if (encoding == "binary" || encoding == "binary_compressed") checkBinaryDoesNotReadAsHeader(in, path, body, remain);
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(body));
   if (encoding == "binary") {
     if (remain < expected) throw IoError(path, truncated(expected, remain, "bytes of point data"));
-    return body + expected;
+    // PCL pads its binary files with up to a page of zeros; anything more, or
+    // anything non-zero, is data the header does not account for.
+    if (remain - expected >= record && !zeroPadding(in, body + expected, remain - expected))
+      throw IoError(path, moreDataThanDeclared(points, "points"));
+    return withinBudget(body + expected);
   }
   if (encoding == "binary_compressed") {
     unsigned char h[8];
@@ -252,7 +367,13 @@ std::uint64_t checkPcdFile(const std::string& path) {
     if (uncompressed != expected)
       throw IoError(path, "corrupt: the compressed block expands to " + std::to_string(uncompressed) +
                               " bytes, but POINTS x record size is " + std::to_string(expected));
-    return body + 8 + compressed;
+    // An LZF back-reference of 3 bytes expands to at most 264, so no honest
+    // block grows by more than 88x; PCL would allocate the claim first.
+    if (uncompressed > compressed * 88 + 64)
+      throw IoError(path, "corrupt: " + std::to_string(compressed) + " compressed bytes cannot expand to the " +
+                              std::to_string(uncompressed) + " bytes of " + std::to_string(points) +
+                              " points that the header declares");
+    return withinBudget(body + 8 + compressed);
   }
   throw IoError(path, "unknown PCD DATA encoding '" + encoding + "' (ascii, binary, binary_compressed)");
 }
@@ -273,13 +394,7 @@ void checkPlyFile(const std::string& path) {
   const auto lines = headerLines(in, path, "end_header", "PLY");
   const auto body = static_cast<std::uint64_t>(in.tellg());
 
-  struct Element {
-    std::string name;
-    std::uint64_t count = 0, record = 0;
-    bool fixed = true;  // no list properties, so the byte size is known
-    std::vector<std::pair<std::string, std::string>> props;  // type, name
-  };
-  std::vector<Element> elements;
+  std::vector<PlyElement> elements;
   std::string format;
   std::uint64_t dims[2] = {0, 0};  // obj_info num_cols, num_rows
   bool haveDims[2] = {false, false};
@@ -304,10 +419,10 @@ void checkPlyFile(const std::string& path) {
         throw IoError(path, "PLY range_grid elements (PCL's organized PLY) are not supported; "
                             "save organized clouds as PCD");
       if (t[1] == "vertex" && std::count_if(elements.begin(), elements.end(),
-                                            [](const Element& e) { return e.name == "vertex"; }) > 1)
+                                            [](const PlyElement& e) { return e.name == "vertex"; }) > 1)
         throw IoError(path, "PLY file has two vertex elements");
     } else if (t[0] == "property" && !elements.empty()) {
-      Element& e = elements.back();
+      PlyElement& e = elements.back();
       const bool list = t.size() == 5 && t[1] == "list";
       if (list ? (plyTypeSize(t[2]) == 0 || plyTypeSize(t[3]) == 0) : (t.size() != 3 || plyTypeSize(t[1]) == 0))
         throw bad("invalid PLY property line");
@@ -321,7 +436,7 @@ void checkPlyFile(const std::string& path) {
   }
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
     throw IoError(path, "unknown PLY format '" + format + "'");
-  const auto vertex = std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
+  const auto vertex = std::find_if(elements.begin(), elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
   if (vertex == elements.end() || vertex->count == 0) throw IoError(path, "contains no points (no vertex element)");
   const auto& props = vertex->props;
   const auto named = [&](const std::string& n) {
@@ -351,9 +466,14 @@ void checkPlyFile(const std::string& path) {
   if (format == "ascii") {
     std::uint64_t before = 0;  // lines of the elements stored ahead of the vertices
     for (auto e = elements.begin(); e != vertex; ++e) before += e->count;
-    const std::uint64_t found = checkAsciiBody(in, path, before + vertex->count, 0, 0);
-    if (found < before + vertex->count)
-      throw IoError(path, truncated(vertex->count, found - std::min(found, before), "vertex lines"));
+    // The lines ahead of the vertices are skipped; each vertex line must
+    // hold one number per property (PCL turns "1 x 3" into a silent NaN).
+    if (checkAsciiBody(in, path, before, 0, 0) < before)
+      throw IoError(path, truncated(vertex->count, 0, "vertex lines"));
+    const std::uint64_t found = checkAsciiBody(in, path, vertex->count, vertex->props.size(), lines.size() + 2 + before);
+    if (found < vertex->count) throw IoError(path, truncated(vertex->count, found, "vertex lines"));
+    if (vertex + 1 == elements.end() && moreLinesFollow(in))
+      throw IoError(path, moreDataThanDeclared(vertex->count, "vertices"));
     return;
   }
   std::uint64_t before = 0;  // bytes of the elements stored ahead of the vertices
@@ -365,6 +485,11 @@ void checkPlyFile(const std::string& path) {
   if (vertex->count > avail / record)
     throw IoError(path, truncated(vertex->count > ~0ull / record ? ~0ull : vertex->count * record, avail,
                                   "bytes of vertex data"));
+  if (vertex + 1 == elements.end() && avail - vertex->count * record >= record)
+    throw IoError(path, moreDataThanDeclared(vertex->count, "vertices"));
+  checkReaderAllocation(path, vertex->count * (record + 20), std::to_string(vertex->count) + " vertices");
+  in.seekg(static_cast<std::streamoff>(body + before));
+  checkPlyByteOrder(in, path, format, *vertex);
 }
 
 const std::vector<std::string>& supportedCloudExtensions() {
@@ -388,7 +513,7 @@ PointCloud loadCloud(const std::string& path) {
   const auto& known = supportedCloudExtensions();
   if (std::find(known.begin(), known.end(), ext) == known.end())
     throw IoError(path, "unsupported file type '" + ext + "'; supported: " + supportedList());
-  requireReadableFile(path);
+  requireRegularFile(path);
 
   PointCloud cloud;
   if (ext == ".pcd") {

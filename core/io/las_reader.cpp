@@ -15,6 +15,7 @@
 
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
+#include "framework/input_limits.h"
 #include "io/cloud_io.h"
 
 #ifndef ORCHARD_VERSION
@@ -113,8 +114,9 @@ PointCloud readLas(const std::string& path) {
   // Checked before the version: LAZ files are LAS 1.x too, and the advice to
   // convert is the useful message for them.
   const int formatByte = h[kOffFormat];
-  // LASzip marks compression with bit 7 (and bit 6 in some writers).
-  if (formatByte & 0xC0) throw IoError(path, lazAdvice(formatByte));
+  // LASzip marks compression with bit 7 (and bit 6 in some writers) on one
+  // of the formats 0-10; anything else in that byte is simply invalid.
+  if ((formatByte & 0xC0) && (formatByte & 0x3F) < kFormatCount) throw IoError(path, lazAdvice(formatByte));
   if (major != 1 || minor > 4)
     throw IoError(path, "unsupported LAS version " + std::to_string(major) + "." +
                             std::to_string(minor) + " (supported: 1.0 to 1.4)");
@@ -132,8 +134,8 @@ PointCloud readLas(const std::string& path) {
     throw IoError(path, "invalid offset to point data " + std::to_string(pointOffset) +
                             ": it lies inside the " + std::to_string(headerSize) + "-byte header");
   if (formatByte >= kFormatCount)
-    throw IoError(path, "unknown point data format " + std::to_string(formatByte) +
-                            " (supported: 0 to 10)");
+    throw IoError(path, "invalid point data format " + std::to_string(formatByte) +
+                            " (LAS defines formats 0 to 10)");
   const FormatLayout layout = kLayouts[formatByte];
   if (recordLength < layout.minLength)
     throw IoError(path, "point record length " + std::to_string(recordLength) +
@@ -170,6 +172,9 @@ PointCloud readLas(const std::string& path) {
                             " bytes), found " + std::to_string(available));
   }
 
+  // The decoded cloud: point, intensity, 16-bit colour, packed colour.
+  checkReaderAllocation(path, count * (sizeof(Eigen::Vector3f) + 2 + (layout.rgbOffset >= 0 ? 10 : 0)),
+                        std::to_string(count) + " points");
   const auto n = static_cast<std::size_t>(count);
   PointCloud cloud;
   cloud.points.resize(n);
@@ -181,7 +186,9 @@ PointCloud readLas(const std::string& path) {
 
   // Stream the records in blocks: a LAS file can be larger than memory would
   // comfortably hold twice (raw bytes + decoded cloud).
-  constexpr std::size_t kBlock = 65536;
+  // Blocks of about 4 MB whatever the record length (up to 65,535 bytes with
+  // extra bytes), and never more than the file's points.
+  const std::size_t kBlock = std::min<std::size_t>(n, std::max<std::size_t>(1, (4u << 20) / recordLength));
   std::vector<unsigned char> buf(kBlock * recordLength);
   in.seekg(static_cast<std::streamoff>(pointOffset));
   for (std::size_t first = 0; first < n; first += kBlock) {

@@ -14,8 +14,10 @@
 #include <regex>
 
 #include "framework/atomic_file.h"
-#include "framework/json_fields.h"
 #include "framework/errors.h"
+#include "framework/image_file.h"
+#include "framework/input_limits.h"
+#include "framework/json_fields.h"
 #include "io/cloud_io.h"
 
 namespace orchard {
@@ -145,7 +147,8 @@ void validateIntrinsics(const CameraIntrinsics& k, const std::string& path) {
 }
 
 CameraIntrinsics loadIntrinsics(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw IoError(path, "intrinsics file not found");
+  if (!fs::exists(path)) throw IoError(path, "intrinsics file not found");
+  requireRegularFile(path);
   const std::string ext = lowerExt(path);
   CameraIntrinsics k;
   if (ext == ".json") {
@@ -170,10 +173,10 @@ bool isImagePath(const std::string& path) {
 }
 
 cv::Mat readDepthImage(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw IoError(path, "depth image not found");
+  if (!fs::exists(path)) throw IoError(path, "depth image not found");
   cv::Mat m;
   try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+    m = readImageFile(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
   } catch (const cv::Exception& e) {
     throw IoError(path, "cannot decode depth image (" + std::string(e.err) + ")");
   }
@@ -185,7 +188,8 @@ cv::Mat readDepthImage(const std::string& path) {
 }
 
 cv::Mat readColorImage(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw IoError(path, "colour image not found");
+  if (!fs::exists(path)) throw IoError(path, "colour image not found");
+  requireRegularFile(path);
   if (!isImagePath(path)) {
     // An organized coloured cloud: its rgb field is the colour image.
     const PointCloud c = loadCloud(path);
@@ -201,7 +205,7 @@ cv::Mat readColorImage(const std::string& path) {
   }
   cv::Mat m;
   try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED);
+    m = readImageFile(path, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw IoError(path, "cannot decode colour image (" + std::string(e.err) + ")");
   }

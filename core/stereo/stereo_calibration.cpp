@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "framework/errors.h"
+#include "framework/input_limits.h"
 
 namespace orchard::stereo {
 namespace {
@@ -23,6 +24,7 @@ std::string lower(std::string s) {
 
 // "key: v v v" or "key=v" lines; brackets and semicolons are separators.
 std::map<std::string, std::vector<double>> keyValueLines(const std::string& path) {
+  requireRegularFile(path);
   std::ifstream in(path);
   if (!in) throw IoError(path, "cannot open the calibration");
   std::map<std::string, std::vector<double>> out;
@@ -138,7 +140,8 @@ StereoCalibration readOpenCv(const std::string& path) {
 
 StereoCalibration readStereoCalibration(const std::string& path, const std::string& kittiPair) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path, "no such calibration file");
+  if (!std::filesystem::exists(path, ec)) throw IoError(path, "no such calibration file");
+  requireRegularFile(path);
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   StereoCalibration c;
   if (ext == ".yaml" || ext == ".yml" || ext == ".xml" || ext == ".json") {

@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "annotation/frame_truth.h"
-#include "framework/png_file.h"
+#include "framework/image_file.h"
 #include "framework/errors.h"
 #include "stereo/disparity_io.h"
 #include "stereo/stereo_eval.h"

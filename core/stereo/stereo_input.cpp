@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "framework/errors.h"
+#include "framework/image_file.h"
 #include "stereo/disparity_io.h"
 
 namespace orchard::stereo {
@@ -18,7 +19,7 @@ void requireSize(const cv::Mat& m, cv::Size size, const std::string& path, const
 cv::Mat readMask(const std::string& path) {
   // IMREAD_UNCHANGED keeps a palette PNG's indices expanded to colour (0/255
   // in channel 0 for Pandora's occlusion mask); anti-aliased edges: > 127.
-  cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  cv::Mat m = readImageFile(path, cv::IMREAD_UNCHANGED);
   if (m.empty()) throw IoError(path, "cannot read the mask");
   if (m.channels() > 1) cv::extractChannel(m, m, 0);
   if (m.depth() != CV_8U) m.convertTo(m, CV_8U, m.depth() == CV_16U ? 1.0 / 256 : 1.0);
@@ -30,7 +31,7 @@ cv::Mat readMask(const std::string& path) {
 cv::Mat readImageBgr(const std::string& path) {
   cv::Mat img;
   try {
-    img = cv::imread(path, cv::IMREAD_COLOR);  // RGBA (two ISCC cut-outs) and grey become BGR
+    img = readImageFile(path, cv::IMREAD_COLOR);  // RGBA (two ISCC cut-outs) and grey become BGR
   } catch (const cv::Exception&) {
   }
   if (img.empty()) throw IoError(path, "cannot read the image (PNG, JPEG, TIFF, 8-bit colour or grey)");

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
-#include "framework/png_file.h"
 #include "framework/errors.h"
+#include "framework/image_file.h"
 #include "framework/json_fields.h"
 
 namespace fs = std::filesystem;
@@ -45,7 +45,7 @@ void readStereoTruth(const JsonFields& root, FrameTruth& truth) {
     if (file == fs::path(defaultMaskFile(root.origin(), std::string(key) == "left_mask")).filename().string())
       file.clear();
     try {
-      out = cv::imread(path, cv::IMREAD_GRAYSCALE);
+      out = readImageFile(path, cv::IMREAD_GRAYSCALE);
     } catch (const cv::Exception&) {
       out.release();
     }

@@ -15,20 +15,14 @@
 #include "framework/errors.h"
 #include "framework/rng.h"
 #include "io/cloud_io.h"
+#include "test_temp.h"
 
 using namespace orchard;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string tempPath(const std::string& name) {
-  static const fs::path dir = [] {
-    fs::path d = fs::path(::testing::TempDir()) / ("orchard_io_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return (dir / name).string();
-}
+std::string tempPath(const std::string& name) { return orchard::testing::scratchPath("orchard_io", name); }
 
 void writeBytes(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
@@ -440,7 +434,7 @@ TEST(LasIo, CorruptFilesAreRejected) {
       {patched(0, "LASX"), "not a LAS file"},
       {buildLas(2, 1, 20, pts, kScale, kOffset), "point record length 20 is shorter than the 28 bytes"},
       {patched(25, "\x09"), "unsupported LAS version 1.9"},
-      {patched(104, "\x2a"), "unknown point data format 42"},
+      {patched(104, "\x2a"), "invalid point data format 42"},
       {patched(96, std::string("\x10\0\0\0", 4)), "invalid offset to point data 16"},
       {patched(94, std::string("\x10\0", 2)), "invalid header size 16"},
       {patched(131, std::string(8, '\0')), "invalid x scale"},
