@@ -2,10 +2,10 @@
 // (and the GUI) compiles without them. PCL is trusted to decode, not to
 // validate: every file first passes checkPcdFile / checkPlyFile (cloud_io.cpp),
 // and what PCL returns is bounds-checked again before it is converted.
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -177,8 +178,19 @@ pcl::PCLPointCloud2 toPcl(const PointCloud& cloud) {
 
 namespace {
 
+// PCL prints its own lines ("[pcl::PCDReader::read] ...") before our one
+// clear error; the user should see only ours. Process-wide, set once.
+void silencePcl() {
+  static const bool silenced = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)silenced;
+}
+
 // PCD and PLY readers share PCL's FileReader interface; only the names differ.
 PointCloud readWithPcl(pcl::FileReader&& reader, const std::string& path, const char* format, const char* part) {
+  silencePcl();
   pcl::PCLPointCloud2 c;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
@@ -210,46 +222,44 @@ void savePcd(const PointCloud& cloud, const std::string& path, const std::string
   if (encoding != "ascii" && encoding != "binary" && encoding != "binary_compressed")
     throw IoError(path, "unknown PCD encoding '" + encoding + "' (ascii, binary, binary_compressed)");
   const pcl::PCLPointCloud2 c = toPcl(cloud);
-  // PCL writes only to a file name, so atomicity comes from a temporary file in
-  // the same folder (same file system) renamed over the target.
+  // PCL writes only to a file name: it writes a private temporary (the
+  // system's temp folder, so a FIFO or /dev/null target never gets a
+  // neighbour), whose bytes then go out through writeFileAtomically, which
+  // knows how to replace a file, follow a symlink or feed a pipe.
   static std::atomic<unsigned> counter{0};
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  std::error_code ec;
+  const std::filesystem::path tmpDir = std::filesystem::temp_directory_path(ec);
+  const std::string tmp = ((ec ? std::filesystem::path("/tmp") : tmpDir) /
+                           ("orchardlab-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".pcd"))
+                              .string();
+  struct RemoveOnExit {
+    const std::string& file;
+    ~RemoveOnExit() { std::remove(file.c_str()); }
+  } cleanup{tmp};
   const Eigen::Vector4f origin = Eigen::Vector4f::Zero();
   const Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
   int rc = -1;
+  silencePcl();
   try {
     pcl::PCDWriter w;
     if (encoding == "ascii") rc = w.writeASCII(tmp, c, origin, orientation, 9);
     else if (encoding == "binary") rc = w.writeBinary(tmp, c, origin, orientation);
     else rc = w.writeBinaryCompressed(tmp, c, origin, orientation);
   } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
     throw IoError(path, std::string("cannot write PCD: ") + e.what());
   }
-  if (rc != 0) {
-    std::remove(tmp.c_str());
-    throw IoError(path, "cannot write PCD file (folder missing or not writable?)");
-  }
+  if (rc != 0) throw IoError(path, "cannot write the PCD data (temporary folder " + tmp + " not writable?)");
   // Re-reading the header checks PCL's output, and gives the end of the point
   // data: PCL pads binary files with up to a page of zeros, which is cut off.
-  // Then fsync before rename, as writeFileAtomically does, so a crash cannot
-  // leave a renamed but empty file.
   std::uint64_t end = 0;
   try {
     end = checkPcdFile(tmp);
   } catch (const IoError& e) {
-    std::remove(tmp.c_str());
     throw IoError(path, std::string("PCL wrote an invalid PCD file: ") + e.what());
   }
-  const int fd = ::open(tmp.c_str(), O_RDWR);
-  bool ok = fd >= 0 && ::ftruncate(fd, static_cast<off_t>(end)) == 0 && ::fsync(fd) == 0;
-  int err = errno;
-  if (fd >= 0) ::close(fd);
-  if (ok && std::rename(tmp.c_str(), path.c_str()) != 0) ok = false, err = errno;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw IoError(path, std::string("cannot finish writing the PCD file: ") + std::strerror(err));
-  }
+  std::string bytes = readFile(tmp);
+  bytes.resize(std::min<std::uint64_t>(bytes.size(), end));
+  writeFileAtomically(path, bytes);
 }
 
 void savePly(const PointCloud& cloud, const std::string& path, bool binary) {
