@@ -8,6 +8,7 @@
 #include "annotation/frame_truth.h"
 #include "framework/builtin_presets.h"
 #include "framework/errors.h"
+#include "registry/pipelines.h"
 
 namespace orchard::cli {
 
@@ -28,17 +29,64 @@ ParamSet ParamOptions::build(const ParamSet& defaults, const std::string& pipeli
   }
   for (const auto& kv : assignments)
     if (!lenient || p.has(kv.substr(0, kv.find('=')))) p.setAssignment(kv);
-  if (seed >= 0 && !p.has("seed")) {
+  if (seed.empty()) return p;
+  if (!p.has("seed")) {
     if (lenient) return p;
     throw ParamError("--seed: the " + pipeline + " pipeline makes no random choice (it has no seed parameter)");
   }
-  if (seed >= 0) p.set("seed", static_cast<double>(seed));
+  try {
+    p.setText("seed", seed);  // a decimal whole number in the parameter's range, or an error
+  } catch (const ParamError& e) {
+    throw ParamError(std::string("--seed: ") + e.what());
+  }
   return p;
 }
 
+namespace {
+int gExitCode = 0;
+}
+
+void setExitCode(int code) { gExitCode = code; }
+int exitCode() { return gExitCode; }
+
+void reportFailedFrames(const BatchResult& result, std::size_t requested) {
+  const int failed = result.failed();
+  if (failed == 0) return;
+  if (requested == 1) {  // a single frame: its error is the command's
+    for (const auto& f : result.frames)
+      if (!f.error.empty()) throw Error(f.error);
+  }
+  for (const auto& f : result.frames)
+    if (!f.error.empty()) std::cerr << "orchardlab-cli: error: " << f.error << "\n";
+  std::cerr << "orchardlab-cli: " << failed << " of " << requested
+            << " frames failed; the others ran (--fail-fast stops at the first)\n";
+  setExitCode(kExitSomeFramesFailed);
+}
+
 void writeOutput(const std::string& path, const std::string& text) {
-  if (path == "-") std::cout << text;
-  else writeFileAtomically(path, text);
+  std::cout.flush();  // what the command printed before comes first
+  writeFileAtomically(path, text);  // "-" and /dev/stdout: straight to stdout, checked
+}
+
+// The pipeline a command runs: --pipeline, else the dataset file's own (a
+// dataset JSON, or the one in a folder), else the first that reads the
+// folder's files or the frames given.
+const PipelineInterface& pipelineForInputs(const std::vector<std::string>& args, const std::string& flag) {
+  if (!flag.empty()) return pipelineById(flag);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (args.size() == 1) {
+    fs::path file(args[0]);
+    if (fs::is_directory(file, ec)) {
+      if (fs::exists(file / kDatasetFileName, ec)) return pipelineById(loadDataset((file / kDatasetFileName).string()).pipeline);
+      for (const PipelineInterface* p : pipelines())
+        for (const auto& e : fs::directory_iterator(file, ec))
+          if (e.is_regular_file(ec) && p->acceptsFrame(e.path().string())) return *p;
+      return *pipelines().front();  // scanning reports the empty folder
+    }
+    if (file.extension() == ".json" && fs::exists(file, ec)) return pipelineById(loadDataset(file.string()).pipeline);
+  }
+  return pipelineForFrames(args);
 }
 
 Dataset datasetFromArgs(const std::vector<std::string>& args, const std::vector<std::string>& truths,

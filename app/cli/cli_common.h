@@ -15,17 +15,35 @@ namespace orchard::cli {
 struct ParamOptions {
   std::vector<std::string> presets;
   std::vector<std::string> assignments;
-  long long seed = -1;
+  std::string seed;  // validated by the pipeline's own "seed" parameter
   void add(CLI::App& cmd);
   // Defaults, then presets in order, then --set, then --seed. `lenient`
   // skips presets and keys the pipeline does not have (a demo of several).
   ParamSet build(const ParamSet& defaults, const std::string& pipeline, bool lenient = false) const;
 };
 
+// Exit codes: 0 success, 2 an error (one line on stderr names the file or
+// key), 3 an internal error, 4 a multi-frame run or eval in which some frames
+// failed (each named on stderr and in the results; the others are scored).
+constexpr int kExitSomeFramesFailed = 4;
+// The code the process exits with when the command returns normally.
+void setExitCode(int code);
+int exitCode();
+
+// A batch's failed frames, one line each on stderr ("orchardlab-cli: error:
+// a.pcd (frame 2 of 3): ..."), and the exit code set when there are any. A
+// run of one frame throws its error instead (exit 2, as any error).
+void reportFailedFrames(const BatchResult& result, std::size_t requested);
+
 // Writes text to a file atomically, or to stdout for "-".
 void writeOutput(const std::string& path, const std::string& text);
 // "results.json" -> "json"
 std::string extensionOf(const std::string& path);
+
+// The pipeline a command runs: `flag` (--pipeline), else the dataset file's
+// own (a dataset JSON, or the one in a folder), else the first that reads the
+// folder's files or the frames given.
+const PipelineInterface& pipelineForInputs(const std::vector<std::string>& args, const std::string& flag);
 
 // The frames of `args`: one dataset file or folder (see annotation/dataset.h),
 // or frame files whose ground truth is --gt in order, else the sidecar beside

@@ -1,5 +1,9 @@
 // The command table: every command of orchardlab-cli, added once.
 #include <CLI/CLI.hpp>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "cli_common.h"
@@ -7,6 +11,50 @@
 #include "framework/provenance.h"
 
 namespace orchard::cli {
+namespace {
+
+// "12", "-0.5", "1e-3": a decimal number, the only form --set accepts too.
+bool isDecimal(const std::string& v, bool allowSign) {
+  std::size_t i = 0;
+  if (i < v.size() && (v[i] == '+' || v[i] == '-')) {
+    if (!allowSign && v[i] == '-') return false;
+    ++i;
+  }
+  std::size_t digits = 0;
+  while (i < v.size() && std::isdigit(static_cast<unsigned char>(v[i]))) ++i, ++digits;
+  if (i < v.size() && v[i] == '.')
+    for (++i; i < v.size() && std::isdigit(static_cast<unsigned char>(v[i]));) ++i, ++digits;
+  if (digits == 0) return false;
+  if (i < v.size() && (v[i] == 'e' || v[i] == 'E')) {
+    ++i;
+    if (i < v.size() && (v[i] == '+' || v[i] == '-')) ++i;
+    const std::size_t exponent = i;
+    while (i < v.size() && std::isdigit(static_cast<unsigned char>(v[i]))) ++i;
+    if (i == exponent) return false;
+  }
+  return i == v.size();
+}
+
+// CLI11 reads "0x10" as 16, "1e" and "inf" as numbers, and "-5" into an
+// unsigned option as 2^64 - 5. Every numeric option of every command takes
+// decimal numbers only (no sign for unsigned ones), checked before CLI11
+// converts them; the error names the option.
+void decimalNumbersOnly(CLI::App& app) {
+  for (CLI::Option* opt : app.get_options()) {
+    const std::string type = opt->get_type_name();
+    const bool isUnsigned = type.rfind("UINT", 0) == 0;
+    if (!isUnsigned && type.rfind("INT", 0) != 0 && type.rfind("FLOAT", 0) != 0) continue;
+    opt->check(CLI::Validator(
+        [isUnsigned](std::string& v) -> std::string {
+          if (isDecimal(v, !isUnsigned)) return "";
+          return "'" + v + "' is not a decimal number" + (isUnsigned ? " of 0 or more" : "");
+        },
+        "", "decimal"));
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) decimalNumbersOnly(*sub);
+}
+
+}  // namespace
 
 int runCommandLine(int argc, char** argv) {
   CLI::App app{"OrchardLab command line: run perception pipelines, make synthetic scenes, evaluate."};
@@ -16,18 +64,28 @@ int runCommandLine(int argc, char** argv) {
   addToolCommands(app);
   addSynthCommands(app);
   addDatasetCommands(app);
+  decimalNumbersOnly(app);
+  int rc = 0;
   try {
     app.parse(argc, argv);
+    rc = exitCode();
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const orchard::Error& e) {
     std::cerr << "orchardlab-cli: error: " << e.what() << "\n";
-    return 2;
+    rc = 2;
   } catch (const std::exception& e) {
     std::cerr << "orchardlab-cli: error: " << e.what() << "\n";
-    return 3;
+    rc = 3;
   }
-  return 0;
+  // Results printed to a full disk or a closed pipe are lost: say so, and
+  // exit non-zero, instead of exiting 0 with nothing written.
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << "orchardlab-cli: error: standard output: write failed: " << std::strerror(errno) << "\n";
+    return rc != 0 ? rc : 2;
+  }
+  return rc;
 }
 
 }  // namespace orchard::cli

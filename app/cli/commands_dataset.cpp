@@ -16,27 +16,6 @@
 namespace orchard::cli {
 namespace {
 
-// The pipeline a command runs: --pipeline, else the dataset file's own (a
-// dataset JSON, or the one in a folder), else the first that reads the
-// folder's files or the frames given.
-const PipelineInterface& pipelineFor(const std::vector<std::string>& args, const std::string& flag) {
-  if (!flag.empty()) return pipelineById(flag);
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (args.size() == 1) {
-    fs::path file(args[0]);
-    if (fs::is_directory(file, ec)) {
-      if (fs::exists(file / kDatasetFileName, ec)) return pipelineById(loadDataset((file / kDatasetFileName).string()).pipeline);
-      for (const PipelineInterface* p : pipelines())
-        for (const auto& e : fs::directory_iterator(file, ec))
-          if (e.is_regular_file(ec) && p->acceptsFrame(e.path().string())) return *p;
-      return *pipelines().front();  // scanning reports the empty folder
-    }
-    if (file.extension() == ".json" && fs::exists(file, ec)) return pipelineById(loadDataset(file.string()).pipeline);
-  }
-  return pipelineForFrames(args);
-}
-
 struct EvalOptions {
   std::string pipeline;
   std::vector<std::string> dataset;  // DATASET, or frames
@@ -45,6 +24,7 @@ struct EvalOptions {
   std::vector<std::string> metrics;
   double matchRadius = 0;  // 0: the pipeline's default
   bool perFrame = false;
+  bool failFast = false;
   ParamOptions params;
 };
 
@@ -59,14 +39,18 @@ void report(const MetricsExport& m, const EvalOptions& o, std::size_t frames) {
 
 // Runs the pipeline on every frame and scores the annotated ones.
 void evalDataset(const EvalOptions& o) {
-  const PipelineInterface& p = pipelineFor(o.dataset, o.pipeline);
+  const PipelineInterface& p = pipelineForInputs(o.dataset, o.pipeline);
   const Dataset dataset = datasetFromArgs(o.dataset, o.truths, p.id());
   const ParamSet params = o.params.build(p.defaultParams(), p.id());
-  std::vector<std::string> files;
-  const auto frames = p.load(frameFiles(dataset), &files);
-  const BatchResult result = runBatch(p, *frames, params, 1, o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius());
+  std::vector<std::string> files, unreadable;
+  const auto frames = p.load(frameFiles(dataset), &files, o.failFast ? nullptr : &unreadable);
+  BatchResult result = runBatch(p, *frames, params, 1, o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius(), {},
+                                {}, o.failFast ? OnFrameError::Stop : OnFrameError::Record);
+  addLoadFailures(result, unreadable);
+  const std::size_t requested = frames->size() + unreadable.size();
+  reportFailedFrames(result, requested);
   if (!result.total) throw Error(dataset.path + ": no frame has ground truth (annotate some, or give --gt)");
-  report(batchMetricsExport(p, result, p.evaluationTitle(), exportProvenance(files, params, p.id())), o, frames->size());
+  report(batchMetricsExport(p, result, p.evaluationTitle(), exportProvenance(files, params, p.id())), o, requested);
 }
 
 // Scores the accepted detections of a results JSON (`run --out`).
@@ -86,7 +70,7 @@ void evalResults(const EvalOptions& o) {
   BatchResult scored;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     BatchFrame f{frames[i].value("file", "frame " + std::to_string(i + 1)), {},
-                 p.scoreResults(frames[i], loadFrameTruth(o.truths[i]), radius)};
+                 p.scoreResults(frames[i], loadFrameTruth(o.truths[i]), radius), ""};
     if (!scored.total) scored.total.emplace();
     p.accumulate(*scored.total, *f.evaluation);
     scored.frames.push_back(std::move(f));
@@ -108,7 +92,7 @@ struct SweepOptions {
 };
 
 void runSweep(const SweepOptions& o) {
-  const PipelineInterface& p = pipelineFor(o.dataset, o.pipeline);
+  const PipelineInterface& p = pipelineForInputs(o.dataset, o.pipeline);
   const ParamSet params = o.params.build(p.defaultParams(), p.id());
   std::vector<std::string> files;
   const auto frames = p.load(frameFiles(datasetFromArgs(o.dataset, o.truths, p.id())), &files);
@@ -142,6 +126,8 @@ void addDatasetCommands(CLI::App& app) {
       ->check(CLI::Range(0.001, 10.0));
   addPipelineOption(eval, eo->pipeline);
   eval->add_flag("--per-frame", eo->perFrame, "Also print each frame's table");
+  eval->add_flag("--fail-fast", eo->failFast,
+                 "Stop at the first frame that fails (default: report it, score the others, exit 4)");
   eo->params.add(*eval);
   eval->callback([eo] {
     if (!eo->results.empty() && !eo->dataset.empty()) throw Error("give a DATASET or --results, not both");

@@ -22,6 +22,7 @@ struct RunOptions {
   int repeat = 1;
   double matchRadius = 0;  // 0: the pipeline's default
   bool noTruth = false;
+  bool failFast = false;
   ParamOptions params;
 };
 
@@ -48,7 +49,7 @@ void requireOffered(const std::vector<std::string>& offered, const std::string& 
 }
 
 void runPipeline(const RunOptions& o) {
-  const PipelineInterface& p = o.pipeline.empty() ? pipelineForFrames(o.frames) : pipelineById(o.pipeline);
+  const PipelineInterface& p = pipelineForInputs(o.frames, o.pipeline);
   ParamOptions withOptions = o.params;
   const std::vector<std::string> offered = p.optionParams();
   for (const auto& [key, value] : o.paramValues)
@@ -64,8 +65,12 @@ void runPipeline(const RunOptions& o) {
     if (c == list.end()) throw Error("the " + p.id() + " pipeline takes no --" + key + " file");
     for (std::size_t i = 0; i < files.size(); ++i) files[i].companions[key] = perFrame(values, i, *c, files.size());
   }
-  std::vector<std::string> read;
-  const auto frames = p.load(files, &read);
+  // Per-frame outputs are matched to frames by position, so with them a frame
+  // that cannot be read stops the run rather than shift the others' files.
+  bool perFrameOutputs = false;
+  for (const auto& [key, paths] : o.outputs) perFrameOutputs |= !paths.empty();
+  std::vector<std::string> read, unreadable;
+  const auto frames = p.load(files, &read, o.failFast || perFrameOutputs ? nullptr : &unreadable);
   const double radius = o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius();
   std::vector<std::string> outputKeys;
   for (const OutputFile& out : p.outputs()) outputKeys.push_back(out.key);
@@ -76,13 +81,23 @@ void runPipeline(const RunOptions& o) {
       throw Error("--" + key + " is given " + std::to_string(paths.size()) + " times for " +
                   std::to_string(frames->size()) + " frames; give one per frame, in order");
   }
-  const BatchResult result = runBatch(p, *frames, params, o.repeat, radius, {}, [&](std::size_t i) {
-    if (!o.dumpDir.empty()) frames->dumpImages(i, o.dumpDir);
-    for (const auto& [key, paths] : o.outputs)
-      if (!paths.empty()) frames->writeOutput(i, key, paths[i]);
-  });
+  BatchResult result = runBatch(
+      p, *frames, params, o.repeat, radius, {},
+      [&](std::size_t i) {
+        if (!o.dumpDir.empty()) frames->dumpImages(i, o.dumpDir);
+        for (const auto& [key, paths] : o.outputs)
+          if (!paths.empty()) frames->writeOutput(i, key, paths[i]);
+      },
+      o.failFast ? OnFrameError::Stop : OnFrameError::Record);
+  addLoadFailures(result, unreadable);
+  const std::size_t requested = frames->size() + unreadable.size();
+  if (requested == 1) reportFailedFrames(result, requested);  // throws its error
 
   for (const auto& f : result.frames) {
+    if (!f.error.empty()) {
+      std::cout << f.name << ": FAILED (" << f.error << ")\n";
+      continue;
+    }
     std::cout << f.name << ": " << p.resultSummary(f.results) << ", " << f.results["timings_ms"]["total"].get<double>()
               << " ms (";
     bool first = true;
@@ -104,6 +119,7 @@ void runPipeline(const RunOptions& o) {
   if (!o.metrics.empty() && !result.total)
     throw Error("--metrics needs ground truth (--gt, or a .truth.json beside each frame)");
   for (const auto& m : o.metrics) writeMetrics(batchMetricsExport(p, result, p.evaluationTitle(), j["provenance"]), m);
+  reportFailedFrames(result, requested);
 }
 
 // The options of a run; `fixed` is the pipeline of an alias (`trunks run`).
@@ -113,6 +129,8 @@ void addRunOptions(CLI::App* run, const std::shared_ptr<RunOptions>& o, const Pi
     run->add_option("--pipeline", o->pipeline, "Pipeline (" + pipelineIds() + "); default: the one that reads the inputs");
   run->add_option("--gt", o->truths, "Ground-truth sidecar (.truth.json), one per frame (default: FRAME.truth.json)");
   run->add_flag("--no-gt", o->noTruth, "Do not look for ground truth beside the frames");
+  run->add_flag("--fail-fast", o->failFast,
+                "Stop at the first frame that fails (default: record it in the results, run the others, exit 4)");
   // Companion files of every pipeline (or of the alias's); a run checks that
   // its pipeline takes the ones given.
   for (const PipelineInterface* p : pipelines()) {

@@ -81,7 +81,7 @@ Dataset scanDatasetFolder(const std::string& folder, const std::string& pipeline
       files.push_back(entry.path().lexically_normal().string());
   if (ec) throw IoError(folder, "cannot list the folder: " + ec.message());
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw IoError(folder, "no " + pipeline + " frame in the folder");
+  if (files.empty()) throw IoError(folder, "it is a directory, and none of its files is a frame of the " + pipeline + " pipeline");
   Dataset d;
   d.path = folder;
   d.pipeline = pipeline;

@@ -1,6 +1,8 @@
 #include "framework/pipeline_interface.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include "annotation/frame_truth.h"
@@ -32,17 +34,64 @@ std::optional<FrameTruth> PipelineInterface::truthBeside(const std::string&, con
   return std::nullopt;
 }
 
+namespace {
+constexpr const char* kFrameOf = " (frame ";
+}
+
+std::string frameError(const std::string& file, std::size_t index, std::size_t count, const std::string& what) {
+  const std::string where = count > 1 ? file + kFrameOf + std::to_string(index + 1) + " of " + std::to_string(count) + ")"
+                                      : file;
+  if (what.rfind(file + ": ", 0) == 0) return count > 1 ? where + what.substr(file.size()) : what;
+  return where + ": " + what;
+}
+
+std::string frameErrorFile(const std::string& message) {
+  const std::size_t of = message.find(kFrameOf);
+  if (of != std::string::npos) return message.substr(0, of);
+  const std::size_t colon = message.find(": ");
+  return colon == std::string::npos ? "" : message.substr(0, colon);
+}
+
 int BatchResult::annotated() const {
   int n = 0;
   for (const auto& f : frames) n += f.evaluation.has_value();
   return n;
 }
 
+int BatchResult::failed() const {
+  int n = 0;
+  for (const auto& f : frames) n += !f.error.empty();
+  return n;
+}
+
+void addLoadFailures(BatchResult& result, const std::vector<std::string>& skipped) {
+  // Each goes back to its place in the run ("(frame 2 of 3)"): the loaded
+  // frames keep their order, so the k-th failure of index i sits at i - 1.
+  for (const std::string& message : skipped) {
+    std::size_t at = result.frames.size();
+    const std::size_t of = message.find(kFrameOf);
+    if (of != std::string::npos) at = std::min<std::size_t>(at, std::strtoull(message.c_str() + of + 8, nullptr, 10) - 1);
+    result.frames.insert(result.frames.begin() + static_cast<std::ptrdiff_t>(at),
+                         BatchFrame{frameErrorFile(message), nullptr, std::nullopt, message});
+  }
+}
+
 BatchResult runBatch(const PipelineInterface& pipeline, FrameSet& frames, const ParamSet& params, int repeat,
-                     double matchRadius, const CancelToken& cancel, const BatchFrameCallback& onFrame) {
+                     double matchRadius, const CancelToken& cancel, const BatchFrameCallback& onFrame,
+                     OnFrameError onError) {
   BatchResult out;
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    BatchFrame f{frames.name(i), frames.run(i, params, repeat, cancel), frames.evaluate(i, matchRadius)};
+    BatchFrame f{frames.name(i), nullptr, std::nullopt, ""};
+    try {
+      f.results = frames.run(i, params, repeat, cancel);
+      f.evaluation = frames.evaluate(i, matchRadius);
+    } catch (const Error& e) {
+      f.error = frameError(f.name, i, frames.size(), e.what());
+      frames.release(i);
+      if (onError == OnFrameError::Stop) throw Error(f.error);
+      out.frames.push_back(std::move(f));
+      continue;
+    }
     if (f.evaluation) {
       if (!out.total) out.total.emplace();
       pipeline.accumulate(*out.total, *f.evaluation);
@@ -56,13 +105,20 @@ BatchResult runBatch(const PipelineInterface& pipeline, FrameSet& frames, const 
 
 nlohmann::json batchJson(const PipelineInterface& pipeline, const BatchResult& result) {
   nlohmann::json list = nlohmann::json::array();
+  int failed = 0;
   for (const auto& f : result.frames) {
+    if (!f.error.empty()) {
+      list.push_back({{"file", f.name}, {"error", f.error}});
+      ++failed;
+      continue;
+    }
     nlohmann::json j = f.results;
     j["file"] = f.name;
     if (f.evaluation) j["evaluation"] = pipeline.evaluationText(*f.evaluation).json;
     list.push_back(std::move(j));
   }
   nlohmann::json out = {{"frames", list}};
+  if (failed > 0) out["failed"] = failed;
   if (result.total) out["evaluation"] = pipeline.evaluationText(*result.total).json;
   return out;
 }

@@ -107,21 +107,30 @@ class FrameSet {
   virtual std::unique_ptr<FrameSet> clone() const = 0;
 };
 
-// A pipeline's load() loop: each frame by `loadOne(const FrameFiles&)`; with
+// "a.pcd (frame 2 of 3): ground plane: ..." -- an error of one frame of a
+// run, named by its file (and its place when there are several). A message
+// that already starts with the file is not given it twice.
+std::string frameError(const std::string& file, std::size_t index, std::size_t count, const std::string& what);
+// The file a frameError() message names ("" when `message` is not one).
+std::string frameErrorFile(const std::string& message);
+
+// A pipeline's load() loop: each frame by `loadOne(const FrameFiles&)`. With
 // `skipped`, a frame whose load throws orchard::Error is left out and its
-// message kept there.
+// frameError() message kept there; without, the error propagates, naming
+// the frame.
 template <class LoadOne>
 auto loadEachFrame(const std::vector<FrameFiles>& frames, std::vector<std::string>* skipped, LoadOne loadOne) {
   std::vector<decltype(loadOne(frames.front()))> out;
-  for (const FrameFiles& f : frames) {
-    if (!skipped) {
-      out.push_back(loadOne(f));
-      continue;
-    }
+  for (std::size_t i = 0; i < frames.size(); ++i) {
     try {
-      out.push_back(loadOne(f));
+      out.push_back(loadOne(frames[i]));
     } catch (const Error& e) {
-      skipped->push_back(e.what());
+      const std::string message = frameError(frames[i].frame, i, frames.size(), e.what());
+      if (!skipped) {
+        if (message == e.what()) throw;  // keeps the type (IoError)
+        throw Error(message);
+      }
+      skipped->push_back(message);
     }
   }
   return out;
@@ -270,17 +279,28 @@ struct BatchFrame {
   std::string name;
   nlohmann::json results;
   std::optional<Evaluation> evaluation;
+  std::string error;  // a failed frame: its frameError() message, no results
 };
 struct BatchResult {
   std::vector<BatchFrame> frames;
   std::optional<Evaluation> total;  // over the annotated frames
   int annotated() const;
+  int failed() const;
 };
+// What a batch does when a frame's run throws orchard::Error: stop, with the
+// error naming the frame (demos, tests), or record it in that frame's entry
+// and go on with the others (the CLI's run and eval; --fail-fast stops).
+enum class OnFrameError { Stop, Record };
 // Called after each frame has run, before it is released (e.g. to draw it).
 using BatchFrameCallback = std::function<void(std::size_t index)>;
 BatchResult runBatch(const PipelineInterface& pipeline, FrameSet& frames, const ParamSet& params, int repeat,
-                     double matchRadius, const CancelToken& cancel = {}, const BatchFrameCallback& onFrame = {});
-// {"frames": [results + "file" + "evaluation"], "evaluation": total}
+                     double matchRadius, const CancelToken& cancel = {}, const BatchFrameCallback& onFrame = {},
+                     OnFrameError onError = OnFrameError::Stop);
+// Frames that could not even be loaded (load()'s `skipped` messages), added
+// as failed entries so the results list every frame asked for.
+void addLoadFailures(BatchResult& result, const std::vector<std::string>& skipped);
+// {"frames": [results + "file" + "evaluation", or "file" + "error"],
+//  "failed": count (when any), "evaluation": total}
 nlohmann::json batchJson(const PipelineInterface& pipeline, const BatchResult& result);
 // Per-frame (annotated only, by file name) and total tables.
 MetricsExport batchMetricsExport(const PipelineInterface& pipeline, const BatchResult& result,
