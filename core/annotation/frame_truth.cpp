@@ -27,6 +27,17 @@ RejectedDetection readRejected(const JsonFields& f) {
   return r;
 }
 
+// The simple form the README documents for hand-written truth, e.g.
+// {"trunks": [{"x": 4.1, "y": -1.2, "diameter": 0.18}]}: no schema_version and
+// no kind, just the object lists. It reads as the current schema with every
+// optional field at its default, and is saved back in the full form.
+bool isSimpleForm(const JsonFields& root) {
+  if (root.has("schema_version") || root.has("kind")) return false;
+  for (const auto& [key, value] : root.raw().items())
+    if (value.is_array()) return true;
+  return false;
+}
+
 template <class T, class Read>
 std::vector<T> readList(const JsonFields& root, const char* key, Read read) {
   std::vector<T> out;
@@ -84,7 +95,8 @@ bool FrameTruth::operator==(const FrameTruth& o) const {
 
 FrameTruth frameTruthFromJson(const std::string& text, const std::string& origin) {
   const JsonFields root = JsonFields::parse(text, origin);
-  const long long version = root.schemaVersion(kFrameTruthSchemaVersion, "an OrchardLab ground-truth file");
+  const long long version = isSimpleForm(root) ? kFrameTruthSchemaVersion
+                                               : root.schemaVersion(kFrameTruthSchemaVersion, "an OrchardLab ground-truth file");
 
   FrameTruth truth;
   truth.source = root.string("source", "");

@@ -156,7 +156,6 @@ TEST_F(TruthFiles, CorruptFilesThrowIoErrorNamingFileAndProblem) {
   expectLoadFails(R"({"schema_version":1,"trunks":[3]})", "trunks[0]: expected an object");
   expectLoadFails(R"({"schema_version":3,"trunks":[]})",
                   "written by a newer OrchardLab (schema 3; this version reads up to 2)");
-  expectLoadFails(R"({"trunks":[]})", "schema_version: missing");
   expectLoadFails(R"({"schema_version":"1","trunks":[]})", "schema_version: expected an integer");
   expectLoadFails(R"({"schema_version":1,"frame":"sensor","trunks":[]})",
                   "frame: expected \"ground\", got \"sensor\"");
@@ -390,4 +389,33 @@ TEST(StrictJson, DeepNestingAndDuplicateKeysAreRefusedNamingTheFile) {
   }
   // The same key in two objects is fine.
   EXPECT_NO_THROW(orchard::parseJsonStrict(R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 1}, {"x": 2}]})", "ok.json"));
+}
+
+// The simple form the README documents for hand-written truth, without
+// schema_version, was refused ("schema_version: missing"). It loads, and is
+// saved back in the full form, which loads to the same truth.
+TEST(FrameTruthJson, SimpleHandWrittenFormLoadsAndIsSavedInTheFullForm) {
+  const FrameTruth trunks =
+      frameTruthFromJson(R"({"trunks": [{"x": 4.1, "y": -1.2, "diameter": 0.18}]})", "mine.truth.json");
+  ASSERT_EQ(trunks.trunks.size(), 1u);
+  EXPECT_DOUBLE_EQ(trunks.trunks[0].x, 4.1);
+  EXPECT_DOUBLE_EQ(trunks.trunks[0].diameter, 0.18);
+  EXPECT_TRUE(trunks.trunks[0].visible);
+  EXPECT_TRUE(trunks.exhaustive);
+  const FrameTruth apples =
+      frameTruthFromJson(R"({"apples": [{"centre": [0.05, -0.1, 1.3], "diameter": 0.074}]})", "fruit.truth.json");
+  ASSERT_EQ(apples.apples.size(), 1u);
+  EXPECT_DOUBLE_EQ(apples.apples[0].centre.z(), 1.3);
+  for (const FrameTruth* t : {&trunks, &apples}) {
+    const std::string saved = frameTruthToJson(*t, "saved.truth.json");
+    EXPECT_EQ(nlohmann::json::parse(saved)["schema_version"], kFrameTruthSchemaVersion) << saved;
+    EXPECT_EQ(frameTruthFromJson(saved, "saved.truth.json"), *t);
+  }
+  // Not every JSON file is truth: without any list, the old message stays.
+  try {
+    frameTruthFromJson(R"({"x": 1})", "other.json");
+    ADD_FAILURE() << "a file with no lists accepted as truth";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema_version: missing"), std::string::npos) << e.what();
+  }
 }
