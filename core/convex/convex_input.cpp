@@ -138,7 +138,13 @@ ObjectLabels loadObjectLabels(const std::string& labelsPath, const cv::Size& exp
     const nlohmann::json objects = parseJsonStrict(text, objectsPath);
     if (!objects.is_array()) throw IoError(objectsPath, "expected an array of objects");
     for (const auto& o : objects) {
-      const int id = o.at("id").get<int>();
+      // A 16-bit label image holds ids 0..65535; get<int>() of 1e30 would be
+      // undefined behaviour (float-to-int overflow).
+      const nlohmann::json& idValue = o.at("id");
+      const double idNumber = idValue.is_number() ? idValue.get<double>() : -1;
+      if (!(idNumber >= 0 && idNumber <= 65535 && idNumber == std::floor(idNumber)))
+        throw IoError(objectsPath, "an object's id must be a whole number in 0..65535 (got " + idValue.dump() + ")");
+      const int id = static_cast<int>(idNumber);
       const std::string kind = o.at("kind").get<std::string>();
       labels.objects[id] = {kind == "fruit", o.value("shape", kind)};
     }

@@ -15,6 +15,7 @@
 
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
+#include "framework/file_storage.h"
 #include "framework/image_file.h"
 #include "framework/input_limits.h"
 #include "framework/json_fields.h"
@@ -59,15 +60,16 @@ CameraIntrinsics intrinsicsFromJson(const std::string& path) {
 }
 
 // OpenCV FileStorage calibration (YAML, or XML with an opencv_storage root).
+// framework/file_storage.h checks what FileStorage itself trusts (matrix sizes
+// against their data, a root that is a map, exceptions that are no cv::Exception).
 CameraIntrinsics intrinsicsFromFileStorage(const std::string& path) {
-  try {
-    cv::FileStorage fsr(path, cv::FileStorage::READ);
-    if (!fsr.isOpened()) throw IoError(path, "cannot open as an OpenCV calibration file");
+  CameraIntrinsics k;
+  readFileStorage(path, "OpenCV calibration file", [&](const cv::FileStorage& fsr) {
     cv::Mat K;
     const char* matKey = nullptr;
     for (const char* key : {"camera_matrix", "K"}) {
-      if (!fsr[key].empty()) {
-        fsr[key] >> K;
+      K = fileStorageMat(fsr, key, path);
+      if (!K.empty()) {
         matKey = key;
         break;
       }
@@ -75,24 +77,19 @@ CameraIntrinsics intrinsicsFromFileStorage(const std::string& path) {
     if (!matKey) throw IoError(path, "missing key \"camera_matrix\" (or \"K\")");
     if (K.rows != 3 || K.cols != 3) throw IoError(path, std::string("\"") + matKey + "\" must be a 3x3 matrix");
     K.convertTo(K, CV_64F);
-    CameraIntrinsics k;
     k.fx = K.at<double>(0, 0);
     k.fy = K.at<double>(1, 1);
     k.cx = K.at<double>(0, 2);
     k.cy = K.at<double>(1, 2);
-    for (const char* key : {"image_width", "image_height"})
-      if (fsr[key].empty()) throw IoError(path, std::string("missing key \"") + key + "\"");
-    k.width = static_cast<int>(fsr["image_width"].real());
-    k.height = static_cast<int>(fsr["image_height"].real());
+    k.width = fileStorageInt(fsr, "image_width", 0, 1000000, path);
+    k.height = fileStorageInt(fsr, "image_height", 0, 1000000, path);
     for (const char* key : {"depth_unit_m", "depth_unit", "depth_scale"})
       if (!fsr[key].empty()) {
         k.depthUnitM = fsr[key].real();
         break;
       }
-    return k;
-  } catch (const cv::Exception& e) {
-    throw IoError(path, "not a readable OpenCV calibration file (" + std::string(e.err) + ")");
-  }
+  });
+  return k;
 }
 
 // The PCL grabber's intrinsics XML (pcl/io/image_grabber): not FileStorage,

@@ -10,8 +10,15 @@
 #include <fstream>
 #include <sstream>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include "annotation/session.h"
+#include "convex/convex_input.h"
+#include "convex/fruit_scenes.h"
 #include "framework/errors.h"
+#include "rgbd/rgbd_io.h"
+#include "stereo/stereo_calibration.h"
 
 using namespace orchard;
 namespace fs = std::filesystem;
@@ -48,5 +55,44 @@ TEST(FuzzRegressions, SessionCurrentFarOutOfRangeIsRefused) {
     FAIL() << "a current frame index of 1e300 was accepted";
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("current"), std::string::npos) << e.what();
+  }
+}
+
+// fuzz_intrinsics_yaml: OpenCV FileStorage intrinsics.
+//  * image_width 1e300 was cast to int (UBSan);
+//  * a malformed key made FileStorage throw std::length_error, which is no
+//    cv::Exception and escaped the reader;
+//  * a camera_matrix whose rows x cols exceed its data made FileStorage
+//    allocate 48 GB (ASan: allocator out of memory) before reading it.
+TEST(FuzzRegressions, IntrinsicsYamlBadSizesAndParserErrorsAreIoErrors) {
+  for (const char* name : {"image-width-1e300.yaml", "filestorage-throws-length-error.yaml",
+                           "matrix-rows-cols-beyond-data.yaml"}) {
+    const std::string path = asFile(regression("intrinsics_yaml", name), "input.intrinsics.yaml");
+    EXPECT_THROW(loadIntrinsics(path), IoError) << name;
+  }
+}
+
+// fuzz_stereo_calib_yaml: a root that is a sequence, not a map (cv::Exception
+// from FileStorage::operator[] escaped), a matrix larger than its data (the
+// same 48 GB allocation), and P1/P2 given as 1x12 (at<double>(1, 2) read past
+// the matrix; no sanitizer sees it inside OpenCV's allocation).
+TEST(FuzzRegressions, StereoCalibrationYamlBadStructureIsIoError) {
+  for (const char* name : {"root-not-a-map.yaml", "matrix-rows-cols-beyond-data.yaml", "p1-p2-1x12.yaml"}) {
+    const std::string path = asFile(regression("stereo_calib_yaml", name), "rig.yaml");
+    EXPECT_THROW(stereo::readStereoCalibration(path), IoError) << name;
+  }
+}
+
+// fuzz_convex_objects: an object id of 1e30 was converted by get<int>()
+// (UBSan: outside the range of int).
+TEST(FuzzRegressions, ConvexObjectIdOutOfRangeIsIoError) {
+  const std::string labels = asFile("", "scene.labels.png");
+  ASSERT_TRUE(cv::imwrite(labels, cv::Mat(6, 8, CV_16U, cv::Scalar(1))));
+  std::ofstream(convex::objectsPathFor(labels), std::ios::binary) << regression("convex_objects", "id-1e30.json");
+  try {
+    convex::loadObjectLabels(labels, cv::Size(8, 6));
+    FAIL() << "an object id of 1e30 was accepted";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("id"), std::string::npos) << e.what();
   }
 }

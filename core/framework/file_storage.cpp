@@ -1,0 +1,65 @@
+#include "framework/file_storage.h"
+
+#include <cmath>
+
+#include "framework/errors.h"
+
+namespace orchard {
+
+void readFileStorage(const std::string& path, const std::string& what,
+                     const std::function<void(const cv::FileStorage&)>& read) {
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::READ);
+    if (!fs.isOpened()) throw IoError(path, "cannot open as " + what);
+    if (!fs.root().isMap()) throw IoError(path, "not " + what + ": the top level is no map of keys");
+    read(fs);
+  } catch (const Error&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    throw IoError(path, "not a readable " + what + " (" + e.err + ")");
+  } catch (const std::exception& e) {
+    throw IoError(path, "not a readable " + what + " (" + e.what() + ")");
+  }
+}
+
+namespace {
+int wholeNumber(const cv::FileNode& n, const std::string& name, int lo, int hi, const std::string& path) {
+  if (n.empty() || (!n.isReal() && !n.isInt()))
+    throw IoError(path, name + " must be a number");
+  const double v = n.real();
+  if (!std::isfinite(v) || v != std::floor(v) || v < lo || v > hi)
+    throw IoError(path, name + " must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+  return static_cast<int>(v);
+}
+}  // namespace
+
+cv::Mat fileStorageMat(const cv::FileStorage& fs, const std::string& key, const std::string& path) {
+  const cv::FileNode n = fs[key];
+  if (n.empty()) return {};
+  if (!n.isMap()) throw IoError(path, key + " is not a matrix (rows, cols, dt, data)");
+  const int rows = wholeNumber(n["rows"], key + ".rows", 1, 10000, path);
+  const int cols = wholeNumber(n["cols"], key + ".cols", 1, 10000, path);
+  const cv::FileNode dt = n["dt"], data = n["data"];
+  if (!dt.isString()) throw IoError(path, key + ".dt must name the element type");
+  if (!data.isSeq()) throw IoError(path, key + ".data must be a list of numbers");
+  const std::string type = dt.string();
+  // "d", "f", "3d" ...: a leading channel count, then the element type.
+  std::size_t channels = 1;
+  if (!type.empty() && type[0] >= '1' && type[0] <= '4') channels = static_cast<std::size_t>(type[0] - '0');
+  const std::size_t expected = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols) * channels;
+  if (data.size() != expected)
+    throw IoError(path, key + " declares " + std::to_string(rows) + "x" + std::to_string(cols) + " but holds " +
+                            std::to_string(data.size()) + " numbers");
+  cv::Mat m;
+  n >> m;
+  if (m.rows != rows || m.cols != cols) throw IoError(path, key + " is not a readable matrix");
+  return m;
+}
+
+int fileStorageInt(const cv::FileStorage& fs, const std::string& key, int lo, int hi, const std::string& path) {
+  const cv::FileNode n = fs[key];
+  if (n.empty()) throw IoError(path, "missing key \"" + key + "\"");
+  return wholeNumber(n, "\"" + key + "\"", lo, hi, path);
+}
+
+}  // namespace orchard
