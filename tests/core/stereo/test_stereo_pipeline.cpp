@@ -123,7 +123,11 @@ TEST(StereoTruth, MasksAreSavedAsPngsBesideTheSidecarAndLoadBack) {
   const PipelineInterface& p = pipelineById("stereo");
   auto frames = p.load({{dir + "/t_ref.png", sidecar, true, {}}}, nullptr);
   frames->run(0, p.defaultParams(), 1, {});
-  const auto& e = std::any_cast<const StereoEvaluation&>(*frames->evaluate(0, 1));
+  // Keep the evaluation: a reference into the temporary optional dangles (ASan:
+  // heap-use-after-free).
+  const auto evaluation = frames->evaluate(0, 1);
+  ASSERT_TRUE(evaluation.has_value());
+  const auto& e = std::any_cast<const StereoEvaluation&>(*evaluation);
   EXPECT_LT(column(e, 0, "tpr"), 0.5);  // the detected trunk is elsewhere
   // A missing mask PNG is an error naming it.
   fs::remove(dir + "/t_ref.left-mask.png");
