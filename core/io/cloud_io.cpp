@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -525,6 +526,11 @@ PointCloud loadCloud(const std::string& path) {
     // the same conversion advice, and a mis-named uncompressed .laz still loads.
     cloud = readLas(path);
   } else {
+    // A text line (~25 bytes) becomes a point of 12-20 bytes: the decoded
+    // cloud takes about the file's size, which must fit the budget.
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (!ec) checkReaderAllocation(path, bytes, "a text cloud of " + std::to_string(bytes) + " bytes");
     cloud = readTextCloud(path);
   }
   finish(cloud, path);
