@@ -25,7 +25,7 @@ one() {
   mkdir -p "$d/corpus" "$d/artifacts"
   [ ! -f "$d/log.txt" ] || mv "$d/log.txt" "$d/log-$(date +%H%M%S).txt"  # an earlier run's
   start=$(date +%s)
-  "$OUT/bin/fuzz_$t" -fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1 -runs="$RUNS" -max_total_time="$MAX_TIME" \
+  "$OUT/bin/fuzz_$t" -fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1 -timeout=10 -runs="$RUNS" -max_total_time="$MAX_TIME" \
     -artifact_prefix="$d/artifacts/" "$d/corpus" "$SEEDS/$t" > "$d/log.txt" 2>&1 || true
   last=$(grep -E '^#[0-9]+: cov:' "$d/log.txt" | tail -1)
   echo "$t | $(( $(date +%s) - start )) s | $last | artifacts: $(ls "$d/artifacts" | wc -l)" >> "$OUT/summary.txt"

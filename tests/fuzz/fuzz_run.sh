@@ -18,18 +18,18 @@ case "$mode" in
       case "$(basename "$f")" in open-*) open+=("$f") ;; *) fixed+=("$f") ;; esac
     done
     for f in "${open[@]}"; do
-      "$bin" "$f" >/dev/null 2>&1 && echo "open regression now passes (rename it): $f" \
+      "$bin" -timeout=10 "$f" >/dev/null 2>&1 && echo "open regression now passes (rename it): $f" \
         || echo "open regression still fails (known): $f"
     done
     if [ ${#fixed[@]} -eq 0 ]; then echo "no fixed regression inputs in $dir"; exit 0; fi
-    exec "$bin" "${fixed[@]}"
+    exec "$bin" -timeout=10 "${fixed[@]}"
     ;;
   smoke)
     corpus=$3 run=$4
     rm -rf "$run"
     mkdir -p "$run/corpus" "$run/artifacts"
     cp "$corpus"/* "$run/corpus/"
-    exec "$bin" -max_total_time="${ORCHARD_FUZZ_SECONDS:-30}" -print_final_stats=1 \
+    exec "$bin" -max_total_time="${ORCHARD_FUZZ_SECONDS:-30}" -timeout=10 -print_final_stats=1 \
       -artifact_prefix="$run/artifacts/" "$run/corpus"
     ;;
   *) echo "usage: $0 regressions|smoke BIN DIR [RUNDIR]" >&2; exit 2 ;;
