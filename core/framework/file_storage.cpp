@@ -1,14 +1,55 @@
 #include "framework/file_storage.h"
 
 #include <cmath>
+#include <sstream>
 
+#include "framework/atomic_file.h"
 #include "framework/errors.h"
 
 namespace orchard {
+namespace {
+
+// OpenCV 4.6's YAML parser loops forever on some malformed files, e.g. a
+// number with a trailing '-' alone on a line less indented than its map
+// ("   cols: 3\n  1.0-\n", found by fuzzing), and nothing can stop it once it
+// runs. Calibration files are "key: value" lines, "- item" lines and flow
+// sequences ("data: [ ..." over several lines); any other line is refused
+// before OpenCV sees the file, naming the line.
+void checkYamlShape(const std::string& path, const std::string& text) {
+  if (text.rfind("%YAML", 0) != 0) return;  // XML, or not YAML at all: OpenCV says so itself
+  std::istringstream lines(text);
+  int depth = 0;  // open [ and { of a flow collection
+  int number = 0;
+  for (std::string line; std::getline(lines, line);) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (number == 1 || first == std::string::npos || line[first] == '#' || line == "---" || line == "...") continue;
+    const std::string content = line.substr(first);
+    const bool item = content == "-" || content.rfind("- ", 0) == 0;
+    const std::size_t colon = content.find(':');
+    const bool pair = colon != std::string::npos && colon > 0 &&
+                      (colon + 1 == content.size() || content[colon + 1] == ' ' || content[colon + 1] == '\t');
+    if (depth == 0 && !item && !pair)
+      throw IoError(path, "line " + std::to_string(number) + ": expected 'key: value', found '" +
+                              content.substr(0, 40) + "' (refused before OpenCV's YAML parser, which can hang on it)");
+    bool quoted = false;
+    for (char c : content) {
+      if (c == '"') quoted = !quoted;
+      if (quoted) continue;
+      if (c == '#') break;
+      if (c == '[' || c == '{') ++depth;
+      if ((c == ']' || c == '}') && depth > 0) --depth;
+    }
+  }
+}
+
+}  // namespace
 
 void readFileStorage(const std::string& path, const std::string& what,
                      const std::function<void(const cv::FileStorage&)>& read) {
   try {
+    checkYamlShape(path, readFile(path));
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw IoError(path, "cannot open as " + what);
     if (!fs.root().isMap()) throw IoError(path, "not " + what + ": the top level is no map of keys");

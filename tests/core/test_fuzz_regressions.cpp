@@ -8,6 +8,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <vector>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -95,4 +97,31 @@ TEST(FuzzRegressions, ConvexObjectIdOutOfRangeIsIoError) {
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("id"), std::string::npos) << e.what();
   }
+}
+
+// fuzz_intrinsics_yaml, fuzz_stereo_calib_yaml: OpenCV 4.6's YAML parser
+// never returned on these (a number with garbage alone on a line less
+// indented than its map). The shape check refuses them before OpenCV opens
+// them, naming the line; a regression here hangs until ctest's timeout.
+TEST(FuzzRegressions, YamlThatHangsOpenCvsParserIsRefusedFirst) {
+  const std::string intrinsics =
+      asFile(regression("intrinsics_yaml", "opencv-yaml-parser-hangs.yaml"), "hang.intrinsics.yaml");
+  const std::string rig = asFile(regression("stereo_calib_yaml", "opencv-yaml-parser-hangs.yaml"), "hang_rig.yaml");
+  for (const auto& [path, read] : std::vector<std::pair<std::string, std::function<void()>>>{
+           {intrinsics, [&] { loadIntrinsics(intrinsics); }}, {rig, [&] { stereo::readStereoCalibration(rig); }}}) {
+    try {
+      read();
+      FAIL() << path << " was accepted";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("expected 'key: value'"), std::string::npos) << e.what();
+    }
+  }
+  // The minimal form, and a well-formed file with a flow sequence over lines.
+  const std::string minimal = asFile("%YAML:1.0\n   cols: 3\n  1.0-\n", "minimal.intrinsics.yaml");
+  EXPECT_THROW(loadIntrinsics(minimal), IoError);
+  const std::string good = asFile("%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                                  "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                                  "   data: [ 500., 0., 320.,\n       0., 500., 240., 0., 0., 1. ]\n",
+                                  "good.intrinsics.yaml");
+  EXPECT_NO_THROW(loadIntrinsics(good));
 }
