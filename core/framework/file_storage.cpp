@@ -1,5 +1,7 @@
 #include "framework/file_storage.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -15,7 +17,24 @@ namespace {
 // runs. Calibration files are "key: value" lines, "- item" lines and flow
 // sequences ("data: [ ..." over several lines); any other line is refused
 // before OpenCV sees the file, naming the line.
+// A key as OpenCV writes them: a letter or '_', then letters, digits, '_',
+// '-' or '.'.
+bool isKey(const std::string& k) {
+  if (k.empty() || !(std::isalpha(static_cast<unsigned char>(k[0])) || k[0] == '_')) return false;
+  for (char c : k)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  return true;
+}
+
 void checkYamlShape(const std::string& path, const std::string& text) {
+  // Calibrations are text: NUL and control bytes (fuzzed XML with NULs in its
+  // declaration made OpenCV read through a null pointer) are refused for
+  // both XML and YAML.
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t')
+      throw IoError(path, "not a text file: control byte " + std::to_string(c) + " at offset " + std::to_string(i));
+  }
   if (text.rfind("%YAML", 0) != 0) return;  // XML, or not YAML at all: OpenCV says so itself
   std::istringstream lines(text);
   int depth = 0;  // open [ and { of a flow collection
@@ -27,9 +46,20 @@ void checkYamlShape(const std::string& path, const std::string& text) {
     if (number == 1 || first == std::string::npos || line[first] == '#' || line == "---" || line == "...") continue;
     const std::string content = line.substr(first);
     const bool item = content == "-" || content.rfind("- ", 0) == 0;
-    const std::size_t colon = content.find(':');
-    const bool pair = colon != std::string::npos && colon > 0 &&
-                      (colon + 1 == content.size() || content[colon + 1] == ' ' || content[colon + 1] == '\t');
+    const std::string entry = item ? content.substr(std::min<std::size_t>(2, content.size())) : content;
+    const std::size_t colon = entry.find(':');
+    const bool pair = colon != std::string::npos && isKey(entry.substr(0, colon)) &&
+                      (colon + 1 == entry.size() || entry[colon + 1] == ' ' || entry[colon + 1] == '\t');
+    // The only tags OpenCV writes; others ("!rix", "!!ope") are fuzz-made.
+    if (pair && depth == 0) {
+      const std::size_t value = entry.find_first_not_of(" \t", colon + 1);
+      if (value != std::string::npos && entry[value] == '!') {
+        const std::string tag = entry.substr(value, entry.find_first_of(" \t", value) - value);
+        if (tag != "!!opencv-matrix" && tag != "!!opencv-nd-matrix" && tag != "!!opencv-seq")
+          throw IoError(path, "line " + std::to_string(number) + ": unknown tag '" + tag.substr(0, 30) +
+                                  "' (OpenCV writes !!opencv-matrix)");
+      }
+    }
     if (depth == 0 && !item && !pair)
       throw IoError(path, "line " + std::to_string(number) + ": expected 'key: value', found '" +
                               content.substr(0, 40) + "' (refused before OpenCV's YAML parser, which can hang on it)");

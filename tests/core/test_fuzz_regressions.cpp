@@ -116,6 +116,19 @@ TEST(FuzzRegressions, YamlThatHangsOpenCvsParserIsRefusedFirst) {
       EXPECT_NE(std::string(e.what()).find("expected 'key: value'"), std::string::npos) << e.what();
     }
   }
+  // Found by the CI smoke after the first check: keys no writer makes, tags
+  // OpenCV does not know, and (XML) NUL bytes that made OpenCV read through
+  // a null pointer.
+  for (const auto& [target, name] : std::vector<std::pair<std::string, std::string>>{
+           {"intrinsics_yaml", "opencv-yaml-parser-hangs-2.yaml"},
+           {"stereo_calib_yaml", "opencv-yaml-parser-hangs-2.yaml"},
+           {"intrinsics_xml", "nul-bytes-in-declaration-segv.xml"}}) {
+    const std::string path = asFile(regression(target, name), target == "stereo_calib_yaml" ? "rig2.yaml"
+                                                              : target == "intrinsics_xml" ? "cam.intrinsics.xml"
+                                                                                            : "cam.intrinsics.yaml");
+    if (target == "stereo_calib_yaml") EXPECT_THROW(stereo::readStereoCalibration(path), IoError) << name;
+    else EXPECT_THROW(loadIntrinsics(path), IoError) << target << "/" << name;
+  }
   // The minimal form, and a well-formed file with a flow sequence over lines.
   const std::string minimal = asFile("%YAML:1.0\n   cols: 3\n  1.0-\n", "minimal.intrinsics.yaml");
   EXPECT_THROW(loadIntrinsics(minimal), IoError);
