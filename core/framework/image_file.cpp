@@ -1,6 +1,9 @@
 #include "framework/image_file.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <fstream>
+#include <initializer_list>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -26,10 +29,29 @@ void limitDecodedPixels() {
   });
 }
 
+// OpenCV picks its decoder by the file's first bytes, not by its name, and
+// Debian's build carries decoders OrchardLab never asks for (DICOM through
+// GDCM, JPEG 2000, OpenEXR, ...): a fuzzed "depth.png" that looked like
+// DICOM made GDCM assert and abort the process. Only the formats we read --
+// PNG, JPEG, TIFF, BMP, PNM -- reach cv::imread.
+bool hasImageSignature(const std::string& path) {
+  unsigned char b[8] = {};
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(b), sizeof b);
+  const auto n = in.gcount();
+  const auto starts = [&](std::initializer_list<unsigned char> sig) {
+    return static_cast<std::size_t>(n) >= sig.size() && std::equal(sig.begin(), sig.end(), b);
+  };
+  return starts({0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A}) || starts({0xFF, 0xD8, 0xFF}) ||
+         starts({'I', 'I', 42, 0}) || starts({'M', 'M', 0, 42}) || starts({'I', 'I', 43, 0}) ||
+         starts({'M', 'M', 0, 43}) || starts({'B', 'M'}) || (n >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6');
+}
+
 }  // namespace
 
 cv::Mat readImageFile(const std::string& path, int flags) {
   requireRegularFile(path);
+  if (!hasImageSignature(path)) return {};  // the caller's "cannot decode ..." names the file
   limitDecodedPixels();
   try {
     return cv::imread(path, flags);

@@ -11,6 +11,8 @@ namespace orchard {
 // cv::imread after requireRegularFile (framework/input_limits.h), which
 // throws IoError naming the file. A file OpenCV cannot decode gives an empty
 // Mat, so each caller keeps its own message ("cannot decode depth image").
+// Only PNG, JPEG, TIFF, BMP and PNM content reaches OpenCV (by the first
+// bytes: its other decoders -- DICOM, JPEG 2000, ... -- are not ours to trust).
 // Decoded images are limited to the reader memory budget as well (OpenCV's
 // own pixel limit, OPENCV_IO_MAX_IMAGE_PIXELS, is lowered to it when unset).
 cv::Mat readImageFile(const std::string& path, int flags);

@@ -138,3 +138,12 @@ TEST(FuzzRegressions, YamlThatHangsOpenCvsParserIsRefusedFirst) {
                                   "good.intrinsics.yaml");
   EXPECT_NO_THROW(loadIntrinsics(good));
 }
+
+// fuzz_rgbd_frame: bytes that are no PNG, named depth.png, reached OpenCV's
+// DICOM decoder (GDCM), whose assert aborted the process. Only PNG, JPEG,
+// TIFF, BMP and PNM signatures reach cv::imread now.
+TEST(FuzzRegressions, ImageOfAFormatWeDoNotReadNeverReachesOpenCvsOtherDecoders) {
+  const std::string path = asFile(regression("rgbd_frame", "dicom-content-gdcm-assert.bin"), "frame_depth.png");
+  EXPECT_THROW(readDepthImage(path), IoError);
+  EXPECT_THROW(readColorImage(path), IoError);
+}
