@@ -27,9 +27,9 @@ RejectedDetection readRejected(const JsonFields& f) {
   return r;
 }
 
-// The simple form the README documents for hand-written truth, e.g.
-// {"trunks": [{"x": 4.1, "y": -1.2, "diameter": 0.18}]}: no schema_version and
-// no kind, just the object lists. It reads as the current schema with every
+// The simple form the README documents for hand-written truth: no
+// schema_version and no kind, just a pipeline's object list (its key and
+// fields are the pipeline's own, read by its readTruth). It reads as the current schema with every
 // optional field at its default, and is saved back in the full form.
 bool isSimpleForm(const JsonFields& root) {
   if (root.has("schema_version") || root.has("kind")) return false;
