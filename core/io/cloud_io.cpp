@@ -3,17 +3,10 @@
 // las_reader.cpp; the PCD/PLY header checks in header_checks.cpp.
 #include "io/cloud_io.h"
 
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
-#include <cerrno>
-#include <charconv>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "framework/errors.h"
 #include "framework/input_limits.h"
