@@ -4,9 +4,11 @@
 #include <QApplication>
 #include <QCommandLineParser>
 
+#include "framework/memory_policy.h"
 #include "main_window.h"
 
 int main(int argc, char** argv) {
+  orchard::keepFreedMemoryForReuse();
   QApplication app(argc, argv);
   QApplication::setOrganizationName("OrchardLab");
   QApplication::setApplicationName("OrchardLab");

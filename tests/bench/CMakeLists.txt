@@ -1,19 +1,20 @@
 # Benchmarks (Google Benchmark). They are not tests: run them by hand, e.g.
+# (bench_main.cpp: main() with the programs' memory policy)
 #   build/tests/bench/orchard_bench_trunks --benchmark_repetitions=5
 find_package(benchmark REQUIRED)
-add_executable(orchard_bench_trunks bench_trunks.cpp bench_scene.cpp)
+add_executable(orchard_bench_trunks bench_trunks.cpp bench_scene.cpp bench_main.cpp)
 target_link_libraries(orchard_bench_trunks PRIVATE orchard_core benchmark::benchmark
   pcl_common pcl_sample_consensus pcl_segmentation pcl_filters orchard_warnings)
 target_include_directories(orchard_bench_trunks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 if(TARGET orchard_widgets)
-  add_executable(orchard_bench_gui bench_gui_rerun.cpp bench_scene.cpp)
+  add_executable(orchard_bench_gui bench_gui_rerun.cpp bench_scene.cpp bench_main.cpp)
   target_link_libraries(orchard_bench_gui PRIVATE orchard_widgets benchmark::benchmark orchard_warnings)
 endif()
 
 # Apple pipeline vs plain-PCL Euclidean clustering (the GRAP frame is skipped
 # when ../shared/data is missing).
-add_executable(orchard_bench_apples bench_apples.cpp)
+add_executable(orchard_bench_apples bench_apples.cpp bench_main.cpp)
 target_link_libraries(orchard_bench_apples PRIVATE orchard_core benchmark::benchmark
   pcl_common pcl_search pcl_kdtree pcl_segmentation orchard_warnings)
 target_include_directories(orchard_bench_apples PRIVATE "${PROJECT_SOURCE_DIR}/tests")
@@ -30,5 +31,5 @@ target_compile_definitions(orchard_bench_stereo PRIVATE ORCHARD_DATA_DIR="${PROJ
 
 # The convex-surface pipeline (CCVW 2014) on 320x240 and 640x480 depth
 # images beside PCL's LCCP on the same images, in the same run.
-add_executable(orchard_bench_convex bench_convex.cpp)
+add_executable(orchard_bench_convex bench_convex.cpp bench_main.cpp)
 target_link_libraries(orchard_bench_convex PRIVATE orchard_core benchmark::benchmark orchard_warnings)

@@ -156,5 +156,3 @@ BENCHMARK(BM_PlainPclEuclidean_GrapCrop640)->Unit(benchmark::kMillisecond)->MinT
 BENCHMARK(BM_PlainPclEuclidean_GrapFull)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OurClustering_Synthetic640)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OurClustering_GrapFull)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-
-BENCHMARK_MAIN();

@@ -58,4 +58,3 @@ BENCHMARK_CAPTURE(wholePipeline, vga_640x480, true, "range, mesh, reject, grow")
 BENCHMARK_CAPTURE(meshOnly, qvga_320x240, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(lccp, qvga_320x240, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(lccp, vga_640x480, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();

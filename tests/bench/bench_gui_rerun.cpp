@@ -34,5 +34,3 @@ void BM_ChangeToSnapshot(benchmark::State& state) {
 BENCHMARK(BM_ChangeToSnapshot)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

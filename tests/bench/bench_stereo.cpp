@@ -3,11 +3,14 @@
 // Middlebury 450x375 pair beside OpenCV's StereoSGBM as a user would call it.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "framework/memory_policy.h"
 #include "stereo/matchers/stereo_matcher.h"
 #include "stereo/stereo_scenes.h"
 #include "stereo/trunk_segmentation.h"
@@ -58,16 +61,20 @@ void BM_Segmentation(benchmark::State& state) {
 }
 BENCHMARK(BM_Segmentation)->Unit(benchmark::kMillisecond);
 
-void matchOnSegment(benchmark::State& state, const std::string& id) {
+// `settings`: "key=value" changes to the matcher's defaults.
+void matchOnSegment(benchmark::State& state, const std::string& id, const std::vector<std::string>& settings = {}) {
   const Pair& p = isccPair();
   const MatcherInfo& m = matcherById(id);
-  const orchard::ParamSet params = defaultMatcherParams();
+  orchard::ParamSet params = defaultMatcherParams();
+  std::string variant;
+  for (const std::string& s : settings) params.setAssignment(s), variant += " " + s;
   cv::Mat l = cv::Mat::zeros(p.left.size(), p.left.type()), r = l.clone();
   p.left.copyTo(l, p.leftMask);
   p.right.copyTo(r, p.rightMask);
   const MatchInput in{l, r, p.leftMask, p.rightMask, 0, 64};
   for (auto _ : state) benchmark::DoNotOptimize(matchLeft(m, in, params).data);
-  state.SetLabel(id + " on the segment (" + std::to_string(cv::countNonZero(p.leftMask)) + " px), 64 disparities");
+  state.SetLabel(id + variant + " on the segment (" + std::to_string(cv::countNonZero(p.leftMask)) +
+                 " px), 64 disparities, " + std::to_string(cv::getNumThreads()) + " threads");
 }
 
 void matchFull(benchmark::State& state, const std::string& id) {
@@ -112,6 +119,9 @@ BENCHMARK(BM_OpenCvSgbmIsccPair)->Unit(benchmark::kMillisecond);
 // The matchers are registered from main(): their descriptions live in
 // statics of other files, not ready during this file's static initialisation.
 int main(int argc, char** argv) {
+  orchard::keepFreedMemoryForReuse();  // as the programs do (bench_main.cpp)
+  // ORCHARD_BENCH_THREADS=N: OpenCV's thread count (parallel matchers).
+  if (const char* n = std::getenv("ORCHARD_BENCH_THREADS")) cv::setNumThreads(std::atoi(n));
   for (const std::string& id : matcherIds()) {
     benchmark::RegisterBenchmark(("BM_Segment/" + id).c_str(), [id](benchmark::State& s) { matchOnSegment(s, id); })
         ->Unit(benchmark::kMillisecond);
@@ -119,6 +129,15 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(("BM_Full/" + id).c_str(), [id](benchmark::State& s) { matchFull(s, id); })
           ->Unit(benchmark::kMillisecond);
   }
+  // GF's parts: without the check, with Hosni et al.'s second volume, with the
+  // ximgproc median, with the exact (not subsampled) guided filter.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> gfVariants = {
+      {"gf-no-lr-check", {"gf_lr_check=false"}}, {"gf-right-guided", {"gf_right_map=right-guided"}},
+      {"gf-ximgproc-median", {"gf_median_weights=ximgproc"}}, {"gf-exact-filter", {"gf_subsample=1"}}};
+  for (const auto& [name, settings] : gfVariants)
+    benchmark::RegisterBenchmark(("BM_Segment/" + name).c_str(),
+                                 [settings = settings](benchmark::State& s) { matchOnSegment(s, "gf", settings); })
+        ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

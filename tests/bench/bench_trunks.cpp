@@ -114,5 +114,3 @@ void BM_PlainPclStages1to3(benchmark::State& state) {
 BENCHMARK(BM_PlainPclStages1to3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/core/utility.hpp>
+#include <vector>
 
 #include "stereo/matchers/fast_filters.h"
 
@@ -101,31 +104,119 @@ cv::Rect jobArea(const CostVolumeJob& job, cv::Size imageSize) {
   return grow(job.box, job.margin, imageSize);
 }
 
-cv::Mat winnerTakesAll(const CostVolumeJob& job, cv::Size imageSize) {
-  cv::Mat disparity = nanImage(job.box.size());
-  cv::Mat best = scratch(Scratch::kBest, job.box.height, job.box.width, CV_32F);
-  best.setTo(std::numeric_limits<float>::infinity());
+TargetWinners::TargetWinners(cv::Size imageSize)
+    : cost(imageSize, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity())), disparity(nanImage(imageSize)) {}
+
+namespace {
+
+// The winners of disparities [first, last) of a job: the reference's on the
+// box; the target's (when wanted) on the box's rows, over the columns its
+// pixels can pair with, box.x - (range.last - 1) onwards.
+struct Winners {
+  cv::Mat cost, disparity, targetCost, targetDisparity;
+};
+
+// best[i], at[i] = cost[i], d where cost[i] < best[i] (strict: a tie keeps
+// the earlier, smaller disparity) and use[i] != 0 (null: everywhere). Four
+// at a time: GCC keeps the scalar form's branches.
+void keepLess(const float* cost, float* best, float* at, int n, float d, const uchar* use) {
+  using cv::v_float32x4;
+  const v_float32x4 vd = cv::v_setall_f32(d);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const v_float32x4 c = cv::v_load(cost + i), b = cv::v_load(best + i);
+    v_float32x4 better = c < b;
+    if (use) better = better & cv::v_reinterpret_as_f32(cv::v_load_expand_q(use + i) != cv::v_setzero_u32());
+    cv::v_store(best + i, cv::v_select(better, c, b));
+    cv::v_store(at + i, cv::v_select(better, vd, cv::v_load(at + i)));
+  }
+  for (; i < n; ++i)
+    if ((!use || use[i]) && cost[i] < best[i]) best[i] = cost[i], at[i] = d;
+}
+
+Winners winnersOf(const CostVolumeJob& job, cv::Size imageSize, int first, int last, const TargetWinners* target) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const cv::Rect& box = job.box;
+  Winners w;
+  w.cost = cv::Mat(box.size(), CV_32F, cv::Scalar(inf));
+  w.disparity = nanImage(box.size());
+  const int targetX0 = box.x - (job.range.last - 1);
+  if (target) {
+    w.targetCost = cv::Mat(box.height, box.width + job.range.count() - 1, CV_32F, cv::Scalar(inf));
+    w.targetDisparity = nanImage(w.targetCost.size());
+  }
   const cv::Rect area = jobArea(job, imageSize);
-  const cv::Rect inArea = job.box - area.tl();
+  const cv::Rect inArea = box - area.tl();
+  // This thread's slice buffers.
   cv::Mat cost = scratch(Scratch::kCost, area.height, area.width, CV_32F);
-  cv::Mat aggregated = scratch(Scratch::kAggregated, job.box.height, job.box.width, CV_32F);
+  cv::Mat aggregated = scratch(Scratch::kAggregated, box.height, box.width, CV_32F);
   cv::Mat column = scratch(Scratch::kColumn, area.height, 1, CV_32F);
-  for (int d = job.range.first; d < job.range.last; ++d) {
+  for (int d = first; d < last; ++d) {
     computeSlice(job, area, d, cost, column);
     if (job.aggregate) job.aggregate(cost, inArea, aggregated);
     const cv::Mat slice = job.aggregate ? aggregated : cost(inArea);
-    for (int y = 0; y < job.box.height; ++y) {
+    const float fd = static_cast<float>(d);
+    for (int y = 0; y < box.height; ++y) {
       const float* c = slice.ptr<float>(y);
-      float* b = best.ptr<float>(y);
-      float* out = disparity.ptr<float>(y);
-      for (int x = 0; x < job.box.width; ++x)
-        if (c[x] < b[x]) {  // strict: a tie keeps the smaller disparity
-          b[x] = c[x];
-          out[x] = static_cast<float>(d);
-        }
+      keepLess(c, w.cost.ptr<float>(y), w.disparity.ptr<float>(y), box.width, fd, nullptr);
+      if (!target) continue;
+      // Target column x - d exists from x = d on; the columns are
+      // consecutive, so the update is the same kind of loop.
+      const int x0 = std::max(0, d - box.x);
+      const int t0 = box.x + x0 - d - targetX0;
+      const uchar* from = target->candidates.empty() ? nullptr : target->candidates.ptr<uchar>(box.y + y) + box.x + x0;
+      keepLess(c + x0, w.targetCost.ptr<float>(y) + t0, w.targetDisparity.ptr<float>(y) + t0, box.width - x0, fd,
+               from);
     }
   }
-  return disparity;
+  return w;
+}
+
+// Into `into`, the better of each pixel; ties to the smaller disparity.
+void keepBetter(const cv::Mat& cost, const cv::Mat& disparity, cv::Mat into, cv::Mat intoDisparity) {
+  for (int y = 0; y < cost.rows; ++y) {
+    const float* c = cost.ptr<float>(y);
+    const float* d = disparity.ptr<float>(y);
+    float* b = into.ptr<float>(y);
+    float* bd = intoDisparity.ptr<float>(y);
+    for (int x = 0; x < cost.cols; ++x)
+      if (c[x] < b[x] || (c[x] == b[x] && d[x] < bd[x])) b[x] = c[x], bd[x] = d[x];
+  }
+}
+
+}  // namespace
+
+cv::Mat winnerTakesAll(const CostVolumeJob& job, cv::Size imageSize, TargetWinners* target) {
+  const int count = job.range.count();
+  if (count <= 0) return nanImage(job.box.size());
+  // Contiguous runs of disparities, one per thread; merged in ascending
+  // order below, so the ties fall as in one run.
+  const int parts = job.parallel ? std::clamp(count / 8, 1, std::max(1, cv::getNumThreads())) : 1;
+  std::vector<Winners> winners(static_cast<std::size_t>(parts));
+  const auto run = [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k) {
+      const int first = job.range.first + count * k / parts, last = job.range.first + count * (k + 1) / parts;
+      winners[static_cast<std::size_t>(k)] = winnersOf(job, imageSize, first, last, target);
+    }
+  };
+  if (parts == 1)
+    run(cv::Range(0, 1));
+  else
+    cv::parallel_for_(cv::Range(0, parts), run, parts);
+  Winners& all = winners.front();
+  for (std::size_t k = 1; k < winners.size(); ++k) {
+    keepBetter(winners[k].cost, winners[k].disparity, all.cost, all.disparity);
+    if (target) keepBetter(winners[k].targetCost, winners[k].targetDisparity, all.targetCost, all.targetDisparity);
+  }
+  if (target) {
+    // The target columns that exist in the image.
+    const int targetX0 = job.box.x - (job.range.last - 1);
+    const cv::Rect inImage = cv::Rect(targetX0, job.box.y, all.targetCost.cols, job.box.height) &
+                             cv::Rect(0, 0, imageSize.width, imageSize.height);
+    const cv::Rect local = inImage - cv::Point(targetX0, job.box.y);
+    keepBetter(all.targetCost(local), all.targetDisparity(local), target->cost(inImage), target->disparity(inImage));
+  }
+  return all.disparity;
 }
 
 std::vector<cv::Mat> aggregatedVolume(const CostVolumeJob& job, cv::Size imageSize) {

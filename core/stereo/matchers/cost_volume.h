@@ -55,15 +55,35 @@ struct CostVolumeJob {
   // (at `inArea`, the box's place in the area). Empty: none. `out`
   // persists between calls: reuse it.
   std::function<void(const cv::Mat& cost, const cv::Rect& inArea, cv::Mat& out)> aggregate;
+  // The closures may run on several threads at once, each on disparities of
+  // its own, reading shared state only: the slices are then computed in
+  // parallel (cv::parallel_for_, cv::getNumThreads() threads). The result is
+  // the same as one thread's.
+  bool parallel = false;
 };
 
 // The area a job computes on: its box grown by its margin, clipped.
 cv::Rect jobArea(const CostVolumeJob& job, cv::Size imageSize);
 
+// The target image's winners read from the reference's volume: target pixel
+// (x - d, y) takes the d whose aggregated cost at reference pixel (x, y) is
+// least, over the reference pixels the jobs computed -- the consistency map
+// of SGM (Hirschmueller, PAMI 2008, "disparity computation": D_m from the
+// same costs along the epipolar line), which costs no second volume.
+// Image-size, accumulated over every job given it (a region's boxes).
+struct TargetWinners {
+  explicit TargetWinners(cv::Size imageSize);
+  cv::Mat cost;       // CV_32F, +inf where no reference pixel reached
+  cv::Mat disparity;  // CV_32F, NaN where none
+  // Reference pixels that may be a target pixel's match (CV_8U, image
+  // size): empty = every pixel of the jobs' boxes.
+  cv::Mat candidates;
+};
+
 // Winner-takes-all over the aggregated slices: CV_32F of the box's size,
 // integer disparities (NaN where no disparity could be tried). Ties go to
-// the smaller disparity.
-cv::Mat winnerTakesAll(const CostVolumeJob& job, cv::Size imageSize);
+// the smaller disparity. With `target`, also the target image's winners.
+cv::Mat winnerTakesAll(const CostVolumeJob& job, cv::Size imageSize, TargetWinners* target = nullptr);
 
 // The aggregated slices cropped to the box, one per disparity of the range
 // (for the matchers that optimise over the volume, like lo).

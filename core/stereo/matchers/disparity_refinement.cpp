@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <vector>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc.hpp>
 
 #include "stereo/matchers/matcher_internal.h"
@@ -59,10 +61,33 @@ namespace {
 
 void bilateralMedian(cv::Mat& disparity, const cv::Mat& holes, const cv::Mat& guide, int radius,
                      double sigmaColour, double sigmaSpace) {
-  const cv::Mat source = disparity.clone();  // medians read the filled map, not each other
+  const cv::Rect holeBox = cv::boundingRect(holes);
+  if (holeBox.empty()) return;
+  // The medians read the filled map, not each other: each pixel's bin
+  // (rounded disparity - first; -1 without one), over the holes' windows.
+  const cv::Rect area = grow(holeBox, radius, disparity.size());
+  const cv::Mat source = disparity(area);
   double lo = 0, hi = 0;
   cv::minMaxIdx(source, &lo, &hi, nullptr, nullptr, source == source);
   const int first = static_cast<int>(std::floor(lo)), bins = static_cast<int>(std::ceil(hi)) - first + 1;
+  cv::Mat bin(area.size(), CV_16S);
+  for (int y = 0; y < area.height; ++y) {
+    const float* d = source.ptr<float>(y);
+    short* o = bin.ptr<short>(y);
+    for (int x = 0; x < area.width; ++x)
+      o[x] = std::isfinite(d[x]) ? static_cast<short>(std::lround(d[x]) - first) : short(-1);
+  }
+  // A window whose pixels all have one disparity has it as its median,
+  // whatever the weights: the least and greatest bin of each window tell
+  // (trunks are nearly fronto-parallel, so most windows are such).
+  cv::Mat low, high;
+  {
+    cv::Mat lowInput = bin.clone();
+    lowInput.setTo(std::numeric_limits<short>::max(), bin < 0);
+    const cv::Mat window = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1));
+    cv::erode(lowInput, low, window);
+    cv::dilate(bin, high, window);  // -1 (none) is below every bin
+  }
   // Look-up tables: colour weight by squared 8-bit distance (0 beyond 16
   // sigma^2, where it is below 1e-7), spatial weight by offset.
   const int colourEnd = static_cast<int>(16 * sigmaColour * sigmaColour) + 1;
@@ -74,36 +99,57 @@ void bilateralMedian(cv::Mat& disparity, const cv::Mat& holes, const cv::Mat& gu
     for (int u = -radius; u <= radius; ++u)
       spatial[static_cast<std::size_t>((v + radius) * side + u + radius)] =
           float(std::exp(-(u * u + v * v) / (sigmaSpace * sigmaSpace)));
-  std::vector<float> histogram(static_cast<std::size_t>(std::max(bins, 1)));
-  for (int y = 0; y < disparity.rows; ++y)
-    for (int x = 0; x < disparity.cols; ++x) {
-      if (!holes.at<uchar>(y, x) || !std::isfinite(source.at<float>(y, x))) continue;
-      std::fill(histogram.begin(), histogram.end(), 0.f);
-      const cv::Vec3b c = guide.at<cv::Vec3b>(y, x);
-      float total = 0;
-      for (int v = std::max(0, y - radius); v <= std::min(disparity.rows - 1, y + radius); ++v) {
-        const float* d = source.ptr<float>(v);
-        const cv::Vec3b* g = guide.ptr<cv::Vec3b>(v);
-        for (int u = std::max(0, x - radius); u <= std::min(disparity.cols - 1, x + radius); ++u) {
-          if (!std::isfinite(d[u])) continue;
-          const int db = g[u][0] - c[0], dg = g[u][1] - c[1], dr = g[u][2] - c[2];
-          const int dist = db * db + dg * dg + dr * dr;
-          if (dist >= colourEnd) continue;
-          const float w = colour[static_cast<std::size_t>(dist)] *
-                          spatial[static_cast<std::size_t>((v - y + radius) * side + u - x + radius)];
-          histogram[static_cast<std::size_t>(std::lround(d[u]) - first)] += w;
-          total += w;
+  // Rows in parallel: each pixel writes only itself and reads `bin`. Four
+  // interleaved histograms (by the neighbour's column mod 4): neighbours
+  // mostly share a disparity, and one histogram would make every addition
+  // wait for the previous one to the same bin.
+  constexpr int kLanes = 4;
+  cv::Mat result = disparity;
+  cv::parallel_for_(cv::Range(holeBox.y, holeBox.y + holeBox.height), [&](const cv::Range& rows) {
+    std::vector<float> histogram(static_cast<std::size_t>(std::max(bins, 1)) * kLanes);
+    for (int y = rows.start; y < rows.end; ++y) {
+      const uchar* isHole = holes.ptr<uchar>(y);
+      const short* own = bin.ptr<short>(y - area.y) - area.x;
+      for (int x = holeBox.x; x < holeBox.x + holeBox.width; ++x) {
+        if (!isHole[x] || own[x] < 0) continue;
+        const short lowest = low.at<short>(y - area.y, x - area.x);
+        if (lowest == high.at<short>(y - area.y, x - area.x)) {
+          result.at<float>(y, x) = static_cast<float>(first + lowest);
+          continue;
         }
-      }
-      float cumulative = 0;
-      for (int b = 0; b < bins; ++b) {
-        cumulative += histogram[static_cast<std::size_t>(b)];
-        if (cumulative >= total / 2) {
-          disparity.at<float>(y, x) = static_cast<float>(first + b);
-          break;
+        std::fill(histogram.begin(), histogram.end(), 0.f);
+        const cv::Vec3b c = guide.at<cv::Vec3b>(y, x);
+        const int u0 = std::max(area.x, x - radius), u1 = std::min(area.x + area.width - 1, x + radius);
+        for (int v = std::max(area.y, y - radius); v <= std::min(area.y + area.height - 1, y + radius); ++v) {
+          const short* b = bin.ptr<short>(v - area.y) - area.x;
+          const uchar* g = guide.ptr<uchar>(v);
+          const float* w = spatial.data() + (v - y + radius) * side + radius - x;
+          for (int u = u0; u <= u1; ++u) {
+            if (b[u] < 0) continue;
+            const int db = g[3 * u] - c[0], dg = g[3 * u + 1] - c[1], dr = g[3 * u + 2] - c[2];
+            const int dist = db * db + dg * dg + dr * dr;
+            if (dist >= colourEnd) continue;
+            histogram[static_cast<std::size_t>(b[u] * kLanes + (u & (kLanes - 1)))] +=
+                colour[static_cast<std::size_t>(dist)] * w[u];
+          }
+        }
+        for (int k = 0; k < bins; ++k) {
+          float* h = histogram.data() + k * kLanes;
+          histogram[static_cast<std::size_t>(k)] = (h[0] + h[1]) + (h[2] + h[3]);  // k <= k * kLanes: in place
+        }
+        float total = 0;
+        for (int k = 0; k < bins; ++k) total += histogram[static_cast<std::size_t>(k)];
+        float cumulative = 0;
+        for (int k = 0; k < bins; ++k) {
+          cumulative += histogram[static_cast<std::size_t>(k)];
+          if (cumulative >= total / 2) {
+            result.at<float>(y, x) = static_cast<float>(first + k);
+            break;
+          }
         }
       }
     }
+  });
 }
 
 void ximgprocMedian(cv::Mat& disparity, const cv::Mat& holes, const cv::Mat& guide, int radius, double sigma) {

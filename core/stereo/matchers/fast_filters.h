@@ -14,10 +14,10 @@
 namespace orchard::stereo::detail {
 
 enum class Scratch {
-  kCost, kAggregated, kColumn, kSummed, kBest,                        // one slice
+  kCost, kAggregated, kColumn, kSummed,                       // one slice
   kBandReference, kBandTarget, kDerivedReference, kDerivedTarget,     // the images of a box
-  kGuide, kGuideMean, kGuideMoments, kGuideMomentMeans, kGuideInverseA, kGuideInverseB,  // per box
-  kProducts, kMeans, kCoefficients, kMeanCoefficients,                // guided filter, per slice
+  kGuide, kGuideGrid, kGuideMean, kGuideMoments, kGuideMomentMeans, kGuideInverseA, kGuideInverseB,  // per box
+  kProducts, kGridInput, kMeans, kCoefficients, kMeanCoefficients, kUpsampled,                // guided filter, per slice
   kCount
 };
 // A rows x cols header of `type` on this thread's buffer for `slot`; the

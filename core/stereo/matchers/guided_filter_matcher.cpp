@@ -6,19 +6,31 @@
 //     gradient is the central x-difference of the grey image, as in the
 //     authors' code; a = 0.9, t1 = 7/255, t2 = 2/255.
 //  2. Each slice is filtered by the colour guided filter (He et al.) with the
-//     reference image as guide, r = 9, eps = 1e-4 -- our exact implementation
+//     reference image as guide, r = 9, eps = 1e-4 -- our implementation
 //     (guided_filter.h), not cv::ximgproc::guidedFilter, whose colour-guide
 //     results differ from the formula (and which cost 5.8 % instead of 4.1 %
-//     on Middlebury cones).
+//     on Middlebury cones). By default its coefficients are fitted on 2 x 2
+//     blocks (He & Sun's fast guided filter): a trunk segment in 0.7 of the
+//     time, Middlebury cones 3.19 % bad pixels instead of 3.14 %, ISCC
+//     Table III 9.86 % instead of 9.79 %; gf_subsample = 1 is exact.
+//     Disparities run on OpenCV's threads (the result does not depend on
+//     how many).
 //  3. WTA.
-//  4. Left-right check: the right image's map, made the same way (on the
-//     mirrored pair), must agree exactly (integer disparities).
+//  4. Left-right check: the right image's map must agree exactly (integer
+//     disparities). Our reading: by default that map is read from the left
+//     volume, as SGM's check does (each right pixel takes the disparity whose
+//     filtered cost is least along its epipolar line), where Hosni et al.
+//     filter a second volume with the right image as guide (gf_right_map =
+//     right-guided). The second volume doubles the work and scores no better:
+//     Middlebury cones 3.27 % against 3.14 %, teddy 13.07 against 12.15 %;
+//     ISCC Table III 9.64 against 9.79 %.
 //  5. Rejected pixels take the background (smaller) of their nearest valid
 //     neighbours on the row, then a weighted median guided by the reference.
 // The weighted median is the authors' (bilateral: colour and distance
 // weights, sigma_c 0.1, sigma_s 9), computed at the filled pixels only;
 // cv::ximgproc::weightedMedianFilter (colour weights only) is an option.
 #include <cmath>
+#include <limits>
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -31,10 +43,12 @@ namespace {
 
 constexpr const char* kRadius = "gf_radius";
 constexpr const char* kEps = "gf_eps";
+constexpr const char* kSubsample = "gf_subsample";
 constexpr const char* kAlpha = "gf_alpha";
 constexpr const char* kTauColour = "gf_tau_colour";
 constexpr const char* kTauGradient = "gf_tau_gradient";
 constexpr const char* kLrCheck = "gf_lr_check";
+constexpr const char* kRightMap = "gf_right_map";
 constexpr const char* kFill = "gf_fill";
 constexpr const char* kMedianRadius = "gf_median_radius";
 constexpr const char* kMedianSigma = "gf_median_sigma";
@@ -52,6 +66,10 @@ ParamSpecList specs() {
       radius,
       ParamSpec::real(kEps, "eps - guided filter regularisation", 1e-4, 1e-7, 1, 1e-5, "(intensity in [0,1])^2",
                       "Added to the guide's window covariance: smaller keeps finer edges. Hosni et al.: 1e-4."),
+      ParamSpec::integer(kSubsample, "s - guided filter subsampling", 2, 1, 4, "px",
+                         "He & Sun's fast guided filter: fit the filter's coefficients on s x s blocks "
+                         "(radius r / s) and interpolate them back to full resolution, about s^2 less work per "
+                         "disparity. 1: the exact filter. 2 costs 0.05 points of bad pixels on Middlebury cones."),
       ParamSpec::real(kAlpha, "alpha - gradient weight", 0.9, 0, 1, 0.05, "fraction",
                       "Weight of the gradient term against the colour term in the pixel cost. Hosni et al.: 0.9."),
       ParamSpec::real(kTauColour, "tau1 - colour truncation", 7, 0.5, 255, 0.5, "grey levels",
@@ -60,7 +78,12 @@ ParamSpecList specs() {
                       "Truncation of the x-gradient difference, in 8-bit levels. Hosni et al.: 2 (2/255)."),
       ParamSpec::boolean(kLrCheck, "Left-right check", true,
                          "Also compute the other image's map and reject pixels whose match disagrees with it "
-                         "(occlusions, mismatches). Doubles the work."),
+                         "(occlusions, mismatches)."),
+      ParamSpec::choice(kRightMap, "Right map for the check", {"volume", "right-guided"}, 0,
+                        "volume: the right image's disparities read from the left image's filtered volume "
+                        "(each right pixel takes the disparity whose cost along its epipolar line is least, "
+                        "as SGM's check does): no second volume. right-guided: Hosni et al.'s, a second "
+                        "volume filtered with the right image as guide: about twice the work."),
       ParamSpec::boolean(kFill, "Fill rejected pixels", true,
                          "Fill the pixels the left-right check rejected (background fill + weighted median). "
                          "Off: they stay without disparity."),
@@ -80,13 +103,15 @@ ParamSpecList specs() {
 
 struct GfSettings {
   int radius = 9;
+  int subsample = 2;
   double eps = 1e-4;
   float alpha = 0.9f, tauColour = 7 / 255.f, tauGradient = 2 / 255.f;
 };
 
 // The guided filter's output at p averages coefficients fitted in windows
 // within r of p, each fitted on pixels within r of its centre: 2r in all.
-int filterReach(const GfSettings& s) { return 2 * s.radius; }
+// With subsampling, the grid's windows, interpolation and block edges.
+int filterReach(const GfSettings& s) { return ColourGuidedFilter::reach(s.radius, s.subsample); }
 
 // Central x-difference of the grey image (MATLAB's gradient(), as the
 // authors use it).
@@ -127,8 +152,9 @@ void pixelCost(const cv::Mat& ref, const cv::Mat& tgt, const cv::Mat& refGx, con
   }
 }
 
-// Steps 1-3 for the pixels of `box`.
-cv::Mat filteredWtaOnBox(const MatchInput& in, const cv::Rect& box, const GfSettings& s) {
+// Steps 1-3 for the pixels of `box` (and the target's winners from the same
+// volume, when wanted).
+cv::Mat filteredWtaOnBox(const MatchInput& in, const cv::Rect& box, const GfSettings& s, TargetWinners* target) {
   const cv::Size size = in.reference.size();
   CostVolumeJob job;
   job.box = box;
@@ -138,18 +164,19 @@ cv::Mat filteredWtaOnBox(const MatchInput& in, const cv::Rect& box, const GfSett
   // One column of context so that the gradient is the full image's.
   const Band colour = makeBand(in.reference, in.target, area, job.range, 1, CV_32FC3, unitFloat);
   const Band gradient = derivedBand(colour, CV_32F, xGradient);
-  ColourGuidedFilter filter(colour.referenceAt(area), s.radius, s.eps, box - area.tl());
+  ColourGuidedFilter filter(colour.referenceAt(area), s.radius, s.eps, box - area.tl(), s.subsample, area.tl());
   job.pixelCost = [&](int d, const cv::Rect& cols, cv::Mat& out) {
     pixelCost(colour.referenceAt(cols), colour.targetAt(cols, d), gradient.referenceAt(cols),
               gradient.targetAt(cols, d), s, out);
   };
   job.aggregate = [&](const cv::Mat& cost, const cv::Rect&, cv::Mat& out) { filter.filter(cost, out); };
-  return winnerTakesAll(job, size);
+  job.parallel = true;  // the closures only read the band and the filter's guide statistics
+  return winnerTakesAll(job, size, target);
 }
 
-cv::Mat filteredWta(const MatchInput& in, const Region& region, const GfSettings& s) {
+cv::Mat filteredWta(const MatchInput& in, const Region& region, const GfSettings& s, TargetWinners* target = nullptr) {
   return assembleBoxes(region, filterReach(s), in.reference.size(),
-                       [&](const cv::Rect& box) { return filteredWtaOnBox(in, box, s); });
+                       [&](const cv::Rect& box) { return filteredWtaOnBox(in, box, s, target); });
 }
 
 // The pair as the right image's matcher sees it (see matchRight). Fresh
@@ -199,14 +226,28 @@ cv::Mat matchGuidedFilter(const MatchInput& in, const ParamSet& p) {
   GfSettings s;
   s.radius = static_cast<int>(p.integer(kRadius));
   s.eps = p.real(kEps);
+  s.subsample = static_cast<int>(p.integer(kSubsample));
   s.alpha = static_cast<float>(p.real(kAlpha));
   s.tauColour = static_cast<float>(p.real(kTauColour) / 255.0);
   s.tauGradient = static_cast<float>(p.real(kTauGradient) / 255.0);
   const Region region = outputRegion(in);
   if (region.box.empty()) return nanImage(in.reference.size());
-  cv::Mat left = filteredWta(in, region, s);
-  if (!p.flag(kLrCheck)) return left;
-  const cv::Mat right = rightMapWhereHit(in, left, s);
+  if (!p.flag(kLrCheck)) return filteredWta(in, region, s);
+  cv::Mat left, right;
+  if (p.choice(kRightMap) == "volume") {
+    // Candidates: the region's pixels, as the left map has them. When both
+    // images are segments, a match outside the target's segment is rejected,
+    // as with the right-guided map.
+    TargetWinners target(in.reference.size());
+    target.candidates = region.mask;
+    left = filteredWta(in, region, s, &target);
+    right = target.disparity;
+    if (!in.referenceMask.empty() && !in.targetMask.empty())
+      right.setTo(std::numeric_limits<float>::quiet_NaN(), in.targetMask == 0);
+  } else {
+    left = filteredWta(in, region, s);
+    right = rightMapWhereHit(in, left, s);
+  }
   const cv::Mat rejected = leftRightCheck(left, right, 0.5f);
   if (p.flag(kFill))
     weightedMedianFill(left, rejected, region.mask, in.reference, region.box,

@@ -13,25 +13,15 @@
 #include "framework/errors.h"
 #include "stereo/matchers/guided_filter.h"
 #include "stereo/matchers/stereo_matcher.h"
+#include "synthetic_pairs.h"
 
 namespace orchard::stereo {
 namespace {
 
-constexpr int kW = 160, kH = 120, kD = 12;
+using namespace testing_pairs;
 
-// Seeded colour texture, slightly blurred so that windows see structure
-// rather than independent noise (and interpolation stays meaningful).
-cv::Mat texture(int w, int h, uint64_t seed) {
-  cv::Mat t(h, w, CV_8UC3);
-  cv::RNG rng(seed);
-  rng.fill(t, cv::RNG::UNIFORM, 0, 256);
-  cv::GaussianBlur(t, t, cv::Size(3, 3), 0.8);
-  return t;
-}
 
-struct Pair {
-  cv::Mat left, right;
-};
+
 
 // right(x) = left(x + d): the left pixel x shows what the right one shows at
 // x - d. `noise`: independent Gaussian sensor noise per image, grey levels.
@@ -99,13 +89,6 @@ const cv::Rect kLeftInterior(kD + 20, 20, kW - kD - 40, kH - 40);
 // Right interior: right pixel x matches left x + d.
 const cv::Rect kRightInterior(20, 20, kW - kD - 40, kH - 40);
 
-MatchInput input(const cv::Mat& reference, const cv::Mat& target, int numDisparities = 32) {
-  MatchInput in;
-  in.reference = reference;
-  in.target = target;
-  in.numDisparities = numDisparities;
-  return in;
-}
 
 // Honest per-matcher expectations on clean texture: the fraction of the
 // interior within 1 px. LO's rows are independent and SB's segments follow
@@ -169,19 +152,6 @@ INSTANTIATE_TEST_SUITE_P(Matchers, EachMatcher, testing::ValuesIn(denseIds()), p
 // high-contrast background at disparity 20: windows at the mask's edge are
 // dominated by the background, so what a matcher sees beyond the mask
 // visibly changes its answer there.
-Pair layeredPair(const cv::Mat& mask) {
-  cv::Mat fg = texture(kW + 20, kH, 31), bg = texture(kW + 20, kH, 32);
-  fg.convertTo(fg, CV_8U, 0.3, 0.7 * 128);
-  Pair p{cv::Mat(kH, kW, CV_8UC3), cv::Mat(kH, kW, CV_8UC3)};
-  for (int y = 0; y < kH; ++y)
-    for (int x = 0; x < kW; ++x) {
-      p.left.at<cv::Vec3b>(y, x) = mask.at<uchar>(y, x) ? fg.at<cv::Vec3b>(y, x) : bg.at<cv::Vec3b>(y, x);
-      const int xf = x + 12;  // the foreground, nearer, hides the background
-      p.right.at<cv::Vec3b>(y, x) =
-          xf < kW && mask.at<uchar>(y, xf) ? fg.at<cv::Vec3b>(y, xf) : bg.at<cv::Vec3b>(y, x + 20);
-    }
-  return p;
-}
 
 // The local matchers compute on the mask's boxes grown by their reach: on
 // the mask, the result must be exactly the full image's.
