@@ -144,6 +144,13 @@ void saveFrameTruth(const FrameTruth& truth, const std::string& path) {
   writeFileAtomically(path, json);
 }
 
+void removeFrameTruth(const std::string& path) {
+  std::error_code ignored;
+  for (const PipelineInterface* p : pipelines())
+    for (const std::string& file : p->truthFilesNamedAfter(path)) std::filesystem::remove(file, ignored);
+  std::filesystem::remove(path, ignored);
+}
+
 bool StereoMaskTruth::operator==(const StereoMaskTruth& o) const {
   const auto same = [](const cv::Mat& a, const cv::Mat& b) {
     if (a.empty() || b.empty()) return a.empty() == b.empty();

@@ -69,6 +69,10 @@ FrameTruth loadFrameTruth(const std::string& path);  // throws IoError
 // Atomic (temporary file + rename): an interrupted save leaves the old file.
 // Refuses (IoError) values that would not load back (NaN, negative diameter).
 void saveFrameTruth(const FrameTruth& truth, const std::string& path);
+// Removes a sidecar (an autosave, once committed) and the files the
+// pipelines wrote beside it under names derived from its own (the stereo
+// masks' PNGs); files a truth names itself stay. Missing files are fine.
+void removeFrameTruth(const std::string& path);
 FrameTruth frameTruthFromJson(const std::string& text, const std::string& origin);
 std::string frameTruthToJson(const FrameTruth& truth, const std::string& origin);
 

@@ -30,6 +30,8 @@ void PipelineInterface::readTruth(const JsonFields&, long long, FrameTruth&) con
 void PipelineInterface::writeTruth(const FrameTruth&, nlohmann::ordered_json&, const std::string&) const {}
 void PipelineInterface::saveTruthFiles(const FrameTruth&, const std::string&) const {}
 
+std::vector<std::string> PipelineInterface::truthFilesNamedAfter(const std::string&) const { return {}; }
+
 std::optional<FrameTruth> PipelineInterface::truthBeside(const std::string&, const RgbdFrame*) const {
   return std::nullopt;
 }

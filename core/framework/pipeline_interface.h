@@ -257,6 +257,10 @@ class PipelineInterface {
   // Files its part of the sidecar refers to (the stereo masks' PNGs), written
   // atomically beside the sidecar at `sidecarPath` before it. Default: none.
   virtual void saveTruthFiles(const FrameTruth& truth, const std::string& sidecarPath) const;
+  // The files saveTruthFiles writes under names derived from `sidecarPath`
+  // (not those a truth names itself): removed with the sidecar when it is
+  // an autosave that was committed. Default: none.
+  virtual std::vector<std::string> truthFilesNamedAfter(const std::string& sidecarPath) const;
 
   // Ground truth a frame comes with other than its sidecar (the GRAP
   // recordings' annotations), for the GUI to offer until a sidecar exists;

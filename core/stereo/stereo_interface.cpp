@@ -189,6 +189,9 @@ class StereoInterface : public PipelineInterface {
   void saveTruthFiles(const FrameTruth& truth, const std::string& sidecarPath) const override {
     saveStereoMasks(truth, sidecarPath);
   }
+  std::vector<std::string> truthFilesNamedAfter(const std::string& sidecarPath) const override {
+    return {defaultMaskFile(sidecarPath, true), defaultMaskFile(sidecarPath, false)};
+  }
 
   std::any openFrame(const std::string& path) const override {
     return std::shared_ptr<const StereoInput>(std::make_shared<StereoInput>(loadStereoInput(path)));

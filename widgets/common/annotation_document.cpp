@@ -88,7 +88,7 @@ bool AnnotationDocument::open(const QString& framePath, const QString& sidecarPa
         emit recovered(tr("Restored annotations that were not saved (from %1); Undo returns to the saved ones.")
                            .arg(QFileInfo(autosaved).fileName()));
       } else {
-        QFile::remove(autosaved);
+        orchard::removeFrameTruth(autosaved.toStdString());
       }
     } catch (const orchard::Error& e) {
       emit error(tr("An autosave was found but cannot be read, so it was left alone: %1")
@@ -106,7 +106,9 @@ bool AnnotationDocument::commit() {
     emit error(tr("Annotations not saved (the autosave keeps them): %1").arg(QString::fromStdString(e.what())));
     return false;
   }
-  QFile::remove(autosavePath());
+  // With the autosave go the files written beside it (a stereo frame's
+  // masks); the sidecar has its own.
+  if (!autosavePath().isEmpty()) orchard::removeFrameTruth(autosavePath().toStdString());
   dirty_ = false;
   return true;
 }

@@ -117,7 +117,10 @@ void bilateralMedian(cv::Mat& disparity, const cv::Mat& holes, const cv::Mat& gu
           result.at<float>(y, x) = static_cast<float>(first + lowest);
           continue;
         }
-        std::fill(histogram.begin(), histogram.end(), 0.f);
+        // Only the window's own bins, [lowest, highest].
+        const int span = high.at<short>(y - area.y, x - area.x) - lowest + 1;
+        std::fill(histogram.begin(), histogram.begin() + span * kLanes, 0.f);
+        float* h = histogram.data();
         const cv::Vec3b c = guide.at<cv::Vec3b>(y, x);
         const int u0 = std::max(area.x, x - radius), u1 = std::min(area.x + area.width - 1, x + radius);
         for (int v = std::max(area.y, y - radius); v <= std::min(area.y + area.height - 1, y + radius); ++v) {
@@ -129,21 +132,21 @@ void bilateralMedian(cv::Mat& disparity, const cv::Mat& holes, const cv::Mat& gu
             const int db = g[3 * u] - c[0], dg = g[3 * u + 1] - c[1], dr = g[3 * u + 2] - c[2];
             const int dist = db * db + dg * dg + dr * dr;
             if (dist >= colourEnd) continue;
-            histogram[static_cast<std::size_t>(b[u] * kLanes + (u & (kLanes - 1)))] +=
-                colour[static_cast<std::size_t>(dist)] * w[u];
+            h[(b[u] - lowest) * kLanes + (u & (kLanes - 1))] += colour[static_cast<std::size_t>(dist)] * w[u];
           }
         }
-        for (int k = 0; k < bins; ++k) {
-          float* h = histogram.data() + k * kLanes;
-          histogram[static_cast<std::size_t>(k)] = (h[0] + h[1]) + (h[2] + h[3]);  // k <= k * kLanes: in place
+        float* sums = histogram.data();
+        for (int k = 0; k < span; ++k) {
+          const float* lanes = sums + k * kLanes;
+          sums[k] = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);  // k <= k * kLanes: in place
         }
         float total = 0;
-        for (int k = 0; k < bins; ++k) total += histogram[static_cast<std::size_t>(k)];
+        for (int k = 0; k < span; ++k) total += sums[k];
         float cumulative = 0;
-        for (int k = 0; k < bins; ++k) {
-          cumulative += histogram[static_cast<std::size_t>(k)];
+        for (int k = 0; k < span; ++k) {
+          cumulative += sums[k];
           if (cumulative >= total / 2) {
-            result.at<float>(y, x) = static_cast<float>(first + k);
+            result.at<float>(y, x) = static_cast<float>(first + lowest + k);
             break;
           }
         }

@@ -12,18 +12,19 @@
 //     on Middlebury cones). By default its coefficients are fitted on 2 x 2
 //     blocks (He & Sun's fast guided filter): a trunk segment in 0.7 of the
 //     time, Middlebury cones 3.19 % bad pixels instead of 3.14 %, ISCC
-//     Table III 9.86 % instead of 9.79 %; gf_subsample = 1 is exact.
-//     Disparities run on OpenCV's threads (the result does not depend on
-//     how many).
+//     Table III 9.79 % either way (gf_subsample = 1 is exact). Disparities
+//     run on OpenCV's threads (the result does not depend on how many).
 //  3. WTA.
-//  4. Left-right check: the right image's map must agree exactly (integer
-//     disparities). Our reading: by default that map is read from the left
-//     volume, as SGM's check does (each right pixel takes the disparity whose
-//     filtered cost is least along its epipolar line), where Hosni et al.
-//     filter a second volume with the right image as guide (gf_right_map =
-//     right-guided). The second volume doubles the work and scores no better:
-//     Middlebury cones 3.27 % against 3.14 %, teddy 13.07 against 12.15 %;
-//     ISCC Table III 9.64 against 9.79 %.
+//  4. Left-right check: the right image's map must agree with the left one
+//     within gf_lr_tolerance (Hosni et al.: 0, exactly). Our reading: by
+//     default that map is read from the left volume, as SGM's check does
+//     (each right pixel takes the disparity whose filtered cost is least
+//     along its epipolar line), where Hosni et al. filter a second volume
+//     with the right image as guide (gf_right_map = right-guided). The second
+//     volume costs 1.3-1.6x the time and scores no better: Middlebury cones
+//     3.27 % against 3.14 %, teddy 13.07 against 12.15 % (exact filter);
+//     ISCC Table III 9.64 against 9.79 %. A tolerance of 1 px scores cones
+//     3.06 %, teddy 12.26 % (ISCC 9.86 %); the default stays the authors'.
 //  5. Rejected pixels take the background (smaller) of their nearest valid
 //     neighbours on the row, then a weighted median guided by the reference.
 // The weighted median is the authors' (bilateral: colour and distance
@@ -49,6 +50,7 @@ constexpr const char* kTauColour = "gf_tau_colour";
 constexpr const char* kTauGradient = "gf_tau_gradient";
 constexpr const char* kLrCheck = "gf_lr_check";
 constexpr const char* kRightMap = "gf_right_map";
+constexpr const char* kLrTolerance = "gf_lr_tolerance";
 constexpr const char* kFill = "gf_fill";
 constexpr const char* kMedianRadius = "gf_median_radius";
 constexpr const char* kMedianSigma = "gf_median_sigma";
@@ -79,6 +81,9 @@ ParamSpecList specs() {
       ParamSpec::boolean(kLrCheck, "Left-right check", true,
                          "Also compute the other image's map and reject pixels whose match disagrees with it "
                          "(occlusions, mismatches)."),
+      ParamSpec::integer(kLrTolerance, "Left-right tolerance", 0, 0, 5, "px",
+                         "How far the two maps may disagree and the pixel still pass the check. Hosni et al.: 0 "
+                         "(they must agree exactly)."),
       ParamSpec::choice(kRightMap, "Right map for the check", {"volume", "right-guided"}, 0,
                         "volume: the right image's disparities read from the left image's filtered volume "
                         "(each right pixel takes the disparity whose cost along its epipolar line is least, "
@@ -248,7 +253,7 @@ cv::Mat matchGuidedFilter(const MatchInput& in, const ParamSet& p) {
     left = filteredWta(in, region, s);
     right = rightMapWhereHit(in, left, s);
   }
-  const cv::Mat rejected = leftRightCheck(left, right, 0.5f);
+  const cv::Mat rejected = leftRightCheck(left, right, static_cast<float>(p.integer(kLrTolerance)) + 0.5f);
   if (p.flag(kFill))
     weightedMedianFill(left, rejected, region.mask, in.reference, region.box,
                        static_cast<int>(p.integer(kMedianRadius)), p.real(kMedianSigma), p.real(kMedianSpace),

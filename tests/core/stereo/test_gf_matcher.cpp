@@ -94,6 +94,25 @@ TEST(GfLeftRightCheck, BothRightMapsRejectTheOccludedBandOnly) {
     EXPECT_GT(rejected(d, occluded), 0.8) << map;
     EXPECT_LT(rejected(d, elsewhere), 0.05) << map;
   }
+  // A tolerance lets near-agreeing pixels through (sensor noise makes some):
+  // fewer rejected, and none that the exact check kept.
+  Pair noisy{p.left.clone(), p.right.clone()};
+  cv::RNG rng(9);
+  for (cv::Mat* image : {&noisy.left, &noisy.right}) {
+    cv::Mat n(image->size(), CV_16SC3);
+    rng.fill(n, cv::RNG::NORMAL, 0, 12);
+    cv::Mat wide;
+    image->convertTo(wide, CV_16SC3);
+    cv::Mat(wide + n).convertTo(*image, CV_8UC3);
+  }
+  ParamSet params = defaultMatcherParams();
+  params.set("gf_fill", 0);
+  const cv::Mat exact = matchLeft(matcherById("gf"), input(noisy.left, noisy.right), params);
+  params.set("gf_lr_tolerance", 3);
+  const cv::Mat tolerant = matchLeft(matcherById("gf"), input(noisy.left, noisy.right), params);
+  const cv::Mat all(kH, kW, CV_8U, cv::Scalar(255));
+  EXPECT_LT(rejected(tolerant, all), rejected(exact, all));
+  EXPECT_EQ(cv::countNonZero((tolerant != tolerant) & (exact == exact)), 0) << "a pixel the exact check kept was rejected";
 }
 
 // Pixels where two maps differ (both without a disparity counts as equal).

@@ -23,6 +23,7 @@
 #include "registry/pipelines.h"
 #include "stereo/stereo_image_view.h"
 #include "stereo/stereo_scenes.h"
+#include "stereo/stereo_truth_json.h"
 #include "stereo/stereo_workbench.h"
 
 using namespace orchard;
@@ -241,10 +242,16 @@ TEST(StereoWorkbench, AnAutosavedMaskSurvivesACrash) {
   ASSERT_TRUE(done.wait(60000));
   EXPECT_EQ(recovered.count(), 1);
   EXPECT_TRUE(same(again.truthMask(0), edited));
-  // Committed: the sidecar and its mask PNG, which load back to the same mask.
+  // Committed: the sidecar and its mask PNG, which load back to the same mask;
+  // the autosave and the masks written beside it are gone.
   ASSERT_TRUE(again.commitAnnotations());
   const FrameTruth back = loadFrameTruth(f.truthPath.toStdString());
   EXPECT_TRUE(same(back.stereo.left, edited));
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".autosave"), std::string::npos) << e.path();
+  for (const bool left : {true, false})
+    EXPECT_FALSE(fs::exists(orchard::stereo::defaultMaskFile(
+        AnnotationDocument::autosavePathFor(f.truthPath).toStdString(), left)));
 }
 
 TEST(StereoWorkbench, TheMetricsChangeWhenTheMaskDoes) {
