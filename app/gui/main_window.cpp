@@ -80,6 +80,7 @@ MainWindow::MainWindow(const QStringList& files, const QString& screenshot)
   connect(frames_, &FrameList::frameChosen, this, &MainWindow::loadFrame);
   connect(frames_, &FrameList::framesChanged, this, [this](const QStringList& p) { active().setFrames(p); });
   connect(frames_, &FrameList::error, this, &MainWindow::reportError);
+  connect(frames_, &FrameList::notice, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
 
   demoTimer_ = new QTimer(this);
   demoTimer_->setInterval(8000);

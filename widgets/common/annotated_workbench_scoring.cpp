@@ -43,7 +43,7 @@ void AnnotatedWorkbench::wireScoring(QTabWidget* tabs, int index) {
   connect(doc_, &AnnotationDocument::changed, this, [this] {
     scoreFrame();
     const int i = currentDatasetIndex();
-    if (i >= 0) scorer_->updateTruth(i, doc_->truth());
+    if (i >= 0) scorer_->updateTruth(i, doc_->groundTruth());
   });
   connect(scorer_, &DatasetScorer::scored, this, [this](const DatasetScore& score) {
     metricsPanel_->setDatasetMetrics(score.total ? std::optional(pipeline_.metrics(*score.total)) : std::nullopt,
@@ -103,7 +103,7 @@ void AnnotatedWorkbench::useDataset(quint64 generation, std::shared_ptr<orchard:
   datasetPaths_ = paths;
   // The open frame's annotations may be newer than its sidecar on disk.
   const int i = currentDatasetIndex();
-  if (frames && i >= 0) frames->setTruth(static_cast<std::size_t>(i), doc_->truth());
+  if (frames && i >= 0) frames->setTruth(static_cast<std::size_t>(i), doc_->groundTruth());
   if (frames) sweep_->setInputs(*frames);
   scorer_->setInputs(frames);
   if (!paths.isEmpty()) scorer_->scoreNow(model_->params());

@@ -64,14 +64,17 @@ bool AnnotationDocument::open(const QString& framePath, const QString& sidecarPa
   problem_.clear();
   dirty_ = false;
   truth_ = fallback.value_or(orchard::FrameTruth{});
+  hasTruth_ = fallback.has_value();
   if (!framePath.isEmpty()) truth_.frame = QFileInfo(framePath).fileName().toStdString();
   if (!sidecar_.isEmpty() && QFileInfo::exists(sidecar_)) {
     try {
       truth_ = orchard::loadFrameTruth(sidecar_.toStdString());
+      hasTruth_ = true;
     } catch (const orchard::Error& e) {
       // Read-only from here on; the file is left exactly as it is.
       problem_ = tr("Annotations are read-only: %1").arg(QString::fromStdString(e.what()));
       truth_ = orchard::FrameTruth{};
+      hasTruth_ = false;
     }
   }
   emit changed();
@@ -126,8 +129,14 @@ void AnnotationDocument::apply(const QString& sidecar, const orchard::FrameTruth
   }
   truth_ = truth;
   dirty_ = true;
+  hasTruth_ = true;
   autosave();
   emit changed();
+}
+
+std::optional<orchard::FrameTruth> AnnotationDocument::groundTruth() const {
+  if (!hasTruth_) return std::nullopt;
+  return truth_;
 }
 
 void AnnotationDocument::autosave() {

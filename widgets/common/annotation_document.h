@@ -45,6 +45,10 @@ class AnnotationDocument : public QObject {
   bool commit();
 
   const orchard::FrameTruth& truth() const { return truth_; }
+  // The truth to score the frame against: none when the frame has no
+  // sidecar, no truth of its own (fallback) and no edits yet -- such a frame
+  // is not annotated, as `orchardlab-cli eval` counts it.
+  std::optional<orchard::FrameTruth> groundTruth() const;
   const QString& sidecarPath() const { return sidecar_; }
   QString autosavePath() const;
   static QString autosavePathFor(const QString& sidecarPath);
@@ -103,6 +107,7 @@ class AnnotationDocument : public QObject {
   QString problem_;
   orchard::FrameTruth truth_;
   bool dirty_ = false;
+  bool hasTruth_ = false;  // a sidecar or fallback was there, or the user edited
 };
 
 }  // namespace orchard::gui

@@ -23,8 +23,32 @@ QStringList FrameList::framesIn(const QString& datasetOrFolder, const QString& p
   return out;
 }
 
+namespace {
+
+// One frame, one entry: the same file reached by another spelling (a
+// relative path, "..", a symbolic link) is the same frame.
+QString canonical(const QString& path) {
+  const QFileInfo info(path);
+  const QString c = info.canonicalFilePath();
+  return c.isEmpty() ? info.absoluteFilePath() : c;
+}
+
+}  // namespace
+
+constexpr int kCanonicalRole = Qt::UserRole + 1;
+
+int FrameList::rowOf(const QString& path) const {
+  const QString c = canonical(path);
+  if (!known_.contains(c)) return -1;  // a folder of 10^4 frames: no scan per file
+  for (int i = 0; i < count(); ++i)
+    if (item(i)->data(kCanonicalRole).toString() == c) return i;
+  return -1;
+}
+
 void FrameList::addPaths(const QStringList& paths) {
   const bool wasEmpty = count() == 0;
+  QStringList already;
+  int lastAlready = -1, added = 0;
   for (const QString& p : paths) {
     // A folder or a dataset file means the same as on the command line.
     QStringList files{p};
@@ -37,11 +61,25 @@ void FrameList::addPaths(const QStringList& paths) {
       }
     }
     for (const QString& f : files) {
+      if (const int row = rowOf(f); row >= 0) {
+        already << QFileInfo(f).fileName();
+        lastAlready = row;
+        continue;
+      }
       auto* it = new QListWidgetItem(QFileInfo(f).fileName(), this);
       it->setData(Qt::UserRole, QFileInfo(f).absoluteFilePath());
+      it->setData(kCanonicalRole, canonical(f));
+      known_.insert(canonical(f));
       it->setToolTip(f);
+      ++added;
     }
   }
+  if (!already.isEmpty()) {
+    emit notice(tr("Already in the frame list, not added again: %1").arg(already.join(", ")));
+    // Opening a file that is there already goes to it.
+    if (paths.size() == 1 && already.size() == 1) setCurrentRow(lastAlready);
+  }
+  if (added == 0) return;  // the list is as it was
   if (wasEmpty && count() > 0) setCurrentRow(0);
   emit framesChanged(this->paths());
 }
@@ -55,6 +93,7 @@ QStringList FrameList::paths() const {
 void FrameList::clearFrames() {
   blockSignals(true);  // no frameChosen for the rows going away
   clear();
+  known_.clear();
   blockSignals(false);
   emit framesChanged({});
 }

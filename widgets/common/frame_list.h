@@ -3,6 +3,7 @@
 // or listed by a folder or dataset file. Next/previous with keys; choosing a frame emits
 // its path (the main window loads it and re-runs the pipeline).
 #include <QListWidget>
+#include <QSet>
 #include <QStringList>
 
 namespace orchard::gui {
@@ -12,8 +13,11 @@ class FrameList : public QListWidget {
 
  public:
   explicit FrameList(QWidget* parent = nullptr);
-  // Files are added as they are; folders add their point clouds, sorted.
+  // Files are added as they are; folders add their point clouds, sorted. A
+  // file already in the list (by canonical path) is not added again: a
+  // notice names it, and opening just that file selects it.
   void addPaths(const QStringList& paths);
+  int rowOf(const QString& path) const;  // -1: not in the list
   void next();
   void previous();
   QString currentPath() const;
@@ -28,9 +32,11 @@ class FrameList : public QListWidget {
   void frameChosen(const QString& path);
   void framesChanged(const QStringList& paths);
   void error(const QString& message);
+  void notice(const QString& message);  // for the status bar: nothing went wrong
 
  private:
   QString pipeline_;  // set by the window; empty: the first registered pipeline
+  QSet<QString> known_;  // the frames' canonical paths
 };
 
 }  // namespace orchard::gui

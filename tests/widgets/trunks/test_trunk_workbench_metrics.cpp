@@ -142,3 +142,30 @@ TEST(TrunkWorkbenchMetrics, SweepBestValueAppliesAndTheReportCarriesPlotsAndData
   EXPECT_TRUE(html.contains("Provenance"));
   EXPECT_TRUE(QFile::exists(QString::fromStdString((fs::path(::testing::TempDir()) / "wb_sweep_report_polar.png").string())));
 }
+
+// A frame without ground truth is run but not scored, even while it is the
+// open frame (whose annotations the workbench passes to the scorer): the
+// dataset is the annotated frame's alone, as `orchardlab-cli eval` has it
+// ("1 of 2 frames annotated"). Editing it makes it annotated.
+TEST(TrunkWorkbenchMetrics, TheOpenFrameWithoutGroundTruthIsNotCounted) {
+  ensureApp();
+  const QStringList paths = writeDataset("wb_unannotated");
+  fs::remove(sidecarPathFor(paths[1].toStdString()));
+  TrunkWorkbench wb;
+  QSignalSpy scored(wb.scorer(), &DatasetScorer::scored);
+  openFrame(wb, paths[1]);
+  wb.setFrames(paths);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return wb.scorer()->lastScore().has_value(); }, 60000));
+  const DatasetScore& s = *wb.scorer()->lastScore();
+  EXPECT_EQ(s.annotatedFrames, 1);
+  ASSERT_EQ(s.perFrame.size(), 2u);
+  EXPECT_TRUE(s.perFrame[0].has_value());
+  EXPECT_FALSE(s.perFrame[1].has_value());
+  EXPECT_NE(wb.metricsPanel()->summaryText(Section::Dataset).indexOf("1 of 2"), -1)
+      << wb.metricsPanel()->summaryText(Section::Dataset).toStdString();
+
+  const int before = scored.count();
+  ASSERT_TRUE(wb.annotations()->addTrunk(3.0, 0.5, 0.2));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return scored.count() > before; }, 60000));
+  EXPECT_EQ(wb.scorer()->lastScore()->annotatedFrames, 2);
+}
