@@ -45,6 +45,7 @@ MainWindow::MainWindow(const QStringList& files, const QString& screenshot)
     details_->addWidget(wb->detailView());
     connect(wb.get(), &PipelineWorkbench::runFinished, this, &MainWindow::onRunFinished);
     connect(wb.get(), &PipelineWorkbench::failed, this, &MainWindow::reportError);
+    connect(wb.get(), &PipelineWorkbench::notice, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
   }
   frames_ = new FrameList;
   status_ = new QLabel;

@@ -45,7 +45,14 @@ bool AnnotatedWorkbench::exportTruth(const QString& path) {
 
 void AnnotatedWorkbench::addSaveAndHelp(QMenu* menu, const QString& gestures) {
   menu->addSeparator();
-  menu->addAction(tr("&Save annotations"), QKeySequence::Save, this, [this] { doc_->commit(); });
+  menu->addAction(tr("&Save annotations"), QKeySequence::Save, this, [this] {
+    const bool unsaved = doc_->dirty();
+    if (!doc_->commit()) return;  // the document reports why
+    const QString file = QFileInfo(doc_->sidecarPath()).fileName();
+    emit notice(file.isEmpty() ? tr("Nothing to save: no frame is open")
+                : unsaved      ? tr("Annotations saved to %1").arg(file)
+                               : tr("Annotations already saved in %1").arg(file));
+  });
   menu->addAction(gestures)->setEnabled(false);
 }
 

@@ -56,6 +56,7 @@ class PipelineWorkbench : public QObject {
  signals:
   void runFinished(const QString& status);  // status line (stage times and counts)
   void failed(const QString& message);
+  void notice(const QString& message);  // for the status bar: done, nothing went wrong
 };
 
 // Every pipeline the window offers, in menu order.

@@ -8,7 +8,9 @@
 
 #include "widgets/test_app.h"
 
+#include <QAction>
 #include <QFile>
+#include <QMenu>
 #include <QSignalSpy>
 #include <QTest>
 #include <filesystem>
@@ -168,4 +170,28 @@ TEST(TrunkWorkbenchMetrics, TheOpenFrameWithoutGroundTruthIsNotCounted) {
   ASSERT_TRUE(wb.annotations()->addTrunk(3.0, 0.5, 0.2));
   ASSERT_TRUE(QTest::qWaitFor([&] { return scored.count() > before; }, 60000));
   EXPECT_EQ(wb.scorer()->lastScore()->annotatedFrames, 2);
+}
+
+// Ctrl+S says where it saved (the status bar shows the workbench's notice).
+TEST(TrunkWorkbenchMetrics, SavingAnnotationsSaysWhere) {
+  ensureApp();
+  const QStringList paths = writeDataset("wb_save_notice");
+  TrunkWorkbench wb;
+  openFrame(wb, paths[0]);
+  QMenu menu;
+  wb.populateAnnotateMenu(&menu);
+  QAction* save = nullptr;
+  for (QAction* a : menu.actions())
+    if (a->shortcut() == QKeySequence(QKeySequence::Save)) save = a;
+  ASSERT_NE(save, nullptr);
+  QSignalSpy notice(&wb, &PipelineWorkbench::notice);
+  ASSERT_TRUE(wb.annotations()->addTrunk(3.0, 0.5, 0.2));
+  save->trigger();
+  ASSERT_EQ(notice.count(), 1);
+  const QString sidecar = QString::fromStdString(fs::path(sidecarPathFor(paths[0].toStdString())).filename().string());
+  EXPECT_EQ(notice.at(0).at(0).toString(), QStringLiteral("Annotations saved to %1").arg(sidecar));
+  EXPECT_FALSE(wb.annotations()->dirty());
+  save->trigger();  // nothing new
+  ASSERT_EQ(notice.count(), 2);
+  EXPECT_TRUE(notice.at(1).at(0).toString().startsWith("Annotations already saved"));
 }
