@@ -37,8 +37,9 @@ QString canonical(const QString& path) {
 
 constexpr int kCanonicalRole = Qt::UserRole + 1;
 
-int FrameList::rowOf(const QString& path) const {
-  const QString c = canonical(path);
+int FrameList::rowOf(const QString& path) const { return rowOfCanonical(canonical(path)); }
+
+int FrameList::rowOfCanonical(const QString& c) const {
   if (!known_.contains(c)) return -1;  // a folder of 10^4 frames: no scan per file
   for (int i = 0; i < count(); ++i)
     if (item(i)->data(kCanonicalRole).toString() == c) return i;
@@ -61,15 +62,16 @@ void FrameList::addPaths(const QStringList& paths) {
       }
     }
     for (const QString& f : files) {
-      if (const int row = rowOf(f); row >= 0) {
+      const QString c = canonical(f);
+      if (const int row = rowOfCanonical(c); row >= 0) {
         already << QFileInfo(f).fileName();
         lastAlready = row;
         continue;
       }
       auto* it = new QListWidgetItem(QFileInfo(f).fileName(), this);
       it->setData(Qt::UserRole, QFileInfo(f).absoluteFilePath());
-      it->setData(kCanonicalRole, canonical(f));
-      known_.insert(canonical(f));
+      it->setData(kCanonicalRole, c);
+      known_.insert(c);
       it->setToolTip(f);
       ++added;
     }

@@ -35,6 +35,8 @@ class FrameList : public QListWidget {
   void notice(const QString& message);  // for the status bar: nothing went wrong
 
  private:
+  int rowOfCanonical(const QString& canonicalPath) const;
+
   QString pipeline_;  // set by the window; empty: the first registered pipeline
   QSet<QString> known_;  // the frames' canonical paths
 };
