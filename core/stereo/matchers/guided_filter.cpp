@@ -54,8 +54,10 @@ void blockMeans(const cv::Mat& in, int s, cv::Point phase, cv::Mat& out) {
     } else {
       for (int X = fullFrom; X < fullTo; ++X) cell(X, X * s - phase.x, (X + 1) * s - phase.x);
     }
-    if (fullFrom == 1) cell(0, 0, std::min(W, s - phase.x));
-    if (fullTo < out.cols) cell(out.cols - 1, (out.cols - 1) * s - phase.x, W);
+    // The partial cells at the guide's edges (one cell may be both).
+    const auto edge = [&](int X) { cell(X, std::max(0, X * s - phase.x), std::min(W, (X + 1) * s - phase.x)); };
+    if (fullFrom == 1) edge(0);
+    if (fullTo < out.cols && out.cols - 1 >= fullFrom) edge(out.cols - 1);
   }
 }
 

@@ -43,6 +43,21 @@ TEST(FastGuidedFilter, CropWithItsReachEqualsTheFullImage) {
   }
 }
 
+// Guides smaller than a few blocks, at every phase: every output finite (the
+// edge blocks are partial, sometimes one block is both edges).
+TEST(FastGuidedFilter, TinyGuidesAtEveryPhase) {
+  for (int s = 2; s <= 4; ++s)
+    for (int w = 1; w <= 6; ++w)
+      for (int px = 0; px < s; ++px) {
+        const cv::Mat guide = smoothGuide({w, 3}, 1);
+        cv::Mat p(guide.size(), CV_32F, cv::Scalar(0.5)), q;
+        detail::ColourGuidedFilter(guide, 9, 1e-3, cv::Rect(), s, cv::Point(px, px % 3)).filter(p, q);
+        ASSERT_EQ(q.size(), guide.size());
+        EXPECT_TRUE(cv::checkRange(q)) << "s " << s << " width " << w << " phase " << px;
+        EXPECT_LT(cv::norm(q - 0.5, cv::NORM_INF), 1e-4) << "a constant input stays constant";
+      }
+}
+
 // He & Sun's approximation: close to the exact filter on smooth data, and
 // the output's edges are the full-resolution guide's, not the blocks'.
 TEST(FastGuidedFilter, ApproximatesTheExactFilterAndKeepsFullResolutionEdges) {
