@@ -126,7 +126,11 @@ void keepLess(const float* cost, float* best, float* at, int n, float d, const u
   for (; i + 4 <= n; i += 4) {
     const v_float32x4 c = cv::v_load(cost + i), b = cv::v_load(best + i);
     v_float32x4 better = c < b;
-    if (use) better = better & cv::v_reinterpret_as_f32(cv::v_load_expand_q(use + i) != cv::v_setzero_u32());
+    // Four bytes as four lanes (not v_load_expand_q: it loads them as one
+    // int from an address that need not be aligned for one).
+    if (use)
+      better = better & cv::v_reinterpret_as_f32(cv::v_uint32x4(use[i], use[i + 1], use[i + 2], use[i + 3]) !=
+                                                 cv::v_setzero_u32());
     cv::v_store(best + i, cv::v_select(better, c, b));
     cv::v_store(at + i, cv::v_select(better, vd, cv::v_load(at + i)));
   }
