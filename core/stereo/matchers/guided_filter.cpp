@@ -114,6 +114,14 @@ ColourGuidedFilter::ColourGuidedFilter(const cv::Mat& colour, int radius, double
     cells_ = cv::Rect(cv::Point(first.k, top.k), cv::Point(last.k + 2, bottom.k + 2)) &
              cv::Rect(0, 0, grid_.cols, grid_.rows);
   }
+  if (s > 1) {
+    // Each output column's two cells (on cells_) and weight, for every slice.
+    columns_.resize(static_cast<std::size_t>(out_.width));
+    for (int x = 0; x < out_.width; ++x) {
+      const Tap t = tapOf(out_.x + x, phase_.x, s, grid_.cols);
+      columns_[static_cast<std::size_t>(x)] = {t.k - cells_.x, std::min(t.k + 1 - cells_.x, cells_.width - 1), t.f};
+    }
+  }
   const cv::Rect cellsAll(0, 0, grid_.cols, grid_.rows);
   mid_ = cv::Rect(cells_.x - radius_, cells_.y - radius_, cells_.width + 2 * radius_, cells_.height + 2 * radius_) &
          cellsAll;
@@ -246,19 +254,14 @@ int ColourGuidedFilter::reach(int radius, int subsample) {
 }
 
 void ColourGuidedFilter::upsample(const cv::Mat& cells, cv::Mat& out) const {
-  // Bilinear: first between two rows of cells, then along the row; the taps
-  // of a column are the same on every row.
-  const int s = subsample_;
-  std::vector<Tap> columns(static_cast<std::size_t>(out_.width));
-  for (int x = 0; x < out_.width; ++x) {
-    columns[static_cast<std::size_t>(x)] = tapOf(out_.x + x, phase_.x, s, grid_.cols);
-    columns[static_cast<std::size_t>(x)].k -= cells_.x;
-  }
-  cv::Mat row(1, cells_.width, CV_32FC4);
-  float* r = row.ptr<float>();
+  // Bilinear: first between two rows of cells, then along the row with the
+  // column taps fixed at construction.
+  thread_local std::vector<float> rowBuffer;
+  rowBuffer.resize(static_cast<std::size_t>(4 * cells_.width));
+  float* r = rowBuffer.data();
   using cv::v_float32x4;
   for (int y = 0; y < out_.height; ++y) {
-    const Tap t = tapOf(out_.y + y, phase_.y, s, grid_.rows);
+    const Tap t = tapOf(out_.y + y, phase_.y, subsample_, grid_.rows);
     const float* a = cells.ptr<float>(t.k - cells_.y);
     const float* b = cells.ptr<float>(std::min(t.k + 1 - cells_.y, cells_.height - 1));
     const v_float32x4 fy = cv::v_setall_f32(t.f);
@@ -268,10 +271,9 @@ void ColourGuidedFilter::upsample(const cv::Mat& cells, cv::Mat& out) const {
     }
     float* o = out.ptr<float>(y);
     for (int x = 0; x < out_.width; ++x) {
-      const Tap& c = columns[static_cast<std::size_t>(x)];
+      const ColumnTap& c = columns_[static_cast<std::size_t>(x)];
       const v_float32x4 va = cv::v_load(r + 4 * c.k);
-      const v_float32x4 vb = cv::v_load(r + 4 * std::min(c.k + 1, cells_.width - 1));
-      cv::v_store(o + 4 * x, va + cv::v_setall_f32(c.f) * (vb - va));
+      cv::v_store(o + 4 * x, va + cv::v_setall_f32(c.f) * (cv::v_load(r + 4 * c.next) - va));
     }
   }
 }

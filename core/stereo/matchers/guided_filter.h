@@ -14,6 +14,7 @@
 // cones the exact filter gives GF 4.1 % bad pixels instead of 5.8 % (no
 // post-processing).
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace orchard::stereo::detail {
 
@@ -58,6 +59,11 @@ class ColourGuidedFilter {
   cv::Mat inverseA_, inverseB_;
   int radius_, subsample_;  // radius on the grid
   cv::Point phase_;         // the guide's (0, 0) within its block
+  struct ColumnTap {
+    int k, next;  // cells of cells_ either side
+    float f;      // weight of `next`
+  };
+  std::vector<ColumnTap> columns_;  // one per column of out_ (subsampling only)
   cv::Rect out_;            // in guide coordinates
   cv::Rect cells_, mid_;    // on the grid: the cells out_ reads (out_ when s = 1), and them grown by r
 };
