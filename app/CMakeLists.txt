@@ -10,7 +10,7 @@ target_link_libraries(orchardlab-cli PRIVATE orchard_cli orchard_warnings)
 
 # The GUI, when the widgets library is built (ORCHARD_BUILD_GUI).
 if(TARGET orchard_widgets)
-  add_executable(orchardlab gui/main.cpp gui/main_window.cpp)
+  add_executable(orchardlab gui/main.cpp)
   set_target_properties(orchardlab PROPERTIES AUTOMOC ON)
   target_link_libraries(orchardlab PRIVATE orchard_widgets orchard_warnings)
 endif()

@@ -1,11 +1,12 @@
 // orchardlab: the workbench GUI. `orchardlab [FILE|FOLDER...]` opens frames;
 // with none it opens the built-in synthetic orchard. `--screenshot OUT.png`
-// renders the window after the pipeline ran, saves it and exits.
+// renders the window after the pipeline ran, saves it and exits; `--demo`
+// starts in demo mode (F11 or Esc leaves it).
 #include <QApplication>
 #include <QCommandLineParser>
 
 #include "framework/memory_policy.h"
-#include "main_window.h"
+#include "window/main_window.h"
 
 int main(int argc, char** argv) {
   orchard::keepFreedMemoryForReuse();
@@ -17,9 +18,15 @@ int main(int argc, char** argv) {
   cli.addHelpOption();
   QCommandLineOption screenshot("screenshot", "Save the window as PNG after the first run, then exit.", "OUT.png");
   cli.addOption(screenshot);
+  QCommandLineOption demo("demo", "Start in demo mode: full screen, views only, frames advance by themselves.");
+  cli.addOption(demo);
   cli.addPositionalArgument("files", "Point clouds or folders of them.", "[FILE...]");
   cli.process(app);
-  orchard::gui::MainWindow window(cli.positionalArguments(), cli.value(screenshot));
+  orchard::gui::MainWindow::Options options;
+  options.files = cli.positionalArguments();
+  options.screenshot = cli.value(screenshot);
+  options.demo = cli.isSet(demo);
+  orchard::gui::MainWindow window(options);
   window.resize(1600, 1000);
   window.show();
   return QApplication::exec();

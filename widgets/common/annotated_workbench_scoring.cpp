@@ -7,6 +7,7 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QPointer>
+#include <QScrollArea>
 #include <QTabWidget>
 #include <QThread>
 
@@ -26,8 +27,18 @@ void AnnotatedWorkbench::wireScoring(QTabWidget* tabs, int index) {
   metricsPanel_ = new MetricsPanel;
   sweep_ = new SweepPanel(pipeline_);
   scorer_ = new DatasetScorer(pipeline_, this);
-  tabs->insertTab(index, metricsPanel_, tr("Metrics"));
-  tabs->insertTab(index + 1, sweep_, tr("Sweep"));
+  // In scroll areas: the metrics' tables and the sweep's form and charts
+  // would otherwise set the whole results dock's minimum height (300-400 px),
+  // leaving the views a strip at the default window size.
+  const auto scrolled = [](QWidget* w) {
+    auto* area = new QScrollArea;
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    area->setWidget(w);
+    return area;
+  };
+  tabs->insertTab(index, scrolled(metricsPanel_), tr("Metrics"));
+  tabs->insertTab(index + 1, scrolled(sweep_), tr("Sweep"));
   sweep_->setParams(model_->params());
   connect(model_, &ParamModel::changed, this, [this] {
     // One preset or undo emits changed() once per key: the baseline for

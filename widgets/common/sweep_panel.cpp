@@ -113,7 +113,7 @@ SweepPanel::SweepPanel(const orchard::PipelineInterface& pipeline, QWidget* pare
   metricView_ = new QChartView(makeMetricChart(), this);
   for (QChartView* v : {prView_, metricView_}) {
     v->setRenderHint(QPainter::Antialiasing);
-    v->setMinimumSize(260, 200);
+    v->setMinimumSize(260, 160);
   }
   auto* charts = new QSplitter(Qt::Horizontal, this);
   charts->addWidget(prView_);

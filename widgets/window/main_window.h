@@ -8,16 +8,20 @@
 #include <memory>
 #include <vector>
 
+class QAction;
+class QDockWidget;
 class QLabel;
 class QMenu;
-class QProgressDialog;
+class QProgressBar;
 class QStackedWidget;
-class QTimer;
+class QToolButton;
 
 namespace orchard::gui {
 
 class CloudLoader;
+class DemoMode;
 class FrameList;
+class MessageLog;
 class PipelineWorkbench;
 struct LoadedFrame;
 
@@ -25,14 +29,26 @@ class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
-  // files empty: the active pipeline's built-in demo frame. screenshot
-  // non-empty: save the window as PNG after the first run, then quit (exit
-  // code 0 on success, 2 on an error).
-  MainWindow(const QStringList& files, const QString& screenshot);
+  struct Options {
+    QStringList files;   // empty: the active pipeline's built-in demo frame
+    QString screenshot;  // save the window as PNG after the first run, then quit (0 ok, 2 error)
+    bool demo = false;   // start in demo mode
+    bool restoreLayout = true;  // the dock layout of the last session (QSettings)
+  };
+  explicit MainWindow(const Options& options);
   ~MainWindow() override;
+
+  // For tests and scripted sessions: the parts a user sees and drives.
+  FrameList* frames() const { return frames_; }
+  MessageLog* messages() const { return log_; }
+  DemoMode* demo() const { return demo_; }
+  PipelineWorkbench& activeWorkbench() { return active(); }
+  void activatePipeline(const QString& name);
+  void toggleDemoMode();
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
 
@@ -44,9 +60,11 @@ class MainWindow : public QMainWindow {
   void showFrame(const LoadedFrame& frame);
   void onRunFinished(const QString& status);
   void saveScreenshot(QWidget* what);
-  void toggleDemoMode();
   void addRecent(const QString& path);
   void reportError(const QString& message);
+  void note(const QString& message);  // an info line in the message log
+  void updateDemoTitle();
+  QDockWidget* addDock(QWidget* w, const QString& title, Qt::DockWidgetArea area);
   void rebuildPipelineMenus();
  public:
   // Sessions (*.orchardlab): frames, parameters, view state; annotations are
@@ -66,11 +84,19 @@ class MainWindow : public QMainWindow {
   QMenu* exportMenu_ = nullptr;
   FrameList* frames_ = nullptr;
   QLabel* status_ = nullptr;
-  QTimer* demoTimer_ = nullptr;
+  MessageLog* log_ = nullptr;
+  QDockWidget* logDock_ = nullptr;
+  QToolButton* logButton_ = nullptr;  // status bar: the unread count, opens the log
+  DemoMode* demo_ = nullptr;
+  QAction* demoAction_ = nullptr;
   CloudLoader* loader_ = nullptr;
-  QProgressDialog* progress_ = nullptr;
+  // Loading shows in the status bar, never in a dialog: a busy bar and a
+  // cancel button, after 400 ms.
+  QProgressBar* busy_ = nullptr;
+  QToolButton* cancelLoad_ = nullptr;
   QString screenshot_;
-  bool demo_ = false;
+  bool layoutRestored_ = false;
+  std::vector<QDockWidget*> defaultDocks_;  // parameters, results: sized on first show
 };
 
 }  // namespace orchard::gui

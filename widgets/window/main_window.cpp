@@ -1,4 +1,4 @@
-#include "main_window.h"
+#include "window/main_window.h"
 
 #include <QAction>
 #include <QApplication>
@@ -8,13 +8,14 @@
 #include <QFileInfo>
 #include <QLabel>
 #include <QMenuBar>
-#include <QMessageBox>
 #include <QMimeData>
-#include <QProgressDialog>
+#include <QProgressBar>
 #include <QSettings>
 #include <QStackedWidget>
 #include <QStatusBar>
 #include <QTimer>
+#include <QToolButton>
+#include <QVBoxLayout>
 #include <cstdio>
 
 #include <QUndoStack>
@@ -30,11 +31,13 @@
 #include "common/param_model.h"
 #include "common/param_panel.h"
 #include "common/workbench.h"
+#include "window/demo_mode.h"
+#include "window/message_log.h"
 
 namespace orchard::gui {
 
-MainWindow::MainWindow(const QStringList& files, const QString& screenshot)
-    : workbenches_(makeWorkbenches()), screenshot_(screenshot) {
+MainWindow::MainWindow(const Options& options)
+    : workbenches_(makeWorkbenches()), screenshot_(options.screenshot) {
   setAcceptDrops(true);
   panels_ = new QStackedWidget;
   mains_ = new QStackedWidget;
@@ -50,32 +53,70 @@ MainWindow::MainWindow(const QStringList& files, const QString& screenshot)
   frames_ = new FrameList;
   status_ = new QLabel;
   statusBar()->addPermanentWidget(status_, 1);
-  setCentralWidget(mains_);
-  const auto dock = [this](QWidget* w, const QString& title, Qt::DockWidgetArea area) {
-    auto* d = new QDockWidget(title, this);
-    d->setObjectName(title);
-    d->setWidget(w);
-    addDockWidget(area, d);
-    return d;
-  };
-  QDockWidget* params = dock(panels_, tr("Parameters"), Qt::LeftDockWidgetArea);
-  QDockWidget* frames = dock(frames_, tr("Frames"), Qt::LeftDockWidgetArea);
-  QDockWidget* details = dock(details_, tr("Results"), Qt::BottomDockWidgetArea);
+  // The central area: the demo title (hidden outside demo mode) over the
+  // active pipeline's views.
+  auto* central = new QWidget;
+  auto* column = new QVBoxLayout(central);
+  column->setContentsMargins(0, 0, 0, 0);
+  column->setSpacing(0);
+  auto* banner = new QLabel;
+  column->addWidget(banner);
+  column->addWidget(mains_, 1);
+  setCentralWidget(central);
+  demo_ = new DemoMode(this, mains_, banner);
+  connect(demo_, &DemoMode::tick, this, [this] {
+    if (frames_->currentRow() + 1 < frames_->count()) frames_->next();
+    else if (frames_->count() > 1) frames_->setCurrentRow(0);
+    active().demoTick();
+  });
+
+  QDockWidget* params = addDock(panels_, tr("Parameters"), Qt::LeftDockWidgetArea);
+  QDockWidget* frames = addDock(frames_, tr("Frames"), Qt::LeftDockWidgetArea);
+  QDockWidget* details = addDock(details_, tr("Results"), Qt::BottomDockWidgetArea);
+  log_ = new MessageLog;
+  logDock_ = addDock(log_, tr("Messages"), Qt::BottomDockWidgetArea);
   tabifyDockWidget(params, frames);
+  tabifyDockWidget(details, logDock_);
   params->raise();
-  resizeDocks({params}, {380}, Qt::Horizontal);
-  resizeDocks({details}, {180}, Qt::Vertical);
+  details->raise();
+  defaultDocks_ = {params, details};
+  logButton_ = new QToolButton;
+  logButton_->setAutoRaise(true);
+  logButton_->setToolTip(tr("Messages: load errors, pipeline switches, warnings"));
+  logButton_->hide();
+  statusBar()->addPermanentWidget(logButton_);
+  connect(logButton_, &QToolButton::clicked, this, [this] {
+    logDock_->show();
+    logDock_->raise();
+    log_->markRead();
+  });
+  connect(log_, &MessageLog::unreadChanged, this, [this](int n) {
+    logButton_->setVisible(n > 0);
+    logButton_->setText(tr("⚠ %n new message(s)", nullptr, n));
+  });
+  connect(logDock_, &QDockWidget::visibilityChanged, this, [this](bool shown) {
+    if (shown) log_->markRead();
+  });
 
   loader_ = new CloudLoader(this);
-  progress_ = new QProgressDialog(this);
-  progress_->setRange(0, 0);  // the readers report no progress: a busy indicator
-  progress_->setMinimumDuration(0);
-  progress_->reset();
-  progress_->hide();
-  connect(progress_, &QProgressDialog::canceled, loader_, &CloudLoader::cancel);
+  busy_ = new QProgressBar;
+  busy_->setRange(0, 0);  // the readers report no progress: a busy indicator
+  busy_->setMaximumWidth(160);
+  busy_->hide();
+  cancelLoad_ = new QToolButton;
+  cancelLoad_->setText(tr("Cancel"));
+  cancelLoad_->hide();
+  statusBar()->addPermanentWidget(busy_);
+  statusBar()->addPermanentWidget(cancelLoad_);
+  connect(cancelLoad_, &QToolButton::clicked, this, [this] {
+    loader_->cancel();
+    busy_->hide();
+    cancelLoad_->hide();
+  });
   connect(loader_, &CloudLoader::loaded, this, &MainWindow::showFrame);
   connect(loader_, &CloudLoader::failed, this, [this](const QString& m) {
-    progress_->hide();
+    busy_->hide();
+    cancelLoad_->hide();
     reportError(m);
   });
   connect(frames_, &FrameList::frameChosen, this, &MainWindow::loadFrame);
@@ -83,22 +124,26 @@ MainWindow::MainWindow(const QStringList& files, const QString& screenshot)
   connect(frames_, &FrameList::error, this, &MainWindow::reportError);
   connect(frames_, &FrameList::notice, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
 
-  demoTimer_ = new QTimer(this);
-  demoTimer_->setInterval(8000);
-  connect(demoTimer_, &QTimer::timeout, this, [this] {
-    if (frames_->currentRow() + 1 < frames_->count()) frames_->next();
-    else if (frames_->count() > 1) frames_->setCurrentRow(0);
-    active().demoTick();
-  });
-
   buildMenus();
   activate(0);
-  QSettings settings;
-  restoreGeometry(settings.value("window/geometry").toByteArray());
-  restoreState(settings.value("window/state").toByteArray());
+  if (options.restoreLayout) {
+    QSettings settings;
+    restoreGeometry(settings.value("window/geometry").toByteArray());
+    layoutRestored_ = restoreState(settings.value("window/state").toByteArray());
+  }
+  const QStringList& files = options.files;
   if (files.size() == 1 && files[0].endsWith(".orchardlab")) openSession(files[0]);
   else if (files.isEmpty()) showFrame(active().demoFrame());
   else frames_->addPaths(files);
+  if (options.demo) QTimer::singleShot(0, this, [this] { if (!demo_->active()) toggleDemoMode(); });
+}
+
+QDockWidget* MainWindow::addDock(QWidget* w, const QString& title, Qt::DockWidgetArea area) {
+  auto* d = new QDockWidget(title, this);
+  d->setObjectName(title);
+  d->setWidget(w);
+  addDockWidget(area, d);
+  return d;
 }
 
 MainWindow::~MainWindow() = default;
@@ -159,23 +204,52 @@ void MainWindow::buildMenus() {
   });
   params->addAction(tr("&Reset all to defaults"), this, [this] { active().model()->resetAll(); });
   viewMenu_ = menuBar()->addMenu(tr("&View"));
+  // Owned by the window, not only by the menu: demo mode hides the menu bar,
+  // and a hidden menu bar's shortcuts do not fire.
+  demoAction_ = new QAction(tr("Demo &mode"), this);
+  demoAction_->setShortcut(QKeySequence(Qt::Key_F11));
+  demoAction_->setCheckable(true);
+  connect(demoAction_, &QAction::triggered, this, &MainWindow::toggleDemoMode);
+  addAction(demoAction_);
+  auto* leaveDemo = new QAction(this);
+  leaveDemo->setShortcut(QKeySequence(Qt::Key_Escape));
+  connect(leaveDemo, &QAction::triggered, this, [this] { if (demo_->active()) toggleDemoMode(); });
+  addAction(leaveDemo);
+  for (auto [key, step] : {std::pair{Qt::Key_PageDown, &FrameList::next}, std::pair{Qt::Key_PageUp, &FrameList::previous}}) {
+    auto* a = new QAction(this);
+    a->setShortcut(QKeySequence(key));
+    a->setShortcutContext(Qt::WindowShortcut);
+    connect(a, &QAction::triggered, frames_, step);
+    addAction(a);
+  }
+}
+
+void MainWindow::activatePipeline(const QString& name) {
+  for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i)
+    if (workbenches_[static_cast<std::size_t>(i)]->name() == name) activate(i);
 }
 
 void MainWindow::activate(int index) {
+  const int previous = active_;
   if (index != active_) active().commitAnnotations();
   active_ = index;
   panels_->setCurrentIndex(index);
   mains_->setCurrentIndex(index);
   details_->setCurrentIndex(index);
   viewMenu_->clear();
-  viewMenu_->addAction(tr("&Next frame"), QKeySequence(Qt::Key_PageDown), frames_, &FrameList::next);
-  viewMenu_->addAction(tr("&Previous frame"), QKeySequence(Qt::Key_PageUp), frames_, &FrameList::previous);
-  viewMenu_->addAction(tr("Demo &mode"), QKeySequence(Qt::Key_F11), this, &MainWindow::toggleDemoMode);
+  // The shortcuts live on the window's own actions (buildMenus), so the
+  // menu entries only show them.
+  viewMenu_->addAction(tr("&Next frame\tPgDown"), frames_, &FrameList::next);
+  viewMenu_->addAction(tr("&Previous frame\tPgUp"), frames_, &FrameList::previous);
+  viewMenu_->addAction(demoAction_);
+  viewMenu_->addAction(logDock_->toggleViewAction());
   viewMenu_->addSeparator();
   active().populateViewMenu(viewMenu_);
   rebuildPipelineMenus();
   frames_->setPipeline(active().name());
   setWindowTitle("OrchardLab - " + active().title());
+  if (index != previous) note(tr("Pipeline: %1").arg(active().title()));
+  updateDemoTitle();
   // The open frame goes to the pipeline now shown (each keeps its own
   // parameters, annotations and cache).
   if (!frames_->currentPath().isEmpty() && loader_) {
@@ -247,18 +321,23 @@ void MainWindow::loadFrame(const QString& path) {
         break;
       }
   }
-  // Off the GUI thread; a progress dialog with cancel appears if it is slow.
+  // Off the GUI thread; a busy bar with cancel appears if it is slow.
   loader_->load(path);
-  progress_->setLabelText(tr("Loading %1 ...").arg(QFileInfo(path).fileName()));
+  busy_->setFormat(tr("Loading %1").arg(QFileInfo(path).fileName()));
+  busy_->setToolTip(busy_->format());
   QTimer::singleShot(400, this, [this] {
-    if (loader_->busy()) progress_->show();
+    const bool slow = loader_->busy();
+    busy_->setVisible(slow);
+    cancelLoad_->setVisible(slow);
   });
 }
 
 void MainWindow::showFrame(const LoadedFrame& f) {
-  progress_->hide();
+  busy_->hide();
+  cancelLoad_->hide();
   active().setFrame(f);
   setWindowTitle("OrchardLab - " + QFileInfo(f.path).fileName());
+  updateDemoTitle();
   if (QFileInfo::exists(f.path)) addRecent(f.path);
 }
 
@@ -280,13 +359,22 @@ void MainWindow::saveScreenshot(QWidget* what) {
 }
 
 void MainWindow::toggleDemoMode() {
-  demo_ = !demo_;
-  QFont f = QApplication::font();
-  f.setPointSizeF(f.pointSizeF() * (demo_ ? 1.6 : 1 / 1.6));
-  QApplication::setFont(f);
-  if (demo_) showFullScreen(), demoTimer_->start();
-  else showNormal(), demoTimer_->stop();
-  active().setDemoMode(demo_);
+  if (demo_->active()) demo_->leave();
+  else demo_->enter();
+  demoAction_->setChecked(demo_->active());
+  updateDemoTitle();
+  active().setDemoMode(demo_->active());
+}
+
+void MainWindow::updateDemoTitle() {
+  if (!demo_) return;
+  const QString path = frames_->currentPath();
+  QString frame;
+  if (!path.isEmpty()) {
+    frame = QFileInfo(path).fileName();
+    if (frames_->count() > 1) frame += tr("  (frame %1 of %2)").arg(frames_->currentRow() + 1).arg(frames_->count());
+  }
+  demo_->setTitle(active().title(), frame);
 }
 
 void MainWindow::addRecent(const QString& path) {
@@ -304,8 +392,25 @@ void MainWindow::reportError(const QString& message) {
     QTimer::singleShot(0, [] { QApplication::exit(2); });
     return;
   }
+  // Never a dialog: see MessageLog.
   statusBar()->showMessage(message, 10000);
-  if (isVisible()) QMessageBox::warning(this, tr("OrchardLab"), message);
+  log_->post(MessageLog::Level::Error, message);
+}
+
+void MainWindow::note(const QString& message) {
+  if (log_) log_->post(MessageLog::Level::Info, message);
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  // The first layout is sized against the window as shown, not the one the
+  // constructor had: the parameters get room for a slider, the results a
+  // few table rows, the views the rest.
+  if (!layoutRestored_ && !defaultDocks_.empty()) {
+    resizeDocks({defaultDocks_[0]}, {440}, Qt::Horizontal);
+    resizeDocks({defaultDocks_[1]}, {240}, Qt::Vertical);
+    defaultDocks_.clear();
+  }
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
