@@ -107,3 +107,13 @@ if(TARGET orchardlab)
     "out=$('$<TARGET_FILE:orchardlab>' --screenshot '${_shot}.bad.png' /nonexistent/frame.pcd 2>&1); rc=$?; echo \"$out\"; [ $rc -ne 0 ] && printf '%s' \"$out\" | grep -q '/nonexistent/frame.pcd'")
   set_tests_properties(app_bad_file PROPERTIES LABELS "widgets" TIMEOUT 60 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
+
+# A user's session with the real window under Xvfb (tests/gui): the screen's
+# own pixels are checked, and the README's screenshots come from it.
+add_executable(orchard_gui_session ${PROJECT_SOURCE_DIR}/tests/gui/gui_session.cpp)
+target_link_libraries(orchard_gui_session PRIVATE orchard_widgets Qt6::Test GTest::gtest orchard_warnings)
+if(XVFB_RUN)
+  add_test(NAME widgets_gui_session
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1200x24" $<TARGET_FILE:orchard_gui_session>)
+  set_tests_properties(widgets_gui_session PROPERTIES LABELS "widgets" TIMEOUT 600 ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+endif()

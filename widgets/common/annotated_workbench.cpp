@@ -5,6 +5,7 @@
 #include <QMenu>
 
 #include "common/annotation_document.h"
+#include "common/cloud_view.h"
 #include "common/param_model.h"
 #include "common/workbench_actions.h"
 
@@ -24,6 +25,8 @@ AnnotatedWorkbench::~AnnotatedWorkbench() { doc_->commit(); }
 bool AnnotatedWorkbench::commitAnnotations() { return doc_->commit(); }
 
 void AnnotatedWorkbench::openAnnotations(const LoadedFrame& f) {
+  // Every pipeline's 3D views fit the new frame (or keep the view, by choice).
+  for (CloudView* v : mainView()->findChildren<CloudView*>()) v->beginFrame();
   framePath_ = f.path;
   doc_->open(QFileInfo::exists(f.path) ? f.path : QString(), f.truthPath, f.truth);
 }

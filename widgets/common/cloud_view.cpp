@@ -1,4 +1,5 @@
 #include "common/cloud_view.h"
+#include "common/view_policy.h"
 
 #include <QGuiApplication>
 
@@ -110,12 +111,16 @@ void CloudView::setCloud(const PointCloud& cloud, const Eigen::Isometry3f& groun
   d_->sensor = groundFromInput.translation();
   rebuildCloud();
   updatePlaceholderText();
-  // The first cloud gets the sensor's view; later frames keep the user's.
+  // A frame's first cloud gets the sensor's view (beginFrame); re-runs keep the user's.
   if (!d_->cameraPlaced && !d_->points.empty()) {
     setCameraPreset(CameraPreset::Sensor);
     d_->cameraPlaced = true;
   }
   requestRender();
+}
+
+void CloudView::beginFrame() {
+  if (!keepViewsAcrossFrames()) d_->cameraPlaced = false;
 }
 
 void CloudView::rebuildCloud() {

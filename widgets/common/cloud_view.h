@@ -57,6 +57,10 @@ class CloudView : public QWidget {
   void setDetections(const std::vector<CylinderMark>& detections);
   void setGroundTruth(const FrameTruth& truth);
   void clear();
+  // A new frame opens: its first cloud is fitted (the sensor's view), unless
+  // the user asked to keep the view between frames (common/view_policy.h).
+  // Re-runs of one frame never move the camera.
+  void beginFrame();
 
   // Generic drawing for pipelines other than trunks (the apple workbench).
   // Per-point colours (0xRRGGBB), one per point of the cloud last given to

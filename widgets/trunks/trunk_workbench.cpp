@@ -1,4 +1,5 @@
 #include "trunks/trunk_workbench.h"
+#include "common/view_policy.h"
 
 #include <QFileInfo>
 #include <QSplitter>
@@ -85,6 +86,7 @@ void TrunkWorkbench::setFrame(const LoadedFrame& f) {
   tool_->selectTruth(-1);
   metricsPanel()->resetFrameBaseline();
   openAnnotations(f);  // commits the previous frame
+  if (!keepViewsAcrossFrames()) fitted_ = false;  // the polar image is fitted to the new frame
   runner_.setFrame(f.cloud);
   runner_.runNow(model_->params());
 }
@@ -111,7 +113,8 @@ void TrunkWorkbench::showRun(TrunkSnapshotPtr s, const orchard::RunReport& repor
   polar_->setSnapshot(s);
   topDown_->setSnapshot(s);
   if (!fitted_) {
-    polar_->showLevel(polar_->levelCount() - 1);  // I_N: where the candidates are
+    if (!levelChosen_) polar_->showLevel(polar_->levelCount() - 1);  // I_N: where the candidates are
+    levelChosen_ = true;  // from now on the user's
     polar_->fitImage();
     fitted_ = true;
   }

@@ -78,6 +78,7 @@ class TrunkWorkbench : public AnnotatedWorkbench {
   AnnotationTool* tool_ = nullptr;
   TrunkSnapshotPtr snapshot_;
   bool fitted_ = false;
+  bool levelChosen_ = false;  // the first run shows I_N; later ones keep the level shown
 };
 
 }  // namespace orchard::gui

@@ -30,6 +30,7 @@
 #include "common/frame_list.h"
 #include "common/param_model.h"
 #include "common/param_panel.h"
+#include "common/view_policy.h"
 #include "common/workbench.h"
 #include "window/demo_mode.h"
 #include "window/message_log.h"
@@ -61,7 +62,18 @@ MainWindow::MainWindow(const Options& options)
   column->setSpacing(0);
   auto* banner = new QLabel;
   column->addWidget(banner);
-  column->addWidget(mains_, 1);
+  // A frame that failed to load replaces the views with its error, so the
+  // previous frame's results are never taken for this one's.
+  viewsOrError_ = new QStackedWidget;
+  viewsOrError_->addWidget(mains_);
+  loadError_ = new QLabel;
+  loadError_->setObjectName("loadError");
+  loadError_->setAlignment(Qt::AlignCenter);
+  loadError_->setWordWrap(true);
+  loadError_->setMargin(40);
+  loadError_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  viewsOrError_->addWidget(loadError_);
+  column->addWidget(viewsOrError_, 1);
   setCentralWidget(central);
   demo_ = new DemoMode(this, mains_, banner);
   connect(demo_, &DemoMode::tick, this, [this] {
@@ -117,6 +129,10 @@ MainWindow::MainWindow(const Options& options)
   connect(loader_, &CloudLoader::failed, this, [this](const QString& m) {
     busy_->hide();
     cancelLoad_->hide();
+    loadError_->setText(tr("<h2>This frame could not be opened</h2><p>%1</p><p>The views show nothing until a frame "
+                           "opens: choose another in the Frames list.</p>").arg(m.toHtmlEscaped()));
+    viewsOrError_->setCurrentWidget(loadError_);
+    details_->setEnabled(false);
     reportError(m);
   });
   connect(frames_, &FrameList::frameChosen, this, &MainWindow::loadFrame);
@@ -243,6 +259,12 @@ void MainWindow::activate(int index) {
   viewMenu_->addAction(tr("&Previous frame\tPgUp"), frames_, &FrameList::previous);
   viewMenu_->addAction(demoAction_);
   viewMenu_->addAction(logDock_->toggleViewAction());
+  QAction* keep = viewMenu_->addAction(tr("&Keep the view between frames"));
+  keep->setCheckable(true);
+  keep->setChecked(keepViewsAcrossFrames());
+  keep->setToolTip(tr("Off: each new frame is fitted. On: the camera and zoom stay as you left them, "
+                      "for stepping through one sequence."));
+  connect(keep, &QAction::toggled, this, [](bool on) { setKeepViewsAcrossFrames(on); });
   viewMenu_->addSeparator();
   active().populateViewMenu(viewMenu_);
   rebuildPipelineMenus();
@@ -335,6 +357,8 @@ void MainWindow::loadFrame(const QString& path) {
 void MainWindow::showFrame(const LoadedFrame& f) {
   busy_->hide();
   cancelLoad_->hide();
+  viewsOrError_->setCurrentWidget(mains_);
+  details_->setEnabled(true);
   active().setFrame(f);
   setWindowTitle("OrchardLab - " + QFileInfo(f.path).fileName());
   updateDemoTitle();

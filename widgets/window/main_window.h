@@ -77,6 +77,8 @@ class MainWindow : public QMainWindow {
   int active_ = 0;
   QStackedWidget* panels_ = nullptr;   // one parameter panel per pipeline
   QStackedWidget* mains_ = nullptr;    // one main view per pipeline
+  QStackedWidget* viewsOrError_ = nullptr;  // mains_, or loadError_ after a failed load
+  QLabel* loadError_ = nullptr;
   QStackedWidget* details_ = nullptr;  // one detail view per pipeline
   QMenu* viewMenu_ = nullptr;
   QMenu* editMenu_ = nullptr;
