@@ -67,6 +67,24 @@ void requireSavable(bool ok, const std::string& where, const std::string& origin
   if (!ok) throw IoError(origin, "not saved: " + where + " has a non-finite or negative value");
 }
 
+double roundedForJson(double value, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  const double r = std::round(value * scale) / scale;
+  // Far beyond any scene (or a scale overflow): keep the value itself.
+  if (!std::isfinite(r) || std::abs(value) > 1e12) return value;
+  return r == 0 ? 0.0 : r;  // no "-0.0"
+}
+
+void roundVector3(Eigen::Vector3d& v, int decimals) {
+  for (int i = 0; i < 3; ++i) v[i] = roundedForJson(v[i], decimals);
+}
+
+FrameTruth sidecarForm(FrameTruth truth) {
+  for (const PipelineInterface* p : pipelines()) p->roundTruth(truth);
+  for (RejectedDetection& r : truth.rejected) roundVector3(r.position, kMetreDecimals);
+  return truth;
+}
+
 nlohmann::ordered_json jsonVector3(const Eigen::Vector3d& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
 
 bool FrameTruth::operator==(const FrameTruth& o) const {
@@ -116,7 +134,8 @@ FrameTruth frameTruthFromJson(const std::string& text, const std::string& origin
   return truth;
 }
 
-std::string frameTruthToJson(const FrameTruth& truth, const std::string& origin) {
+std::string frameTruthToJson(const FrameTruth& exact, const std::string& origin) {
+  const FrameTruth truth = sidecarForm(exact);
   // ordered_json keeps the documented key order, so diffs of annotation files
   // stay readable; nlohmann writes doubles with round-trip precision.
   ordered_json root;

@@ -85,6 +85,19 @@ std::string frameTruthCsv(const FrameTruth& truth);
 // For the pipelines' parts of the sidecar (PipelineInterface::writeTruth):
 // IoError naming `origin` and `where` unless ok; a vector as a JSON array.
 void requireSavable(bool ok, const std::string& where, const std::string& origin);
+// Sidecars carry what an annotation can mean, not floating-point noise
+// (0.21, not 0.21000000000000002): positions to the millimetre, diameters
+// to 0.1 mm, image coordinates to 0.1 px. A value rounded here is the
+// double nearest to its decimal text, which the JSON writer prints as that
+// text and the reader reads back exactly: load(save(t)) == sidecarForm(t),
+// and saving it again gives the same bytes.
+inline constexpr int kMetreDecimals = 3;
+inline constexpr int kDiameterDecimals = 4;
+inline constexpr int kPixelDecimals = 1;
+double roundedForJson(double value, int decimals);
+void roundVector3(Eigen::Vector3d& v, int decimals);
+// The truth as its sidecar keeps it: every pipeline's roundTruth applied.
+FrameTruth sidecarForm(FrameTruth truth);
 nlohmann::ordered_json jsonVector3(const Eigen::Vector3d& v);
 // The text of a visibility ("full", "partial", "unknown") and back (nullopt
 // for other text).

@@ -218,6 +218,14 @@ class AppleInterface : public PipelineInterface {
   void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const override {
     writeAppleTruths(truth, root, origin);
   }
+  void roundTruth(FrameTruth& truth) const override {
+    for (AppleTruth& a : truth.apples) {
+      roundVector3(a.centre, kMetreDecimals);
+      a.diameter = roundedForJson(a.diameter, kDiameterDecimals);
+      if (a.box)
+        for (double* c : {&a.box->u0, &a.box->v0, &a.box->u1, &a.box->v1}) *c = roundedForJson(*c, kPixelDecimals);
+    }
+  }
 
   // The GRAP annotations beside a frame: only some fruit are labelled.
   std::optional<FrameTruth> truthBeside(const std::string& framePath, const RgbdFrame* rgbd) const override {

@@ -178,6 +178,10 @@ class ConvexInterface : public PipelineInterface {
   void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const override {
     writeConvexTruth(truth, root, origin);
   }
+  void roundTruth(FrameTruth& truth) const override {
+    for (FruitMark& m : truth.convexFruit)
+      for (double* c : {&m.box.u0, &m.box.v0, &m.box.u1, &m.box.v1}) *c = roundedForJson(*c, kPixelDecimals);
+  }
 
   // Only the files it claims: a cloud or a colour image is opened the usual
   // way (for the pipelines that take those), and the convex workbench reads

@@ -183,7 +183,8 @@ std::string metricsHtml(const MetricsExport& m) {
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escapeHtml(m.title)
        << "</title>\n<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}"
           "table{border-collapse:collapse}td,th{border:1px solid #999;padding:.2em .6em;text-align:right}"
-          "img{max-width:100%}</style></head><body>\n"
+          "img{max-width:100%}p,td,th,li{overflow-wrap:anywhere}"
+          "table{display:block;max-width:100%;overflow-x:auto}</style></head><body>\n"
        << markdownToHtml(metricsMarkdown(m)) << "</body></html>\n";
   return html.str();
 }

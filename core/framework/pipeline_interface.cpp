@@ -28,6 +28,7 @@ std::any PipelineInterface::openFrame(const std::string&) const { return {}; }
 
 void PipelineInterface::readTruth(const JsonFields&, long long, FrameTruth&) const {}
 void PipelineInterface::writeTruth(const FrameTruth&, nlohmann::ordered_json&, const std::string&) const {}
+void PipelineInterface::roundTruth(FrameTruth&) const {}
 void PipelineInterface::saveTruthFiles(const FrameTruth&, const std::string&) const {}
 
 std::vector<std::string> PipelineInterface::truthFilesNamedAfter(const std::string&) const { return {}; }

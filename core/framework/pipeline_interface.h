@@ -254,6 +254,12 @@ class PipelineInterface {
   // `origin`) values that would not load back. Default: it owns none.
   virtual void readTruth(const JsonFields& root, long long schemaVersion, FrameTruth& truth) const;
   virtual void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const;
+  // Rounds its objects' numbers to what an annotation can mean (positions to
+  // 1 mm, diameters to 0.1 mm, pixels to 0.1 px: annotation/frame_truth.h),
+  // applied before writeTruth and by the GUI to every edit, so a sidecar
+  // holds no floating-point noise and the open document equals its file.
+  // Default: nothing to round.
+  virtual void roundTruth(FrameTruth& truth) const;
   // Files its part of the sidecar refers to (the stereo masks' PNGs), written
   // atomically beside the sidecar at `sidecarPath` before it. Default: none.
   virtual void saveTruthFiles(const FrameTruth& truth, const std::string& sidecarPath) const;

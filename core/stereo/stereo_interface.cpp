@@ -186,6 +186,11 @@ class StereoInterface : public PipelineInterface {
   void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const override {
     writeStereoTruth(truth, root, origin);
   }
+  void roundTruth(FrameTruth& truth) const override {
+    // Disparities in pixels, to 0.01 px (the masks are images: nothing to round).
+    for (std::optional<double>* d : {&truth.stereo.leftDisparity, &truth.stereo.rightDisparity})
+      if (*d) **d = roundedForJson(**d, 2);
+  }
   void saveTruthFiles(const FrameTruth& truth, const std::string& sidecarPath) const override {
     saveStereoMasks(truth, sidecarPath);
   }

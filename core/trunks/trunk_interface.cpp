@@ -204,6 +204,13 @@ class TrunkInterface : public PipelineInterface {
   void writeTruth(const FrameTruth& truth, nlohmann::ordered_json& root, const std::string& origin) const override {
     writeTrunkTruths(truth, root, origin);
   }
+  void roundTruth(FrameTruth& truth) const override {
+    for (TrunkTruth& t : truth.trunks) {
+      t.x = roundedForJson(t.x, kMetreDecimals);
+      t.y = roundedForJson(t.y, kMetreDecimals);
+      t.diameter = roundedForJson(t.diameter, kDiameterDecimals);
+    }
+  }
 
   void demo(const DemoRequest& r, std::ostream& out) const override {
     const std::vector<std::string> layouts =

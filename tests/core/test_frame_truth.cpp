@@ -112,10 +112,11 @@ TEST_F(TruthFiles, RoundTripKeepsEveryFieldIncludingInvisible) {
   ASSERT_EQ(out.trunks.size(), in.trunks.size());
   for (std::size_t i = 0; i < in.trunks.size(); ++i) {
     SCOPED_TRACE(i);
-    // Exact equality: doubles must survive the text format bit for bit.
-    EXPECT_EQ(out.trunks[i].x, in.trunks[i].x);
-    EXPECT_EQ(out.trunks[i].y, in.trunks[i].y);
-    EXPECT_EQ(out.trunks[i].diameter, in.trunks[i].diameter);
+    // Positions to the millimetre, diameters to 0.1 mm; within that, exact.
+    EXPECT_EQ(out.trunks[i].x, roundedForJson(in.trunks[i].x, 3));
+    EXPECT_EQ(out.trunks[i].y, roundedForJson(in.trunks[i].y, 3));
+    EXPECT_EQ(out.trunks[i].diameter, roundedForJson(in.trunks[i].diameter, 4));
+    EXPECT_NEAR(out.trunks[i].x, in.trunks[i].x, 0.0005);
     EXPECT_EQ(out.trunks[i].visible, in.trunks[i].visible);
   }
   const auto j = nlohmann::json::parse(readFile(path("t.json")));
@@ -233,7 +234,14 @@ TEST_F(TruthFiles, SchemaTwoRoundTripIsExactForEveryObjectType) {
   const FrameTruth in = fullTruth();
   saveFrameTruth(in, path("t.truth.json"));
   const FrameTruth out = loadFrameTruth(path("t.truth.json"));
-  EXPECT_TRUE(out == in);
+  // What the sidecar keeps: the values that do not print exactly, rounded to
+  // 1 mm (positions), 0.1 mm (diameters) and 0.1 px (boxes).
+  FrameTruth expected = in;
+  expected.trunks[1].x = 2.333;
+  expected.apples[0].centre.x() = 0.033;
+  expected.apples[0].box->u1 = 60.3;
+  expected.rejected[0].position.y() = 0.143;
+  EXPECT_TRUE(out == expected);
   ASSERT_TRUE(out.apples[0].box.has_value());
   EXPECT_FALSE(out.apples[1].box.has_value());
   EXPECT_EQ(out.apples[0].visibility, AppleVisibility::Partial);
@@ -394,6 +402,30 @@ TEST(StrictJson, DeepNestingAndDuplicateKeysAreRefusedNamingTheFile) {
 // The simple form the README documents for hand-written truth, without
 // schema_version, was refused ("schema_version: missing"). It loads, and is
 // saved back in the full form, which loads to the same truth.
+TEST_F(TruthFiles, SidecarsCarryMillimetresNotFloatingPointNoise) {
+  FrameTruth t;
+  t.trunks = {{0.1 + 0.11, 3.0 * 0.1, 0.1 + 0.2, true}};  // 0.21000000000000002, 0.30000000000000004, ...
+  AppleTruth a;
+  a.centre = {-0.0001, 0.1 + 0.2, 1.0 / 3.0};
+  a.diameter = 0.07 + 0.0025 + 1e-9;
+  a.box = ImageBox{10.04, 20.0 / 3.0, 30, 40};
+  t.apples = {a};
+  saveFrameTruth(t, path("n.truth.json"));
+  const std::string text = readFile(path("n.truth.json"));
+  for (const char* noise : {"0.21000000000000002", "0.30000000000000004", "0.333333", "0.0725000", "6.666", "-0.0,", "e-05"})
+    EXPECT_EQ(text.find(noise), std::string::npos) << noise << " in:\n" << text;
+  for (const char* kept : {"0.21", "0.3", "0.333", "0.0725", "6.7", "10.0"})
+    EXPECT_NE(text.find(kept), std::string::npos) << kept << " not in:\n" << text;
+  const FrameTruth back = loadFrameTruth(path("n.truth.json"));
+  EXPECT_EQ(back.trunks[0].x, 0.21);
+  EXPECT_EQ(back.trunks[0].diameter, 0.3);
+  EXPECT_EQ(back.apples[0].centre.x(), 0.0);
+  EXPECT_EQ(back.apples[0].diameter, 0.0725);
+  // And loading back what was saved saves the same bytes.
+  saveFrameTruth(back, path("m.truth.json"));
+  EXPECT_EQ(readFile(path("m.truth.json")), text);
+}
+
 TEST(FrameTruthJson, SimpleHandWrittenFormLoadsAndIsSavedInTheFullForm) {
   const FrameTruth trunks =
       frameTruthFromJson(R"({"trunks": [{"x": 4.1, "y": -1.2, "diameter": 0.18}]})", "mine.truth.json");

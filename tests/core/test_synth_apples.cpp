@@ -340,7 +340,8 @@ TEST(SynthApples, CliWritesTheFrameAndItsTruth) {
   ASSERT_EQ(truth.apples.size(), f.truth.size());
   for (std::size_t i = 0; i < f.truth.size(); ++i) {
     EXPECT_EQ(truth.apples[i].id, f.truth[i].id);
-    EXPECT_NEAR((truth.apples[i].centre - f.truth[i].centre).norm(), 0, 1e-9);
+    // Sidecars keep millimetres: each coordinate within half of one.
+    EXPECT_LE((truth.apples[i].centre - f.truth[i].centre).cwiseAbs().maxCoeff(), 0.0005);
     EXPECT_EQ(truth.apples[i].visibility, f.truth[i].visibility);
   }
   EXPECT_TRUE(std::filesystem::exists(dir + "/intrinsics.json"));

@@ -161,12 +161,13 @@ TEST(AnnotationWorkbench, ViewGesturesAndKeysEditTheDocumentAndUndoRestoresIt) {
   emit polar->detectionSelected(0);
   actionFor(menu, QKeySequence(Qt::Key_G))->trigger();
   ASSERT_EQ(doc->truth().trunks.size(), 1u);
-  EXPECT_DOUBLE_EQ(doc->truth().trunks[0].x, dets[0].x);
+  // At the detection, to the millimetre a sidecar keeps.
+  EXPECT_DOUBLE_EQ(doc->truth().trunks[0].x, roundedForJson(dets[0].x, kMetreDecimals));
   const FrameTruth afterAccept = doc->truth();
   emit polar->detectionSelected(1);
   actionFor(menu, QKeySequence(Qt::Key_F))->trigger();
   ASSERT_EQ(doc->truth().rejected.size(), 1u);
-  EXPECT_DOUBLE_EQ(doc->truth().rejected[0].position.x(), dets[1].x);
+  EXPECT_DOUBLE_EQ(doc->truth().rejected[0].position.x(), roundedForJson(dets[1].x, kMetreDecimals));
   const FrameTruth end = doc->truth();
 
   // Undo walks back through every state exactly, redo forward again.
@@ -238,11 +239,13 @@ TEST(AnnotationWorkbench, ScriptedRoundTripScoresLikeTheSyntheticTruth) {
   EXPECT_TRUE(reloaded == loadFrameTruth(sidecar));
   EXPECT_TRUE(nlohmann::json::parse(std::ifstream(exported)).contains("provenance"));
 
-  // Scores on the annotation equal the scores on the generator's truth,
-  // band by band, position errors included.
+  // Scores on the annotation equal the scores on the generator's truth as a
+  // sidecar keeps it (to the millimetre), band by band, position errors included.
   const TrunkEvaluation annotatedEval = evaluateTrunks(trunks::acceptedTrunks(dets), reloaded);
+  const TrunkEvaluation referenceAsSaved = evaluateTrunks(trunks::acceptedTrunks(dets), sidecarForm(scene.truth));
   EXPECT_EQ(measured(nlohmann::json::parse(evaluationJson(annotatedEval))),
-            measured(nlohmann::json::parse(evaluationJson(reference))));
+            measured(nlohmann::json::parse(evaluationJson(referenceAsSaved))));
+  EXPECT_NEAR(annotatedEval.errorMean(), reference.errorMean(), 0.001);
 
 #ifdef ORCHARD_CLI
   // The same through the CLI: the dataset folder (frame + sidecar) against

@@ -9,7 +9,12 @@
 #include "framework/errors.h"
 
 namespace orchard::gui {
+
 namespace {
+// A mark and a detection are at the same place within the millimetre a
+// sidecar keeps (orchard::sidecarForm): a mark stored rounded must still
+// be found at the exact detection it was made on (3D: sqrt(3) x 0.5 mm).
+constexpr double kSamePlace = 0.001;
 
 // One edit of one frame's truth, with the exact state before and after, so
 // undo/redo restore it bit for bit whichever frame is open.
@@ -63,7 +68,7 @@ bool AnnotationDocument::open(const QString& framePath, const QString& sidecarPa
   sidecar_ = sidecarPath;
   problem_.clear();
   dirty_ = false;
-  truth_ = fallback.value_or(orchard::FrameTruth{});
+  truth_ = orchard::sidecarForm(fallback.value_or(orchard::FrameTruth{}));
   hasTruth_ = fallback.has_value();
   if (!framePath.isEmpty()) truth_.frame = QFileInfo(framePath).fileName().toStdString();
   if (!sidecar_.isEmpty() && QFileInfo::exists(sidecar_)) {
@@ -153,7 +158,9 @@ bool AnnotationDocument::edit(const orchard::FrameTruth& after, const QString& t
     emit error(problem_);
     return false;
   }
-  stack_->push(new TruthEdit(this, sidecar_, truth_, after, text, mergeId, mergeKey));
+  // Every edit lands as its sidecar will keep it (1 mm, 0.1 mm, 0.1 px), so
+  // the open document always equals what loads back from its file.
+  stack_->push(new TruthEdit(this, sidecar_, truth_, orchard::sidecarForm(after), text, mergeId, mergeKey));
   return true;
 }
 
@@ -194,7 +201,7 @@ bool AnnotationDocument::setTrunkVisible(int index, bool visible) {
 
 bool AnnotationDocument::acceptDetection(double x, double y, double diameter) {
   orchard::FrameTruth t = truth_;
-  const int mark = rejectedAt(x, y, 1e-6);
+  const int mark = rejectedAt(x, y, kSamePlace);
   if (mark >= 0) t.rejected.erase(t.rejected.begin() + mark);
   t.trunks.push_back({x, y, std::max(0.0, diameter), true});
   return edit(t, tr("Accept detection at (%1, %2)").arg(x, 0, 'f', 2).arg(y, 0, 'f', 2));
@@ -206,7 +213,7 @@ bool AnnotationDocument::markFalsePositive(double x, double y) {
 
 bool AnnotationDocument::markFalsePositive(const std::string& object, const Eigen::Vector3d& p) {
   for (const auto& r : truth_.rejected)
-    if (r.object == object && (r.position - p).norm() < 1e-6) return true;  // already marked
+    if (r.object == object && (r.position - p).norm() < kSamePlace) return true;  // already marked
   orchard::FrameTruth t = truth_;
   t.rejected.push_back({object, p});
   return edit(t, tr("Mark %1 false positive at (%2, %3, %4)")
@@ -225,7 +232,7 @@ bool AnnotationDocument::addApple(const orchard::AppleTruth& apple) {
 bool AnnotationDocument::acceptApple(const orchard::AppleTruth& apple) {
   orchard::FrameTruth t = truth_;
   for (auto it = t.rejected.begin(); it != t.rejected.end(); ++it)
-    if (it->object == "apple" && (it->position - apple.centre).norm() < 1e-6) {
+    if (it->object == "apple" && (it->position - apple.centre).norm() < kSamePlace) {
       t.rejected.erase(it);
       break;
     }

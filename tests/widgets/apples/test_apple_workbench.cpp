@@ -208,8 +208,11 @@ TEST(AppleWorkbench, AnnotateKeysEditTheDocumentAndUndoRedoRestoreItExactly) {
   press(menu, QKeySequence(Qt::Key_G));  // accept: an apple at the detection
   ASSERT_EQ(doc->truth().apples.size(), states[0].apples.size() + 1);
   const AppleTruth& accepted = doc->truth().apples.back();
-  EXPECT_EQ(accepted.centre, det[0].centre);
-  EXPECT_DOUBLE_EQ(accepted.diameter, det[0].diameter);
+  // At the detection, as a sidecar keeps it (1 mm, 0.1 mm).
+  Eigen::Vector3d centre = det[0].centre;
+  roundVector3(centre, kMetreDecimals);
+  EXPECT_EQ(accepted.centre, centre);
+  EXPECT_DOUBLE_EQ(accepted.diameter, roundedForJson(det[0].diameter, kDiameterDecimals));
   EXPECT_EQ(accepted.visibility, AppleVisibility::Unknown);
   states.push_back(doc->truth());
 
@@ -217,7 +220,9 @@ TEST(AppleWorkbench, AnnotateKeysEditTheDocumentAndUndoRedoRestoreItExactly) {
   press(menu, QKeySequence(Qt::Key_F));  // reject: a false-positive mark at its centre
   ASSERT_EQ(doc->truth().rejected.size(), states[1].rejected.size() + 1);
   EXPECT_EQ(doc->truth().rejected.back().object, "apple");
-  EXPECT_EQ(doc->truth().rejected.back().position, det[1].centre);
+  Eigen::Vector3d rejectedAt = det[1].centre;
+  roundVector3(rejectedAt, kMetreDecimals);
+  EXPECT_EQ(doc->truth().rejected.back().position, rejectedAt);
   EXPECT_TRUE(wb.imageView()->detectionRejected(1));
   states.push_back(doc->truth());
 
