@@ -9,7 +9,13 @@
 #include <QSignalSpy>
 #include <QTest>
 #include <QWindow>
+#include <QDockWidget>
+#include <QFile>
 #include <QLabel>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QStatusBar>
+#include <QTabWidget>
 #include <QMouseEvent>
 #include <QOpenGLWidget>
 #include <filesystem>
@@ -17,7 +23,15 @@
 #include <map>
 
 #include "common/cloud_view.h"
+#include "annotation/frame_truth.h"
+#include "common/annotation_document.h"
 #include "common/frame_list.h"
+#include "common/param_model.h"
+#include "common/sweep_panel.h"
+#include "trunks/detection_table.h"
+#include "trunks/polar_view.h"
+#include "trunks/trunk_workbench.h"
+#include "window/demo_mode.h"
 #include "common/view_policy.h"
 #include "common/workbench.h"
 #include "io/cloud_io.h"
@@ -101,6 +115,8 @@ TEST(GuiSession, The3DViewShowsACloudOpenedOnTheCommandLineWithoutBeingTouched) 
   EXPECT_GT(nonBlank(shot), 0.2) << "the 3D view on screen is blank";
 }
 
+namespace {
+
 // The fraction of pixels that differ by more than a little between two shots.
 double changed(const QImage& a, const QImage& b) {
   const QImage x = a.convertToFormat(QImage::Format_RGB32), y = b.convertToFormat(QImage::Format_RGB32);
@@ -136,6 +152,8 @@ bool showFrame(MainWindow& w, int row) {
   QTest::qWait(300);
   return ok;
 }
+
+}  // namespace
 
 TEST(GuiSession, ANewFrameIsFittedUnlessTheUserKeepsTheView) {
   MainWindow w(options({QString::fromStdString(orchardFile("a.pcd", 7)), QString::fromStdString(orchardFile("b.pcd", 8))}));
@@ -183,6 +201,145 @@ TEST(GuiSession, AFrameThatFailsToLoadShowsItsErrorInsteadOfThePreviousFrame) {
   ASSERT_TRUE(showFrame(w, 0));
   EXPECT_FALSE(error->isVisible());
   EXPECT_GT(nonBlank(onScreen(visible<CloudView>(w))), 0.2);
+}
+
+namespace {
+
+// Two frames with their ground truth beside them, as a dataset folder holds them.
+QStringList annotatedFrames() {
+  QStringList out;
+  for (std::uint64_t seed : {11u, 12u}) {
+    const fs::path path = orchard::testing::scratchDir("GuiSessionData") / ("plum_s" + std::to_string(seed) + ".pcd");
+    orchard::OrchardSceneOptions o;
+    o.seed = seed;
+    o.camera.width = 640;
+    o.camera.height = 360;
+    orchard::SyntheticFrame f = orchard::renderOrchard(o);
+    orchard::savePcd(f.cloud, path.string());
+    orchard::saveFrameTruth(f.truth, orchard::sidecarPathFor(path.string()));
+    out << QString::fromStdString(path.string());
+  }
+  return out;
+}
+
+void saveShot(const QImage& image, const QString& name) {
+  ASSERT_TRUE(image.save(shotDir() + "/" + name)) << (shotDir() + "/" + name).toStdString();
+}
+
+// The files a report lists as figures: each must exist and show something.
+QStringList figuresOf(const QString& report) {
+  QFile f(report);
+  if (!f.open(QIODevice::ReadOnly)) return {};
+  const QString html = QString::fromUtf8(f.readAll());
+  QStringList out;
+  static const QRegularExpression img(R"re(<img src="([^"]+)")re");
+  for (auto it = img.globalMatch(html); it.hasNext();) out << QFileInfo(report).dir().filePath(it.next().captured(1));
+  return out;
+}
+
+}  // namespace
+
+// What a researcher does in one sitting, with keys and clicks on the real
+// window: open a dataset, change T_O in its box, accept a detection as
+// ground truth, save, sweep T_O, export a report twice, show it to an
+// audience and come back. Three of the screenshots are the README's.
+TEST(GuiSession, AResearchersSessionFromOpeningToDemoMode) {
+  const QStringList frames = annotatedFrames();
+  MainWindow w(options(frames));
+  w.resize(1600, 1000);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  ASSERT_TRUE(waitRun(w));
+  // Keys reach shortcuts only in the active window (Xvfb has no window
+  // manager to activate it).
+  w.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&w));
+  QTest::qWait(500);
+  auto& wb = dynamic_cast<TrunkWorkbench&>(w.activeWorkbench());
+  EXPECT_GT(nonBlank(onScreen(wb.polarView())), 0.2);
+  EXPECT_GT(nonBlank(onScreen(visible<CloudView>(w))), 0.2);
+  saveShot(onScreen(&w), "session-open.png");
+
+  // T_O, typed into its box.
+  auto* tO = w.findChild<QAbstractSpinBox*>("t_o");
+  ASSERT_NE(tO, nullptr);
+  const double before = wb.model()->params().real("t_o");
+  tO->setFocus();
+  QTest::keyClick(tO, Qt::Key_A, Qt::ControlModifier);
+  QTest::keyClicks(tO, "150");
+  {
+    QSignalSpy done(&wb, &PipelineWorkbench::runFinished);
+    QTest::keyClick(tO, Qt::Key_Return);
+    ASSERT_TRUE(done.wait(30000));
+  }
+  EXPECT_NE(wb.model()->params().real("t_o"), before);
+  EXPECT_DOUBLE_EQ(wb.model()->params().real("t_o"), 150);
+
+  // Accept the first detection as a trunk: click its row, press G.
+  DetectionTable* table = wb.table();
+  ASSERT_GT(table->rowCount(), 0);
+  auto* details = w.findChild<QDockWidget*>("Results");
+  details->raise();
+  QTest::qWait(100);
+  QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, table->visualItemRect(table->item(0, 0)).center());
+  const std::size_t trunks = wb.annotations()->truth().trunks.size();
+  QTest::keyClick(&w, Qt::Key_G);
+  EXPECT_EQ(wb.annotations()->truth().trunks.size(), trunks + 1);
+  // Save (Ctrl+S): the sidecar has it, and the status bar says where.
+  QTest::keyClick(&w, Qt::Key_S, Qt::ControlModifier);
+  const std::string sidecar = orchard::sidecarPathFor(frames[0].toStdString());
+  EXPECT_EQ(orchard::loadFrameTruth(sidecar).trunks.size(), trunks + 1);
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("saved")) << w.statusBar()->currentMessage().toStdString();
+
+  // A sweep of T_O over both frames, started with its Run button.
+  SweepPanel* sweep = wb.sweepPanel();
+  auto* tabs = qobject_cast<QTabWidget*>(table->parentWidget()->parentWidget());
+  ASSERT_NE(tabs, nullptr);
+  for (int i = 0; i < tabs->count(); ++i)
+    if (tabs->tabText(i) == "Sweep") tabs->setCurrentIndex(i);
+  ASSERT_TRUE(sweep->setKey("t_o"));
+  sweep->setRange(50, 400, 50);
+  QPushButton* run = nullptr;
+  for (QPushButton* b : sweep->findChildren<QPushButton*>())
+    if (b->text().contains("Run")) run = b;
+  ASSERT_NE(run, nullptr);
+  {
+    QSignalSpy finished(sweep, &SweepPanel::sweepFinished);
+    QTest::mouseClick(run, Qt::LeftButton);
+    ASSERT_TRUE(finished.wait(120000)) << sweep->statusText().toStdString();
+  }
+  QTest::qWait(300);
+  EXPECT_GE(sweep->points().size(), 7u);
+  saveShot(onScreen(&w), "session-sweep.png");
+
+  // The report, twice into one folder: every figure shows something, and
+  // the second report's files are its own.
+  const QString dir = QString::fromStdString(orchard::testing::scratchDir("GuiSessionReports").string());
+  const QString first = dir + "/first.html", second = dir + "/second.html";
+  ASSERT_TRUE(wb.exportMetrics(first));
+  const QStringList firstFigures = figuresOf(first);
+  EXPECT_GE(firstFigures.size(), 5) << "polar, top-down, 3D and two sweep charts";
+  QSet<QString> bytes;
+  for (const QString& f : firstFigures) {
+    QImage img(f);
+    EXPECT_FALSE(img.isNull()) << f.toStdString();
+    EXPECT_GT(nonBlank(img), 0.02) << f.toStdString() << " is blank";
+  }
+  ASSERT_TRUE(wb.exportMetrics(second));
+  for (const QString& f : figuresOf(second)) EXPECT_FALSE(firstFigures.contains(f)) << f.toStdString();
+  for (const QString& f : firstFigures) EXPECT_TRUE(QFileInfo::exists(f)) << f.toStdString();
+
+  // Demo mode and back: the views fill the screen, then the layout returns.
+  const QByteArray layout = w.saveState();
+  QTest::keyClick(&w, Qt::Key_F11);
+  QTest::qWait(1500);
+  EXPECT_TRUE(w.demo()->active());
+  EXPECT_GT(nonBlank(onScreen(wb.polarView())), 0.1);
+  saveShot(onScreen(&w), "session-demo.png");
+  QTest::keyClick(&w, Qt::Key_F11);
+  QTest::qWait(800);
+  EXPECT_FALSE(w.demo()->active());
+  EXPECT_EQ(w.saveState(), layout);
 }
 
 int main(int argc, char** argv) {

@@ -165,7 +165,7 @@ bool AnnotatedWorkbench::exportMetrics(const QString& path) {
     // Plots and screenshots beside the report, linked by relative path.
     const QFileInfo info(path);
     if (!sweep_->points().empty()) {
-      for (const QString& c : sweep_->saveCharts(info.absolutePath()))
+      for (const QString& c : sweep_->saveCharts(info.absolutePath(), info.completeBaseName()))
         m.figures.emplace_back(tr("Sweep of %1").arg(sweep_->sweptKey()).toStdString(), QFileInfo(c).fileName().toStdString());
       const QString csv = info.completeBaseName() + "_sweep.csv";
       QFile out(info.dir().filePath(csv));

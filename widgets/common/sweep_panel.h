@@ -66,7 +66,10 @@ class SweepPanel : public QWidget {
   QString csv() const;  // sweepCsv of points(); empty before the first sweep
   // PR and metric-versus-parameter charts as PNG in `dir` (created if needed);
   // returns the paths written, empty without points or on a write error.
-  QStringList saveCharts(const QString& dir);
+  // Files named PREFIX_sweep_KEY_pr.png and ..._metrics.png (prefix empty:
+  // sweep_KEY_...): a report's charts carry its name, so a second report in
+  // the same folder does not overwrite the first one's.
+  QStringList saveCharts(const QString& dir, const QString& prefix = {});
 
   // For tests.
   QComboBox* keyCombo() const { return keys_; }

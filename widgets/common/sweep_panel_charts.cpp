@@ -141,11 +141,12 @@ QChart* SweepPanel::makeMetricChart() const {
   return chart;
 }
 
-QStringList SweepPanel::saveCharts(const QString& dir) {
+QStringList SweepPanel::saveCharts(const QString& dir, const QString& prefix) {
   if (points_.empty() || !QDir().mkpath(dir)) return {};
   // Fresh views at a fixed size, so the files do not depend on how large the
   // panel happens to be (or whether it is shown at all).
-  const QString stem = QDir(dir).filePath(QStringLiteral("sweep_%1").arg(sweptKey_));
+  const QString stem =
+      QDir(dir).filePath((prefix.isEmpty() ? QString() : prefix + "_") + QStringLiteral("sweep_%1").arg(sweptKey_));
   const std::pair<QString, QChart*> charts[] = {{stem + QStringLiteral("_pr.png"), makePrChart()},
                                                 {stem + QStringLiteral("_metrics.png"), makeMetricChart()}};
   QStringList written;

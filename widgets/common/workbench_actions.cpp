@@ -3,7 +3,9 @@
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGraphicsScene>
 #include <QMenu>
+#include <QPainter>
 
 #include "common/annotation_document.h"
 #include "common/cloud_view.h"
@@ -61,6 +63,20 @@ QString exportTruthFile(const AnnotationDocument& doc, const nlohmann::json& pro
     return QString::fromStdString(e.what());
   }
   return {};
+}
+
+QImage renderScene(const QGraphicsView* view, QSize size, QRectF source) {
+  QGraphicsScene* scene = view->scene();
+  if (!scene) return {};
+  if (source.isEmpty()) source = scene->sceneRect();
+  if (source.isEmpty()) return {};
+  const QSize target = source.size().scaled(size, Qt::KeepAspectRatio).toSize().expandedTo({1, 1});
+  QImage image(target, QImage::Format_RGB32);
+  image.fill(view->backgroundBrush().style() == Qt::NoBrush ? QColor(Qt::white) : view->backgroundBrush().color());
+  QPainter painter(&image);
+  painter.setRenderHint(QPainter::Antialiasing);
+  scene->render(&painter, QRectF(QPointF(0, 0), QSizeF(target)), source, Qt::KeepAspectRatio);
+  return image;
 }
 
 void addFigure(orchard::MetricsExport& m, const QString& reportPath, const QString& caption, const QString& suffix,

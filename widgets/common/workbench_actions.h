@@ -3,6 +3,7 @@
 // the provenance of the open frame, the ground-truth file, screenshots saved
 // beside a metrics report, and the View menu's 3D camera, point size and
 // "save view as PNG" entries.
+#include <QGraphicsView>
 #include <QImage>
 #include <QString>
 #include <functional>
@@ -44,5 +45,10 @@ QString exportTruthFile(const AnnotationDocument& doc, const nlohmann::json& pro
 // cannot be written.
 void addFigure(orchard::MetricsExport& m, const QString& reportPath, const QString& caption, const QString& suffix,
                const QImage& image);
+// A graphics view's whole scene as an image at most `size` (aspect kept), in
+// the view's background: what the view holds, whatever its zoom, scroll bars
+// or whether its tab is shown (a hidden view's grab() is an empty frame).
+// `source` empty: the scene rect.
+QImage renderScene(const QGraphicsView* view, QSize size = {1600, 1000}, QRectF source = {});
 
 }  // namespace orchard::gui

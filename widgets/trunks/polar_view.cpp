@@ -8,6 +8,7 @@
 #include <QPainter>
 #include <QStyleOptionGraphicsItem>
 #include <QPainterPath>
+#include <QKeyEvent>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -142,11 +143,6 @@ PolarView::PolarView(QWidget* parent) : QGraphicsView(parent), scene_(new QGraph
   setBackgroundBrush(QColor(20, 20, 20));
   setRenderHint(QPainter::Antialiasing, false);  // pixels must stay crisp squares
   connect(scene_, &QGraphicsScene::selectionChanged, this, &PolarView::onSelectionChanged);
-  connect(&animation_, &QTimer::timeout, this, [this] {
-    const int next = visibleCoinCount() + 1;
-    setVisibleCoinCount(next);
-    if (next >= coinCount()) animation_.stop();
-  });
 }
 
 int PolarView::levelCount() const { return snapshot_ ? static_cast<int>(snapshot_->polar.size()) : 0; }
@@ -436,14 +432,6 @@ int PolarView::visibleCoinCount() const { return visibleCoins_ < 0 ? coinCount()
 
 int PolarView::coinCount() const { return static_cast<int>(coins_.size()); }
 
-void PolarView::startCoinAnimation(int intervalMs) {
-  if (coinCount() == 0) return;
-  setVisibleCoinCount(0);
-  animation_.start(intervalMs);
-}
-
-void PolarView::stopCoinAnimation() { animation_.stop(); }
-
 int PolarView::coinPathCount() const {
   return static_cast<int>(std::count_if(coins_.begin(), coins_.end(), [](QGraphicsItem* c) { return c->isVisible(); }));
 }
@@ -490,6 +478,13 @@ void PolarView::zoomBy(double factor) {
 
 void PolarView::fitImage() {
   if (const PolarGeometry* g = geometry()) fitInView(QRectF(0, 0, g->cols, g->rows), Qt::KeepAspectRatio);
+}
+
+void PolarView::keyPressEvent(QKeyEvent* event) {
+  if (event->key() == Qt::Key_Space) emit pauseKey();
+  else if (event->key() == Qt::Key_Escape) emit stopKey();
+  else return QGraphicsView::keyPressEvent(event);
+  event->accept();
 }
 
 void PolarView::wheelEvent(QWheelEvent* event) {

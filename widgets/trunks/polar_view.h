@@ -9,7 +9,6 @@
 // Scene units are pixels of the shown image (pixel (row, col) covers
 // [col, col+1) x [row, row+1)), so items line up with the image at any zoom.
 #include <QGraphicsView>
-#include <QTimer>
 #include <QVector>
 #include <array>
 #include <optional>
@@ -61,10 +60,7 @@ class PolarView : public QGraphicsView {
   // the first n are shown (n < 0: all), to step through or animate them.
   void setVisibleCoinCount(int n);
   int visibleCoinCount() const;
-  int coinCount() const;  // coins the core produced for the shown level
-  void startCoinAnimation(int intervalMs = 40);
-  void stopCoinAnimation();
-  bool animating() const { return animation_.isActive(); }
+  int coinCount() const;  // coins the core produced for the shown level (CoinPlayer plays them)
 
   int coinPathCount() const;  // coin path items currently drawn
   QString coinToolTip(int coin) const;
@@ -92,9 +88,13 @@ class PolarView : public QGraphicsView {
  signals:
   void detectionSelected(int index);  // the user picked a candidate square; -1: cleared
   void visibleCoinCountChanged(int n);
+  // Keys for the coin player while the view has the focus.
+  void pauseKey();  // Space
+  void stopKey();   // Esc
 
  protected:
   void wheelEvent(QWheelEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
 
  private:
   void rebuild(bool refit);
@@ -122,7 +122,6 @@ class PolarView : public QGraphicsView {
   int highlighted_ = -1;
   int selectedTruth_ = -1;
   bool quiet_ = false;  // true while the view itself changes the selection
-  QTimer animation_;
 };
 
 }  // namespace orchard::gui

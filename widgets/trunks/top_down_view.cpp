@@ -82,7 +82,7 @@ void TopDownView::rebuild() {
   }
   addTruth();
   if (!fitted_ && hasImage_) {
-    fitInView(QRectF(-12, -15, 24, 16), Qt::KeepAspectRatio);
+    fitInView(homeRect(), Qt::KeepAspectRatio);
     fitted_ = true;
   }
 }

@@ -21,6 +21,9 @@ class TopDownView : public QGraphicsView {
 
  public:
   explicit TopDownView(QWidget* parent = nullptr);
+  // What a new frame shows (scene units: the view's ground metres): the
+  // up to 15 m ahead of the sensor, 12 m to each side.
+  static QRectF homeRect() { return QRectF(-12, -15, 24, 16); }
 
   void setSnapshot(TrunkSnapshotPtr snapshot);
   void setGroundTruth(const orchard::FrameTruth& truth);

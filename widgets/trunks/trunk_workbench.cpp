@@ -1,10 +1,12 @@
 #include "trunks/trunk_workbench.h"
 #include "common/view_policy.h"
+#include "trunks/coin_player.h"
 
 #include <QFileInfo>
 #include <QSplitter>
 #include <QTabWidget>
 #include <QUndoView>
+#include <QVBoxLayout>
 
 #include "common/annotation_document.h"
 #include "trunks/annotation_tool.h"
@@ -29,7 +31,15 @@ TrunkWorkbench::TrunkWorkbench() : AnnotatedWorkbench(orchard::pipelineById("tru
   cloud_ = new CloudView;
   table_ = new DetectionTable;
   views2d_ = new QTabWidget;
-  views2d_->addTab(polar_, tr("Polar images"));
+  // The polar page: the coin player's controls over the image.
+  auto* polarPage = new QWidget;
+  auto* polarColumn = new QVBoxLayout(polarPage);
+  polarColumn->setContentsMargins(0, 0, 0, 0);
+  polarColumn->setSpacing(0);
+  player_ = new CoinPlayer(polar_, polarPage);
+  polarColumn->addWidget(player_);
+  polarColumn->addWidget(polar_, 1);
+  views2d_->addTab(polarPage, tr("Polar images"));
   views2d_->addTab(topDown_, tr("Top-down"));
   auto* split = new QSplitter(Qt::Horizontal);
   split->addWidget(views2d_);
@@ -101,11 +111,12 @@ void TrunkWorkbench::showTruth() {
 }
 
 void TrunkWorkbench::setDemoMode(bool on) {
-  if (on) polar_->startCoinAnimation();
-  else polar_->stopCoinAnimation();
+  player_->setSpeed(1);  // a level in CoinPlayer::kLevelSeconds: within one demo frame
+  if (on) player_->play();
+  else player_->stop();
 }
 
-void TrunkWorkbench::demoTick() { polar_->startCoinAnimation(); }
+void TrunkWorkbench::demoTick() { player_->play(); }
 
 void TrunkWorkbench::showRun(TrunkSnapshotPtr s, const orchard::RunReport& report) {
   snapshot_ = s;

@@ -23,6 +23,7 @@ std::vector<MetricsPanel::ErrorItem> trunkErrorItems(const orchard::TrunkEvaluat
 class AnnotationDocument;
 class AnnotationTool;
 class CloudView;
+class CoinPlayer;
 class DetectionTable;
 class PolarView;
 class SelectionLink;
@@ -48,6 +49,7 @@ class TrunkWorkbench : public AnnotatedWorkbench {
 
   // For tests and screenshots.
   PolarView* polarView() const { return polar_; }
+  CoinPlayer* coinPlayer() const { return player_; }
   CloudView* cloudView() const { return cloud_; }
   DetectionTable* table() const { return table_; }
   TopDownView* topDownView() const { return topDown_; }
@@ -70,6 +72,7 @@ class TrunkWorkbench : public AnnotatedWorkbench {
   QWidget* views_ = nullptr;  // owns the polar, top-down and 3D views (a splitter)
   QTabWidget* views2d_ = nullptr;
   PolarView* polar_ = nullptr;
+  CoinPlayer* player_ = nullptr;
   TopDownView* topDown_ = nullptr;
   CloudView* cloud_ = nullptr;
   DetectionTable* table_ = nullptr;

@@ -17,6 +17,7 @@
 #include "framework/errors.h"
 #include "framework/provenance.h"
 #include "common/param_model.h"
+#include "trunks/coin_player.h"
 #include "trunks/polar_view.h"
 #include "trunks/selection_link.h"
 #include "common/sweep_panel.h"
@@ -32,17 +33,14 @@ void TrunkWorkbench::populateViewMenu(QMenu* view) {
     view->addAction(tr("Polar image I_%1").arg(level + 1), QKeySequence(Qt::Key_1 + level), this,
                     [this, level] { if (level < polar_->levelCount()) polar_->showLevel(level); });
   view->addAction(tr("&Density map"), QKeySequence(Qt::Key_D), polar_, &PolarView::showDensity);
-  view->addAction(tr("&Animate coins"), QKeySequence(Qt::Key_A), this, [this] { polar_->startCoinAnimation(); });
+  view->addAction(tr("&Animate coins"), QKeySequence(Qt::Key_A), player_, &CoinPlayer::play);
   // Step through the coins one by one (for demos), or show them all again.
-  view->addAction(tr("Next c&oin"), QKeySequence(Qt::Key_Period), this, [this] {
-    polar_->stopCoinAnimation();
-    const int shown = polar_->visibleCoinCount();
-    polar_->setVisibleCoinCount(shown >= polar_->coinCount() ? 1 : shown + 1);
-  });
-  view->addAction(tr("All coins"), QKeySequence(Qt::Key_Comma), this, [this] {
-    polar_->stopCoinAnimation();
-    polar_->setVisibleCoinCount(-1);
-  });
+  view->addAction(tr("Next c&oin"), QKeySequence(Qt::Key_Period), player_, &CoinPlayer::step);
+  view->addAction(tr("All coins"), QKeySequence(Qt::Key_Comma), player_, &CoinPlayer::stop);
+  QMenu* speed = view->addMenu(tr("Coin animation &speed"));
+  for (double s : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0})
+    speed->addAction(tr("%1× (a level in %2 s)").arg(s).arg(CoinPlayer::kLevelSeconds / s), this,
+                     [this, s] { player_->setSpeed(s); });
   QMenu* layers = view->addMenu(tr("Polar &layers"));
   const QStringList names = {tr("Coin starts"), tr("Drops"), tr("Entrances"), tr("Exploration"), tr("Ejected"),
                              tr("Stuck"), tr("I_1 candidates"), tr("Candidates"), tr("5 / 10 m lines"),
@@ -89,8 +87,8 @@ void TrunkWorkbench::populateAnnotateMenu(QMenu* menu) {
 }
 
 void TrunkWorkbench::addFigures(orchard::MetricsExport& m, const QString& path) {
-  addFigure(m, path, tr("Polar image with coins, candidates and ground truth"), "_polar.png", polar_->grab().toImage());
-  addFigure(m, path, tr("Top-down view with detections and ground truth"), "_topdown.png", topDown_->grab().toImage());
+  addFigure(m, path, tr("Polar image with coins, candidates and ground truth"), "_polar.png", renderScene(polar_));
+  addFigure(m, path, tr("Top-down view with detections and ground truth"), "_topdown.png", renderScene(topDown_, {1600, 1000}, TopDownView::homeRect()));
   if (!cloud_->isPlaceholder()) addFigure(m, path, tr("3D view"), "_3d.png", cloud_->grabImage());
 }
 

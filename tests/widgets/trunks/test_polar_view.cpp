@@ -6,10 +6,12 @@
 
 #include <QApplication>
 #include <QSignalSpy>
+#include <QElapsedTimer>
 #include <QTest>
 
 #include "framework/cloud.h"
 #include "trunks/pipeline_runner.h"
+#include "trunks/coin_player.h"
 #include "trunks/polar_view.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_pipeline.h"
@@ -93,13 +95,54 @@ TEST_F(PolarViewTest, StepsThroughCoinsAndDescribesTheirEvents) {
       EXPECT_TRUE(tip.contains("stuck")) << tip.toStdString();
       break;
     }
-  // Animation: coins appear one by one until all are shown.
-  view->startCoinAnimation(1);
+}
+
+// The coin player: play from nothing to all in about a level's time at the
+// chosen speed, pause and resume where it was, step, stop (Esc) shows all.
+TEST_F(PolarViewTest, CoinPlayerPlaysPausesStepsAndStops) {
+  view->showLevel(0);
+  const int total = view->coinCount();
+  ASSERT_GT(total, 10);
+  view->show();  // keys reach a shown view
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(view.get()));
+  orchard::gui::CoinPlayer player(view.get());
+  player.setSpeed(8);  // a level in 1 s
+  EXPECT_DOUBLE_EQ(player.levelMs(), 1000);
+  QElapsedTimer clock;
+  clock.start();
+  player.play();
   EXPECT_EQ(view->coinPathCount(), 0);
-  QTest::qWait(20);
-  EXPECT_GT(view->coinPathCount(), 0);
-  for (int i = 0; i < 2000 && view->animating(); ++i) QTest::qWait(5);
-  EXPECT_EQ(view->coinPathCount(), static_cast<int>(coins.size()));
+  QTest::qWait(300);
+  player.pause();
+  const int paused = view->coinPathCount();
+  EXPECT_GT(paused, 0);
+  EXPECT_LT(paused, total);
+  EXPECT_TRUE(player.paused());
+  QTest::qWait(200);
+  EXPECT_EQ(view->coinPathCount(), paused) << "a paused animation moved on";
+  // Space in the view resumes; the level then finishes.
+  QTest::keyClick(view.get(), Qt::Key_Space);
+  EXPECT_TRUE(player.playing());
+  for (int i = 0; i < 400 && player.playing(); ++i) QTest::qWait(10);
+  EXPECT_FALSE(player.playing());
+  EXPECT_EQ(view->coinPathCount(), total);
+  EXPECT_LT(clock.elapsed(), 4000) << "8x should take about 1.2 s here";
+  // Step: one coin more each time, playing stops.
+  player.play();
+  QTest::qWait(100);
+  const int before = view->visibleCoinCount();
+  player.step();
+  EXPECT_FALSE(player.playing());
+  EXPECT_EQ(view->visibleCoinCount(), before + 1);
+  // Esc in the view stops and shows every coin.
+  player.play();
+  QTest::keyClick(view.get(), Qt::Key_Escape);
+  EXPECT_FALSE(player.playing());
+  EXPECT_FALSE(player.paused());
+  EXPECT_EQ(view->coinPathCount(), total);
+  // At 1x (demo mode) a level takes the eight seconds of one demo frame.
+  player.setSpeed(1);
+  EXPECT_DOUBLE_EQ(player.levelMs(), orchard::gui::CoinPlayer::kLevelSeconds * 1000);
 }
 
 TEST_F(PolarViewTest, ClickingACandidateSquareEmitsItsIndex) {
