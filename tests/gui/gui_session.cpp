@@ -222,8 +222,12 @@ QStringList annotatedFrames() {
   return out;
 }
 
+// ORCHARD_GUI_SHOTS_WIDTH scales them (the README's are 1200 px wide:
+// ORCHARD_GUI_SHOTS=resources/screenshots ORCHARD_GUI_SHOTS_WIDTH=1200).
 void saveShot(const QImage& image, const QString& name) {
-  ASSERT_TRUE(image.save(shotDir() + "/" + name)) << (shotDir() + "/" + name).toStdString();
+  const int width = qEnvironmentVariableIntValue("ORCHARD_GUI_SHOTS_WIDTH");
+  const QImage out = width > 0 ? image.scaledToWidth(width, Qt::SmoothTransformation) : image;
+  ASSERT_TRUE(out.save(shotDir() + "/" + name)) << (shotDir() + "/" + name).toStdString();
 }
 
 // The files a report lists as figures: each must exist and show something.
@@ -308,6 +312,8 @@ TEST(GuiSession, AResearchersSessionFromOpeningToDemoMode) {
     QTest::mouseClick(run, Qt::LeftButton);
     ASSERT_TRUE(finished.wait(120000)) << sweep->statusText().toStdString();
   }
+  // Room for the sweep's charts, as a user drags the dock's edge.
+  w.resizeDocks({details}, {520}, Qt::Vertical);
   QTest::qWait(300);
   EXPECT_GE(sweep->points().size(), 7u);
   saveShot(onScreen(&w), "session-sweep.png");
