@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "widgets/test_app.h"
 
@@ -23,7 +24,9 @@
 #include "common/param_model.h"
 #include "common/sweep_panel.h"
 #include "synth/orchard_scene.h"
+#include "trunks/trunk_eval.h"
 #include "trunks/trunk_workbench.h"
+#include "cli_run.h"
 
 using namespace orchard;
 using namespace orchard::gui;
@@ -165,6 +168,21 @@ TEST(TrunkWorkbenchMetrics, TheOpenFrameWithoutGroundTruthIsNotCounted) {
   EXPECT_FALSE(s.perFrame[1].has_value());
   EXPECT_NE(wb.metricsPanel()->summaryText(Section::Dataset).indexOf("1 of 2"), -1)
       << wb.metricsPanel()->summaryText(Section::Dataset).toStdString();
+#ifdef ORCHARD_CLI
+  // The CLI's eval of the same files says the same, band by band: one
+  // scoring path for the window, the command line and the reports.
+  const std::string metrics = (fs::path(::testing::TempDir()) / "wb_unannotated_eval.json").string();
+  const auto run = orchard::testing::runCli(
+      ORCHARD_CLI, "eval " + paths[0].toStdString() + " " + paths[1].toStdString() + " --metrics " + metrics);
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("1 of 2"), std::string::npos) << run.output;
+  nlohmann::json cliTotal = nlohmann::json::parse(std::ifstream(metrics))["total"];
+  nlohmann::json guiTotal =
+      nlohmann::json::parse(evaluationJson(std::any_cast<const TrunkEvaluation&>(*s.total)));
+  ASSERT_TRUE(cliTotal.contains("bands")) << cliTotal.dump();
+  EXPECT_EQ(guiTotal["bands"], cliTotal["bands"]);
+  EXPECT_EQ(guiTotal["frames"], cliTotal["frames"]);
+#endif
 
   const int before = scored.count();
   ASSERT_TRUE(wb.annotations()->addTrunk(3.0, 0.5, 0.2));
