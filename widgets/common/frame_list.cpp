@@ -4,14 +4,21 @@
 
 #include <QDir>
 #include <QFileInfo>
+#include <QStyle>
+#include <filesystem>
 
 #include "annotation/dataset.h"
+#include "annotation/frame_truth.h"
+#include "common/annotation_document.h"
 #include "framework/errors.h"
 
 namespace orchard::gui {
 
 FrameList::FrameList(QWidget* parent) : QListWidget(parent) {
   connect(this, &QListWidget::currentRowChanged, this, [this](int row) {
+    // The frame left behind has just been committed: its state may be new.
+    if (previousRow_ >= 0 && previousRow_ < count()) refresh(previousRow_);
+    previousRow_ = row;
     if (row >= 0) emit frameChosen(item(row)->data(Qt::UserRole).toString());
   });
 }
@@ -35,7 +42,79 @@ QString canonical(const QString& path) {
 
 }  // namespace
 
+// Lists up to this many frames have every sidecar read when added (about a
+// millisecond each); longer ones only when their frame is visited.
+constexpr qsizetype kDeepRefreshFrames = 500;
 constexpr int kCanonicalRole = Qt::UserRole + 1;
+constexpr int kStateRole = Qt::UserRole + 2;
+constexpr int kPipelineRole = Qt::UserRole + 3;
+constexpr int kProblemRole = Qt::UserRole + 4;
+
+FrameList::State FrameList::stateAt(int row) const {
+  return item(row) ? static_cast<State>(item(row)->data(kStateRole).toInt()) : State::NoTruth;
+}
+
+QString FrameList::pipelineAt(int row) const { return item(row) ? item(row)->data(kPipelineRole).toString() : QString(); }
+
+void FrameList::refresh(int row, bool shallow) {
+  QListWidgetItem* it = item(row);
+  if (!it) return;
+  const std::string file = it->data(Qt::UserRole).toString().toStdString();
+  QString pipeline;
+  try {
+    pipeline = QString::fromStdString(orchard::pipelineForFrames({file}).id());
+  } catch (const orchard::Error&) {
+  }
+  State state = State::NoTruth;
+  QString problem;
+  const std::string sidecar = orchard::sidecarPathFor(file);
+  std::error_code ec;
+  if (std::filesystem::exists(AnnotationDocument::autosavePathFor(QString::fromStdString(sidecar)).toStdString(), ec)) {
+    state = State::Autosaved;
+  } else if (std::filesystem::exists(sidecar, ec)) {
+    state = State::Annotated;
+    if (!shallow) {
+      try {
+        orchard::loadFrameTruth(sidecar);
+      } catch (const orchard::Error& e) {
+        state = State::ReadOnly;
+        problem = QString::fromStdString(e.what());
+      }
+    }
+  }
+  it->setData(kStateRole, static_cast<int>(state));
+  it->setData(kPipelineRole, pipeline);
+  it->setData(kProblemRole, problem);
+  show(row);
+}
+
+void FrameList::markFailed(const QString& path, const QString& message) {
+  const int row = rowOf(path);
+  if (row < 0) return;
+  item(row)->setData(kStateRole, static_cast<int>(State::Failed));
+  item(row)->setData(kProblemRole, message);
+  show(row);
+}
+
+void FrameList::show(int row) {
+  QListWidgetItem* it = item(row);
+  const State state = stateAt(row);
+  static const char* words[] = {QT_TR_NOOP("no ground truth"), QT_TR_NOOP("annotated"),
+                                QT_TR_NOOP("unsaved edits (autosave)"), QT_TR_NOOP("read-only: the sidecar cannot be read"),
+                                QT_TR_NOOP("failed to load")};
+  static const QStyle::StandardPixmap icons[] = {QStyle::SP_FileIcon, QStyle::SP_DialogApplyButton,
+                                                 QStyle::SP_DialogSaveButton, QStyle::SP_MessageBoxWarning,
+                                                 QStyle::SP_MessageBoxCritical};
+  const int s = static_cast<int>(state);
+  const QString pipeline = pipelineAt(row);
+  const QString name = QFileInfo(it->data(Qt::UserRole).toString()).fileName();
+  it->setText(state == State::NoTruth ? name : QString("%1  — %2").arg(name, tr(words[s])));
+  it->setIcon(style()->standardIcon(icons[s]));
+  QString tip = it->data(Qt::UserRole).toString() + "\n" + tr(words[s]);
+  tip += "\n" + (pipeline.isEmpty() ? tr("no pipeline reads it") : tr("read by the %1 pipeline").arg(pipeline));
+  if (const QString problem = it->data(kProblemRole).toString(); !problem.isEmpty()) tip += "\n" + problem;
+  it->setToolTip(tip);
+}
 
 int FrameList::rowOf(const QString& path) const { return rowOfCanonical(canonical(path)); }
 
@@ -72,7 +151,7 @@ void FrameList::addPaths(const QStringList& paths) {
       it->setData(Qt::UserRole, QFileInfo(f).absoluteFilePath());
       it->setData(kCanonicalRole, c);
       known_.insert(c);
-      it->setToolTip(f);
+      refresh(row(it), paths.size() * files.size() > kDeepRefreshFrames);
       ++added;
     }
   }
@@ -96,6 +175,7 @@ void FrameList::clearFrames() {
   blockSignals(true);  // no frameChosen for the rows going away
   clear();
   known_.clear();
+  previousRow_ = -1;
   blockSignals(false);
   emit framesChanged({});
 }

@@ -28,6 +28,21 @@ class FrameList : public QListWidget {
   static QStringList framesIn(const QString& datasetOrFolder, const QString& pipeline);
   void setPipeline(const QString& pipeline) { pipeline_ = pipeline; }
 
+  // Each frame's state, shown by its icon and text: which pipeline reads
+  // it, and whether it has ground truth (a sidecar that loads), edits only
+  // in an autosave, a sidecar that cannot be read (read-only), or failed to
+  // load. Files are looked at when a frame is added or refreshed; a load
+  // failure is told by the window.
+  enum class State { NoTruth, Annotated, Autosaved, ReadOnly, Failed };
+  State stateAt(int row) const;
+  QString pipelineAt(int row) const;  // the pipeline id that reads it; empty: none
+  // Re-reads the frame's files. shallow: only whether a sidecar exists (a
+  // long list is added without parsing 10^4 sidecars; each is read when
+  // its frame is visited).
+  void refresh(int row, bool shallow = false);
+  void refreshCurrent() { refresh(currentRow()); }
+  void markFailed(const QString& path, const QString& message);
+
  signals:
   void frameChosen(const QString& path);
   void framesChanged(const QStringList& paths);
@@ -36,9 +51,11 @@ class FrameList : public QListWidget {
 
  private:
   int rowOfCanonical(const QString& canonicalPath) const;
+  void show(int row);
 
   QString pipeline_;  // set by the window; empty: the first registered pipeline
   QSet<QString> known_;  // the frames' canonical paths
+  int previousRow_ = -1;
 };
 
 }  // namespace orchard::gui

@@ -49,7 +49,10 @@ MainWindow::MainWindow(const Options& options)
     details_->addWidget(wb->detailView());
     connect(wb.get(), &PipelineWorkbench::runFinished, this, &MainWindow::onRunFinished);
     connect(wb.get(), &PipelineWorkbench::failed, this, &MainWindow::reportError);
-    connect(wb.get(), &PipelineWorkbench::notice, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
+    connect(wb.get(), &PipelineWorkbench::notice, this, [this](const QString& m) {
+      statusBar()->showMessage(m, 10000);
+      if (frames_) frames_->refreshCurrent();  // "saved": the frame is annotated now
+    });
   }
   frames_ = new FrameList;
   status_ = new QLabel;
@@ -133,6 +136,7 @@ MainWindow::MainWindow(const Options& options)
                            "opens: choose another in the Frames list.</p>").arg(m.toHtmlEscaped()));
     viewsOrError_->setCurrentWidget(loadError_);
     details_->setEnabled(false);
+    frames_->markFailed(frames_->currentPath(), m);
     reportError(m);
   });
   connect(frames_, &FrameList::frameChosen, this, &MainWindow::loadFrame);
@@ -360,6 +364,7 @@ void MainWindow::showFrame(const LoadedFrame& f) {
   viewsOrError_->setCurrentWidget(mains_);
   details_->setEnabled(true);
   active().setFrame(f);
+  frames_->refresh(frames_->rowOf(f.path));
   setWindowTitle("OrchardLab - " + QFileInfo(f.path).fileName());
   updateDemoTitle();
   if (QFileInfo::exists(f.path)) addRecent(f.path);
