@@ -11,7 +11,11 @@
 #include <QFile>
 #include <QGroupBox>
 #include <QSignalSpy>
+#include <QLabel>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSlider>
+#include <QTest>
 #include <QSpinBox>
 #include <QTemporaryDir>
 #include <QAbstractButton>
@@ -214,4 +218,72 @@ TEST_F(ParamPanelTest, PresetsRoundTripInTheCliFormatAndBadOnesChangeNothing) {
   EXPECT_EQ(model->params().integer("k_o"), 15);  // not half-applied
   EXPECT_FALSE(panel->lastError().isEmpty());
   EXPECT_FALSE(panel->loadPresetFrom(dir.filePath("missing.json")));
+}
+
+// At the window's default dock width (440 px) every row fits: no horizontal
+// scrolling, each slider at least 120 px, each value box fully inside.
+TEST_F(ParamPanelTest, ReadableAtTheDefaultDockWidth) {
+  panel->resize(440, 900);
+  panel->show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(panel.get()));
+  QTest::qWait(50);
+  auto* scroll = panel->findChild<QScrollArea*>();
+  ASSERT_NE(scroll, nullptr);
+  EXPECT_FALSE(scroll->horizontalScrollBar()->isVisible());
+  const int right = scroll->viewport()->mapTo(panel.get(), QPoint(scroll->viewport()->width(), 0)).x();
+  for (const ParamSpec& s : trunks::trunkPipeline().paramSpecs()) {
+    const QString key = QString::fromStdString(s.key);
+    SCOPED_TRACE(s.key);
+    if (QSlider* slider = panel->sliderFor(key)) {
+      EXPECT_GE(slider->width(), ParamPanel::kMinSliderWidth);
+    }
+    QWidget* editor = panel->controlFor(key);
+    EXPECT_LE(editor->mapTo(panel.get(), QPoint(editor->width(), 0)).x(), right) << "clipped on the right";
+    EXPECT_LE(panel->resetButtonFor(key)->mapTo(panel.get(), QPoint(panel->resetButtonFor(key)->width(), 0)).x(), right);
+  }
+}
+
+TEST_F(ParamPanelTest, TheFilterShowsMatchingParametersOnly) {
+  panel->show();
+  panel->setFilter("ransac");
+  int shown = 0;
+  for (const ParamSpec& s : trunks::trunkPipeline().paramSpecs()) {
+    const QString key = QString::fromStdString(s.key);
+    const bool match = QString::fromStdString(s.label + " " + s.key + " " + s.help).contains("ransac", Qt::CaseInsensitive);
+    EXPECT_EQ(panel->rowShown(key), match) << s.key;
+    shown += panel->rowShown(key);
+  }
+  EXPECT_GE(shown, 3);
+  EXPECT_LT(shown, panel->controlCount());
+  // A group with no match is hidden as a whole.
+  int hiddenGroups = 0;
+  for (QGroupBox* g : panel->findChildren<QGroupBox*>()) hiddenGroups += g->isHidden();
+  EXPECT_GT(hiddenGroups, 0);
+  panel->setFilter("");
+  for (const ParamSpec& s : trunks::trunkPipeline().paramSpecs()) EXPECT_TRUE(panel->rowShown(QString::fromStdString(s.key)));
+}
+
+// A value changed from the loaded preset is marked; the preset's own values
+// (even where they differ from the defaults) are not.
+TEST_F(ParamPanelTest, ValuesChangedFromThePresetAreMarked) {
+  QTemporaryDir dir;
+  const QString preset = dir.filePath("p.json");
+  QFile f(preset);
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+  f.write(R"({"pipeline": "trunks", "params": {"t_o": 250}})");
+  f.close();
+  auto* label = [&] {
+    for (QLabel* l : panel->findChildren<QLabel*>())
+      if (l->text().endsWith("T_O - occupancy threshold")) return l;
+    return static_cast<QLabel*>(nullptr);
+  }();
+  ASSERT_NE(label, nullptr);
+  ASSERT_TRUE(panel->loadPresetFrom(preset));
+  EXPECT_EQ(model->value("t_o"), 250);
+  EXPECT_FALSE(label->text().startsWith("●")) << label->text().toStdString();
+  ASSERT_TRUE(model->set("t_o", 300));
+  EXPECT_TRUE(label->text().startsWith("●"));
+  EXPECT_TRUE(label->toolTip().contains("p.json"));
+  ASSERT_TRUE(model->set("t_o", 250));
+  EXPECT_FALSE(label->text().startsWith("●"));
 }

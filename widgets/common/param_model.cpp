@@ -36,7 +36,18 @@ class ParamEdit : public QUndoCommand {
 }  // namespace
 
 ParamModel::ParamModel(orchard::ParamSet params, QString pipelineName, QObject* parent)
-    : QObject(parent), params_(std::move(params)), pipelineName_(std::move(pipelineName)) {}
+    : QObject(parent), params_(std::move(params)), baseline_(params_), baselineName_(tr("the defaults")),
+      pipelineName_(std::move(pipelineName)) {
+  baseline_.resetAll();
+}
+
+double ParamModel::baselineValue(const QString& key) const { return baseline_.value(key.toStdString()); }
+
+void ParamModel::setBaseline(const orchard::ParamSet& values, const QString& name) {
+  baseline_ = values;
+  baselineName_ = name;
+  emit baselineChanged();
+}
 
 double ParamModel::value(const QString& key) const { return params_.value(key.toStdString()); }
 
@@ -74,6 +85,7 @@ bool ParamModel::applyPresetJson(const nlohmann::json& preset, const QString& or
     return false;
   }
   change(next, tr("Parameters from %1").arg(origin), -1);
+  setBaseline(next, origin);
   return true;
 }
 
@@ -104,6 +116,7 @@ bool ParamModel::loadPreset(const QString& path) {
     return false;
   }
   change(next, tr("Load preset %1").arg(path), -1);
+  setBaseline(next, path);
   return true;
 }
 

@@ -26,6 +26,11 @@ class ParamModel : public QObject {
   const QString& pipelineName() const { return pipelineName_; }
   double value(const QString& key) const;
   bool isDefault(const QString& key) const;
+  // The values the user started from: the defaults, or the last preset
+  // loaded (a preset file or a session's). The panel marks what differs.
+  double baselineValue(const QString& key) const;
+  bool isChangedFromBaseline(const QString& key) const { return value(key) != baselineValue(key); }
+  QString baselineName() const { return baselineName_; }  // "defaults" or the preset's file
 
   // Validates through the spec. On orchard::ParamError the old value is kept,
   // error() is emitted and false returned. changed() is emitted only when the
@@ -48,14 +53,18 @@ class ParamModel : public QObject {
  signals:
   void changed(const QString& key);
   void error(const QString& message);
+  void baselineChanged();  // a preset was loaded: what counts as "changed" moved
 
  private:
   // Replaces the whole set and emits changed() for every key that differs.
   void replace(const orchard::ParamSet& next);
   // Through the undo stack when there is one.
   void change(const orchard::ParamSet& next, const QString& text, int key);
+  void setBaseline(const orchard::ParamSet& values, const QString& name);
 
   orchard::ParamSet params_;
+  orchard::ParamSet baseline_;
+  QString baselineName_;
   QString pipelineName_;
   QUndoStack* stack_ = nullptr;
 };

@@ -8,6 +8,7 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSignalBlocker>
@@ -115,13 +116,26 @@ ParamPanel::ParamPanel(ParamModel* model, std::vector<ParamGroup> groups, QWidge
   status_->hide();
   top->addWidget(status_);
 
-  // The groups scroll; the buttons and the error line stay in view.
+  filter_ = new QLineEdit(this);
+  filter_->setPlaceholderText(tr("Filter parameters by name, key or help…"));
+  filter_->setClearButtonEnabled(true);
+  filter_->setObjectName(QStringLiteral("paramFilter"));
+  top->addWidget(filter_);
+  connect(filter_, &QLineEdit::textChanged, this, &ParamPanel::setFilter);
+
+  // The groups scroll vertically only: every row fits the dock's width
+  // (label above, slider and value below), so nothing hides to the right.
   auto* scroll = new QScrollArea(this);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   auto* content = new QWidget(scroll);
   auto* column = new QVBoxLayout(content);
-  for (const ParamGroup& g : groups) column->addWidget(buildGroup(g));
+  for (const ParamGroup& g : groups) {
+    QWidget* box = buildGroup(g);
+    groupBoxes_.push_back({box, g});
+    column->addWidget(box);
+  }
   column->addStretch();
   scroll->setWidget(content);
   top->addWidget(scroll, 1);
@@ -133,6 +147,9 @@ ParamPanel::ParamPanel(ParamModel* model, std::vector<ParamGroup> groups, QWidge
     model_->resetAll();
   });
   connect(model_, &ParamModel::changed, this, &ParamPanel::sync);
+  connect(model_, &ParamModel::baselineChanged, this, [this] {
+    for (auto it = rows_.begin(); it != rows_.end(); ++it) sync(it.key());
+  });
   connect(model_, &ParamModel::error, this, [this](const QString& message) {
     status_->setText(message);
     status_->show();
@@ -142,7 +159,7 @@ ParamPanel::ParamPanel(ParamModel* model, std::vector<ParamGroup> groups, QWidge
 QWidget* ParamPanel::buildGroup(const ParamGroup& group) {
   auto* box = new QGroupBox(group.label);
   auto* grid = new QGridLayout(box);
-  grid->setColumnStretch(1, 1);
+  grid->setColumnStretch(0, 1);  // the slider takes the room left
   int line = 0;
   for (const ParamSpec& s : group.specs) buildRow(grid, line++, s);
   return box;
@@ -154,9 +171,12 @@ void ParamPanel::buildRow(QGridLayout* grid, int line, const ParamSpec& s) {
   const QString unit = s.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(s.unit);
   Row row;
   row.spec = s;
+  // Two lines per parameter: its name across the group, then the slider
+  // (at least kMinSliderWidth wide), the value with its unit, and reset.
   row.label = new QLabel(QString::fromStdString(s.label));
   row.label->setToolTip(tip);
-  grid->addWidget(row.label, line, 0);
+  row.label->setWordWrap(true);
+  const int top = 2 * line, controls = 2 * line + 1;
 
   switch (s.type) {
     case ParamType::Real:
@@ -165,7 +185,8 @@ void ParamPanel::buildRow(QGridLayout* grid, int line, const ParamSpec& s) {
       row.slider->setRange(0, sliderSteps(s));
       row.slider->setToolTip(tip);
       row.slider->setObjectName(key + QStringLiteral("_slider"));
-      grid->addWidget(row.slider, line, 1);
+      row.slider->setMinimumWidth(kMinSliderWidth);
+      grid->addWidget(row.slider, controls, 0);
       // Dragging writes on every move (tracking on); the runner debounces.
       connect(row.slider, &QSlider::valueChanged, this,
               [this, key, s](int pos) { write(key, sliderToValue(s, pos)); });
@@ -209,10 +230,14 @@ void ParamPanel::buildRow(QGridLayout* grid, int line, const ParamSpec& s) {
   row.editor->setToolTip(tip);
   row.editor->setObjectName(key);
   // Bool and Choice have no slider: let their editor use the slider's column too.
-  if (row.slider)
-    grid->addWidget(row.editor, line, 2);
-  else
-    grid->addWidget(row.editor, line, 1, 1, 2);
+  // Bool and Choice: on the name's line, which they complete.
+  if (row.slider) {
+    grid->addWidget(row.label, top, 0, 1, 3);
+    grid->addWidget(row.editor, controls, 1);
+  } else {
+    grid->addWidget(row.label, top, 0);
+    grid->addWidget(row.editor, top, 1);
+  }
 
   auto* reset = new QToolButton;
   reset->setText(QStringLiteral("↺"));
@@ -223,7 +248,7 @@ void ParamPanel::buildRow(QGridLayout* grid, int line, const ParamSpec& s) {
     model_->reset(key);
   });
   row.reset = reset;
-  grid->addWidget(reset, line, 3);
+  grid->addWidget(reset, row.slider ? controls : top, 2);
 
   rows_.insert(key, row);
   sync(key);
@@ -257,12 +282,43 @@ void ParamPanel::sync(const QString& key) {
     else if (auto* b = qobject_cast<QComboBox*>(row.editor))
       b->setCurrentIndex(static_cast<int>(std::llround(v)));
   }
-  // Changed parameters stand out, so a screenshot shows what differs from the defaults.
-  const bool isDefault = model_->isDefault(key);
+  // Values changed from the preset (or the defaults) stand out, with a dot
+  // and in bold, so a screenshot shows what differs from the starting point.
+  const bool changed = model_->isChangedFromBaseline(key);
   QFont f = row.label->font();
-  f.setBold(!isDefault);
+  f.setBold(changed);
   row.label->setFont(f);
-  row.reset->setEnabled(!isDefault);
+  const QString name = QString::fromStdString(row.spec.label);
+  row.label->setText(changed ? QStringLiteral("● ") + name : name);
+  row.label->setToolTip(changed ? tr("Changed from %1 (%2)<br>")
+                                      .arg(model_->baselineName().toHtmlEscaped(),
+                                           QString::fromStdString(row.spec.format(model_->baselineValue(key))))
+                                          + tooltipOf(row.spec)
+                                : tooltipOf(row.spec));
+  row.reset->setEnabled(!model_->isDefault(key));
+}
+
+void ParamPanel::setFilter(const QString& text) {
+  const QString t = text.trimmed();
+  for (auto& [box, group] : groupBoxes_) {
+    int shown = 0;
+    for (const ParamSpec& s : group.specs) {
+      const Row& row = rows_[QString::fromStdString(s.key)];
+      const bool match = t.isEmpty() || QString::fromStdString(s.label).contains(t, Qt::CaseInsensitive) ||
+                         QString::fromStdString(s.key).contains(t, Qt::CaseInsensitive) ||
+                         QString::fromStdString(s.help).contains(t, Qt::CaseInsensitive);
+      for (QWidget* w : {static_cast<QWidget*>(row.label), row.editor, static_cast<QWidget*>(row.slider),
+                         static_cast<QWidget*>(row.reset)})
+        if (w) w->setVisible(match);
+      shown += match;
+    }
+    box->setVisible(shown > 0);
+  }
+}
+
+bool ParamPanel::rowShown(const QString& key) const {
+  auto it = rows_.find(key);
+  return it != rows_.end() && !it->label->isHidden();
 }
 
 QWidget* ParamPanel::controlFor(const QString& key) const {

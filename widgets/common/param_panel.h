@@ -13,6 +13,7 @@
 class QAbstractButton;
 class QGridLayout;
 class QLabel;
+class QLineEdit;
 class QSlider;
 
 namespace orchard::gui {
@@ -41,7 +42,12 @@ class ParamPanel : public QWidget {
   QAbstractButton* resetButtonFor(const QString& key) const;
   QAbstractButton* resetAllButton() const { return resetAll_; }
   int controlCount() const { return static_cast<int>(rows_.size()); }
-  QString lastError() const;  // shown under the buttons; empty when the last action succeeded
+  QString lastError() const;
+  // Shows only the parameters whose label, key or help contains `text`
+  // (case-insensitive), and only the groups that keep one; empty: all.
+  void setFilter(const QString& text);
+  bool rowShown(const QString& key) const;  // not hidden by the filter
+  static constexpr int kMinSliderWidth = 120;  // shown under the buttons; empty when the last action succeeded
 
   // What the Load/Save buttons do after their file dialog; tests call these.
   bool loadPresetFrom(const QString& path);
@@ -76,6 +82,8 @@ class ParamPanel : public QWidget {
   QHash<QString, Row> rows_;
   QAbstractButton* resetAll_ = nullptr;
   QLabel* status_ = nullptr;
+  QLineEdit* filter_ = nullptr;
+  std::vector<std::pair<QWidget*, ParamGroup>> groupBoxes_;
 };
 
 }  // namespace orchard::gui

@@ -29,8 +29,8 @@ using orchard::trunks::PolarGeometry;
 QColor qcolor(orchard::trunks::Rgb c) { return QColor(c.r, c.g, c.b); }
 
 const QColor kGreen = qcolor(orchard::trunks::kAcceptedColour), kRed = qcolor(orchard::trunks::kRejectedColour),
-             kYellow = qcolor(orchard::trunks::kCoarseCandidateColour), kTruth(0, 120, 255), kTruthHidden(0, 40, 120),
-             kRange(255, 60, 60);
+             kYellow = qcolor(orchard::trunks::kCoarseCandidateColour), kTruth = PolarView::kTruthColour, kTruthHidden(0, 40, 120),
+             kRange = PolarView::kRangeLineColour;
 
 PolarView::Layer layerOf(CoinEvent e) { return static_cast<PolarView::Layer>(static_cast<int>(e)); }
 
@@ -360,7 +360,7 @@ void PolarView::addTruth() {
     cross.moveTo(c + QPointF(-2, 2));
     cross.lineTo(c + QPointF(2, -2));
     path->setPath(cross);
-    path->setPen(cosmetic(QColor(255, 60, 60), 2));
+    path->setPen(cosmetic(kRange, 2));
     path->setToolTip(QStringLiteral("Marked false positive"));
     path->setZValue(6);
     path->setAcceptedMouseButtons(Qt::NoButton);

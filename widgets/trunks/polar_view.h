@@ -8,12 +8,14 @@
 //
 // Scene units are pixels of the shown image (pixel (row, col) covers
 // [col, col+1) x [row, row+1)), so items line up with the image at any zoom.
+#include <QColor>
 #include <QGraphicsView>
 #include <QVector>
 #include <array>
 #include <optional>
 
 #include "annotation/frame_truth.h"
+#include "common/view_legend.h"
 #include "trunks/pipeline_runner.h"
 
 class QGraphicsPixmapItem;
@@ -41,6 +43,11 @@ class PolarView : public QGraphicsView {
   };
 
   explicit PolarView(QWidget* parent = nullptr);
+  static inline const QColor kTruthColour{0, 120, 255};  // ground-truth rings (hidden trunks darker)
+  static inline const QColor kRangeLineColour{255, 60, 60};
+  // What the overlay says: the image shown, the colours of the layers that
+  // are on, the scale at the current zoom (empty before a snapshot).
+  ViewLegend legend() const;
 
   void setSnapshot(TrunkSnapshotPtr snapshot);  // keeps the shown level and zoom where possible
   TrunkSnapshotPtr snapshot() const { return snapshot_; }
@@ -94,6 +101,8 @@ class PolarView : public QGraphicsView {
 
  protected:
   void wheelEvent(QWheelEvent* event) override;
+  // The title, the legend of the visible layers and the scale (polar_view_legend.cpp).
+  void drawForeground(QPainter* painter, const QRectF& rect) override;
   void keyPressEvent(QKeyEvent* event) override;
 
  private:

@@ -1,4 +1,5 @@
 #include "trunks/top_down_view.h"
+#include "common/view_legend.h"
 
 #include <QGraphicsEllipseItem>
 #include <QGraphicsPixmapItem>
@@ -175,6 +176,20 @@ void TopDownView::addTruth() {
 double TopDownView::toleranceAt(QPoint viewPos) const {
   const QPointF a = mapToScene(viewPos), b = mapToScene(viewPos + QPoint(8, 0));
   return std::max(0.1, std::hypot(b.x() - a.x(), b.y() - a.y()));
+}
+
+void TopDownView::drawForeground(QPainter* painter, const QRectF& rect) {
+  QGraphicsView::drawForeground(painter, rect);
+  if (!hasImage_) return;
+  ViewLegend legend;
+  legend.title = tr("Top-down: highest point per %1 cm cell, sensor at the bottom, 5 and 10 m rings").arg(kCell * 100);
+  legend.entries = {{kAccepted, tr("tree"), true}, {kRejected, tr("rejected candidate"), true}};
+  if (truth_) legend.entries.push_back({kTruth, tr("ground truth"), true});
+  legend.scales.push_back({transform().m11(), QStringLiteral("m"), false});  // scene units are metres
+  painter->save();
+  painter->resetTransform();
+  drawViewLegend(*painter, viewport()->rect(), legend);
+  painter->restore();
 }
 
 void TopDownView::wheelEvent(QWheelEvent* event) {

@@ -39,6 +39,8 @@ class TopDownView : public QGraphicsView {
 
  protected:
   void wheelEvent(QWheelEvent* event) override;
+  // Title, legend and a metre scale bar over the view.
+  void drawForeground(QPainter* painter, const QRectF& rect) override;
 
  private:
   void rebuild();

@@ -200,3 +200,38 @@ TEST_F(PolarViewTest, LayersAndGroundTruthToggleWithoutRebuildingTheCoins) {
   view->setSnapshot(scene().snapshot);
   EXPECT_NEAR(view->transform().m11(), 4 * before, 1e-9 * before);
 }
+
+// The view says what it shows: the image's name, one legend entry per
+// visible layer in its Fig. 5 colour, and scales that follow the zoom.
+TEST_F(PolarViewTest, TheLegendNamesTheImageItsVisibleLayersAndTheScale) {
+  view->showLevel(0);
+  orchard::gui::ViewLegend l = view->legend();
+  EXPECT_TRUE(l.title.startsWith("I_1 of")) << l.title.toStdString();
+  const auto has = [&](const QString& text) {
+    for (const auto& e : l.entries)
+      if (e.text == text) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("coin start"));
+  EXPECT_TRUE(has("stuck (final)"));
+  for (const auto& e : l.entries) {
+    if (e.text == "coin start") {
+      EXPECT_EQ(e.colour, QColor(orchard::trunks::coinEventColour(orchard::trunks::CoinEvent::Start).r,
+                                 orchard::trunks::coinEventColour(orchard::trunks::CoinEvent::Start).g,
+                                 orchard::trunks::coinEventColour(orchard::trunks::CoinEvent::Start).b));
+    }
+  }
+  view->setLayerVisible(PolarView::CoinExplore, false);
+  l = view->legend();
+  EXPECT_FALSE(has("exploration")) << "a hidden layer is not in the legend";
+  view->showDensity();
+  EXPECT_TRUE(view->legend().title.startsWith("M_D")) << view->legend().title.toStdString();
+  ASSERT_EQ(view->legend().scales.size(), 2u);
+  const double before = view->legend().scales[0].pixelsPerUnit;
+  view->zoomBy(2);
+  EXPECT_NEAR(view->legend().scales[0].pixelsPerUnit, 2 * before, 1e-9 * before);
+  // The bar is a round length near 100 screen pixels.
+  EXPECT_DOUBLE_EQ(orchard::gui::niceScaleLength(40), 2);    // 2 m = 80 px
+  EXPECT_DOUBLE_EQ(orchard::gui::niceScaleLength(1000), 0.1);
+  EXPECT_DOUBLE_EQ(orchard::gui::niceScaleLength(7), 10);
+}
