@@ -99,14 +99,18 @@ bool waitRun(MainWindow& w, int ms = 30000) {
   return done.wait(ms);
 }
 
+// The window at the size the app opens with, on screen, after its first run.
+bool showAndRun(MainWindow& w) {
+  w.resize(1600, 1000);
+  w.show();
+  return QTest::qWaitForWindowExposed(&w) && waitRun(w);
+}
+
 }  // namespace
 
 TEST(GuiSession, The3DViewShowsACloudOpenedOnTheCommandLineWithoutBeingTouched) {
   MainWindow w(options({QString::fromStdString(orchardFile("a.pcd", 7))}));
-  w.resize(1600, 1000);
-  w.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  ASSERT_TRUE(waitRun(w));
+  ASSERT_TRUE(showAndRun(w));
   QTest::qWait(500);
   CloudView* cloud = visible<CloudView>(w);
   ASSERT_NE(cloud, nullptr);
@@ -157,10 +161,7 @@ bool showFrame(MainWindow& w, int row) {
 
 TEST(GuiSession, ANewFrameIsFittedUnlessTheUserKeepsTheView) {
   MainWindow w(options({QString::fromStdString(orchardFile("a.pcd", 7)), QString::fromStdString(orchardFile("b.pcd", 8))}));
-  w.resize(1600, 1000);
-  w.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  ASSERT_TRUE(waitRun(w));
+  ASSERT_TRUE(showAndRun(w));
   QTest::qWait(300);
   CloudView* view = visible<CloudView>(w);
   ASSERT_NE(view, nullptr);
@@ -187,10 +188,7 @@ TEST(GuiSession, AFrameThatFailsToLoadShowsItsErrorInsteadOfThePreviousFrame) {
   const fs::path bad = orchard::testing::scratchDir("GuiSession") / "broken.pcd";
   std::ofstream(bad) << "# .PCD v0.7\nFIELDS x y z\nnot a cloud\n";
   MainWindow w(options({QString::fromStdString(orchardFile("a.pcd", 7)), QString::fromStdString(bad.string())}));
-  w.resize(1600, 1000);
-  w.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  ASSERT_TRUE(waitRun(w));
+  ASSERT_TRUE(showAndRun(w));
   w.frames()->setCurrentRow(1);
   QTest::qWait(500);
   auto* error = w.findChild<QLabel*>("loadError");
@@ -250,10 +248,7 @@ QStringList figuresOf(const QString& report) {
 TEST(GuiSession, AResearchersSessionFromOpeningToDemoMode) {
   const QStringList frames = annotatedFrames();
   MainWindow w(options(frames));
-  w.resize(1600, 1000);
-  w.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
-  ASSERT_TRUE(waitRun(w));
+  ASSERT_TRUE(showAndRun(w));
   // Keys reach shortcuts only in the active window (Xvfb has no window
   // manager to activate it).
   w.activateWindow();
