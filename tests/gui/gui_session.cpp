@@ -292,7 +292,7 @@ TEST(GuiSession, AResearchersSessionFromOpeningToDemoMode) {
 
   // A sweep of T_O over both frames, started with its Run button.
   SweepPanel* sweep = wb.sweepPanel();
-  auto* tabs = qobject_cast<QTabWidget*>(table->parentWidget()->parentWidget());
+  auto* tabs = qobject_cast<QTabWidget*>(table->page()->parentWidget()->parentWidget());
   ASSERT_NE(tabs, nullptr);
   for (int i = 0; i < tabs->count(); ++i)
     if (tabs->tabText(i) == "Sweep") tabs->setCurrentIndex(i);

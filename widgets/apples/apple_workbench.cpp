@@ -7,6 +7,9 @@
 #include <QSplitter>
 #include <QTabWidget>
 #include <QTableWidget>
+#include <algorithm>
+
+#include "common/detection_status.h"
 #include <QTextBrowser>
 #include <QTimer>
 #include <QUndoView>
@@ -58,18 +61,19 @@ AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(orchard::pipelineById("app
   views_ = split;
   views_->installEventFilter(this);  // the demo frame on first show (see eventFilter)
 
-  table_ = new QTableWidget(0, 7);
-  table_->setHorizontalHeaderLabels(
-      {tr("Apple"), tr("x mm"), tr("y mm"), tr("z mm"), tr("Diameter mm"), tr("Points"), tr("Inliers")});
+  table_ = new QTableWidget(0, 8);
+  table_->setHorizontalHeaderLabels({tr("Status"), tr("Apple"), tr("x mm"), tr("y mm"), tr("z mm"), tr("Diameter mm"),
+                                     tr("Points"), tr("Inliers")});
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->hide();
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  filter_ = new StatusFilter(table_, kStatusColumn);
   metrics_ = new QTextBrowser;
   metrics_->setOpenLinks(false);
   details_ = new QTabWidget;
-  details_->addTab(table_, tr("Detections"));
+  details_->addTab(tableWithFilter(table_, filter_), tr("Detections"));
   wireScoring(details_, 1);  // Metrics (▲/▼) and Sweep
   details_->addTab(metrics_, tr("Tables"));
   auto* history = new QUndoView(&undo_);
@@ -79,7 +83,11 @@ AppleWorkbench::AppleWorkbench() : AnnotatedWorkbench(orchard::pipelineById("app
   connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
     if (syncing_) return;
     const auto rows = table_->selectionModel()->selectedRows();
-    selectDetection(rows.isEmpty() ? -1 : rows.front().row());
+    const int row = rows.isEmpty() ? -1 : rows.front().row();
+    const int detections = snapshot_ ? static_cast<int>(snapshot_->apples.size()) : 0;
+    if (row < detections) return selectDetection(row);
+    selectDetection(-1);  // a missed-truth row: its truth apple
+    selectApple(table_->item(row, 1)->data(Qt::UserRole).toInt());
   });
   connect(image_, &AppleImageView::truthSelected, this, &AppleWorkbench::selectApple);
   connect(image_, &AppleImageView::detectionSelected, this, &AppleWorkbench::selectDetection);
@@ -143,7 +151,7 @@ void AppleWorkbench::showRun(AppleSnapshotPtr s) {
   snapshot_ = s;
   selectedDetection_ = -1;  // indices of the previous run mean nothing now
   image_->setSnapshot(s);
-  fillTable();
+  fillTable(nullptr);  // statuses follow from scoreFrame (frameScored)
   showCloud();
   showSpheres();
   showMetrics();
@@ -162,22 +170,57 @@ void AppleWorkbench::showRun(AppleSnapshotPtr s) {
                        .arg(s->apples.size()));
 }
 
-void AppleWorkbench::fillTable() {
+// One row per detection, its status from the frame's score (matched, false
+// positive, or only "accepted" when the frame has no ground truth or does not
+// label every fruit), then the truth apples nothing matched.
+void AppleWorkbench::fillTable(const orchard::Evaluation* evaluation) {
   syncing_ = true;
   table_->clearContents();
   const int n = snapshot_ ? static_cast<int>(snapshot_->apples.size()) : 0;
-  table_->setRowCount(n);
+  const auto* e = evaluation ? &std::any_cast<const apples::AppleEvaluation&>(*evaluation) : nullptr;
+  const orchard::AppleTruthList& truth = doc_->truth().apples;
+  std::vector<DetectionStatus> status(static_cast<std::size_t>(n), DetectionStatus::Accepted);
+  std::vector<int> missed;
+  if (e) {
+    const apples::AppleEvalOptions defaults;  // the options evaluateOpenFrame leaves as they are
+    for (const auto& m : e->matches) {
+      if (m.detection < 0 || m.detection >= n || m.truth < 0 || m.truth >= static_cast<int>(truth.size())) continue;
+      const std::string& kind = truth[static_cast<std::size_t>(m.truth)].kind;
+      const bool ignored = std::find(defaults.ignoredKinds.begin(), defaults.ignoredKinds.end(), kind) != defaults.ignoredKinds.end();
+      status[static_cast<std::size_t>(m.detection)] = ignored ? DetectionStatus::DontCare : DetectionStatus::Matched;
+    }
+    for (int d : e->falsePositiveIndices)
+      if (d >= 0 && d < n) status[static_cast<std::size_t>(d)] = DetectionStatus::FalsePositive;
+    for (int t : e->missed)
+      if (t >= 0 && t < static_cast<int>(truth.size())) missed.push_back(t);
+  }
+  table_->setRowCount(n + static_cast<int>(missed.size()));
+  const auto put = [this](int row, DetectionStatus st, const QStringList& cells) {
+    table_->setItem(row, kStatusColumn, statusItem(st));
+    for (int c = 0; c < cells.size(); ++c) {
+      auto* item = new QTableWidgetItem(cells[c]);
+      if (st == DetectionStatus::MissedTruth || st == DetectionStatus::FalsePositive) item->setForeground(statusColour(st));
+      table_->setItem(row, c + 1, item);
+    }
+  };
+  const auto mm = [](double m) { return QString::number(m * 1000, 'f', 1); };
   for (int i = 0; i < n; ++i) {
     const auto& a = snapshot_->apples[static_cast<std::size_t>(i)];
-    const QStringList cells = {QString::number(i),
-                               QString::number(a.centre.x() * 1000, 'f', 1),
-                               QString::number(a.centre.y() * 1000, 'f', 1),
-                               QString::number(a.centre.z() * 1000, 'f', 1),
-                               QString::number(a.diameter * 1000, 'f', 1),
-                               QString::number(a.indices.size()),
-                               QString::number(a.inliers)};
-    for (int c = 0; c < cells.size(); ++c) table_->setItem(i, c, new QTableWidgetItem(cells[c]));
+    put(i, status[static_cast<std::size_t>(i)],
+        {QString::number(i), mm(a.centre.x()), mm(a.centre.y()), mm(a.centre.z()), mm(a.diameter),
+         QString::number(a.indices.size()), QString::number(a.inliers)});
   }
+  for (std::size_t k = 0; k < missed.size(); ++k) {
+    const orchard::AppleTruth& a = truth[static_cast<std::size_t>(missed[k])];
+    const int row = n + static_cast<int>(k);
+    put(row, DetectionStatus::MissedTruth,
+        {tr("truth %1").arg(a.id.empty() ? QString::number(missed[k]) : QString::fromStdString(a.id)),
+         mm(a.centre.x()), mm(a.centre.y()), mm(a.centre.z()), a.diameter > 0 ? mm(a.diameter) : QStringLiteral("–"),
+         QStringLiteral("–"), QStringLiteral("–")});
+    table_->item(row, 1)->setData(Qt::UserRole, missed[k]);  // which truth apple the row is
+  }
+  filter_->apply();
+  if (selectedDetection_ >= 0 && selectedDetection_ < n) table_->selectRow(selectedDetection_);
   syncing_ = false;
 }
 
@@ -288,6 +331,8 @@ std::vector<MetricsPanel::ErrorItem> AppleWorkbench::frameErrors(const orchard::
   }
   return out;
 }
+
+void AppleWorkbench::frameScored(const orchard::Evaluation* evaluation) { fillTable(evaluation); }
 
 void AppleWorkbench::jumpTo(const MetricsPanel::ErrorItem& error) {
   if (error.missed) selectApple(error.index);

@@ -24,6 +24,7 @@ namespace orchard::gui {
 
 class AnnotationDocument;
 class AppleImageView;
+class StatusFilter;
 class CloudView;
 
 class AppleWorkbench : public AnnotatedWorkbench {
@@ -68,7 +69,9 @@ class AppleWorkbench : public AnnotatedWorkbench {
   // For tests and screenshots.
   AppleImageView* imageView() const { return image_; }
   CloudView* cloudView() const { return cloud_; }
+  static constexpr int kStatusColumn = 0;
   QTableWidget* table() const { return table_; }
+  StatusFilter* statusFilter() const { return filter_; }
   QTextBrowser* metricsView() const { return metrics_; }  // the paper's tables (frame, dataset)
   AppleRunner& runner() { return runner_; }
   AppleSnapshotPtr lastSnapshot() const { return snapshot_; }
@@ -79,13 +82,14 @@ class AppleWorkbench : public AnnotatedWorkbench {
   void showMetrics();
   void showCloud();
   void showSpheres();
-  void fillTable();
+  void fillTable(const orchard::Evaluation* evaluation);
   std::string frameMarkdown() const;  // the paper's tables for the open frame (empty truth included)
   bool eventFilter(QObject* watched, QEvent* event) override;
   // Scoring through the pipeline interface (AnnotatedWorkbench).
   std::optional<orchard::Evaluation> evaluateOpenFrame() const override;
   std::vector<MetricsPanel::ErrorItem> frameErrors(const orchard::Evaluation& evaluation) const override;
   void jumpTo(const MetricsPanel::ErrorItem& error) override;  // selects the apple or the detection
+  void frameScored(const orchard::Evaluation* evaluation) override;  // the table's statuses
   void datasetScored(const DatasetScore& score) override;
   void addFigures(orchard::MetricsExport& m, const QString& reportPath) override;
   bool hasRun() const override { return snapshot_ != nullptr; }
@@ -98,6 +102,7 @@ class AppleWorkbench : public AnnotatedWorkbench {
   CloudView* cloud_ = nullptr;
   QTabWidget* details_ = nullptr;
   QTableWidget* table_ = nullptr;
+  StatusFilter* filter_ = nullptr;
   QTextBrowser* metrics_ = nullptr;
   AppleSnapshotPtr snapshot_;
   std::shared_ptr<const orchard::PointCloud> shownCloud_;  // the one the 3D view has

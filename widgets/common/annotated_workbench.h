@@ -77,6 +77,9 @@ class AnnotatedWorkbench : public PipelineWorkbench {
   // The open frame's misses and false detections, for the error list.
   virtual std::vector<MetricsPanel::ErrorItem> frameErrors(const orchard::Evaluation&) const { return {}; }
   virtual void jumpTo(const MetricsPanel::ErrorItem&) {}
+  // After each score of the open frame (nullptr: not scored), e.g. for the
+  // detection table's status column.
+  virtual void frameScored(const orchard::Evaluation*) {}
   // After each dataset score (e.g. to show the paper's tables too).
   virtual void datasetScored(const DatasetScore&) {}
   // Screenshots of the views for a report at `reportPath` (addFigure).

@@ -131,10 +131,12 @@ void AnnotatedWorkbench::scoreFrame() {
   if (!e) {
     metricsPanel_->setFrameMetrics(std::nullopt);
     metricsPanel_->clearFrameErrors();
+    frameScored(nullptr);
     return;
   }
   metricsPanel_->setFrameMetrics(pipeline_.metrics(*e));
   metricsPanel_->setFrameErrors(frameErrors(*e));
+  frameScored(&*e);
 }
 
 bool AnnotatedWorkbench::exportMetrics(const QString& path) {

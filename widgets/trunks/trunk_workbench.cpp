@@ -47,13 +47,21 @@ TrunkWorkbench::TrunkWorkbench() : AnnotatedWorkbench(orchard::pipelineById("tru
   split->setSizes({900, 600});  // the polar image is wide: bearing x range
   views_ = split;
   details_ = new QTabWidget;
-  details_->addTab(table_, tr("Detections"));
+  details_->addTab(table_->page(), tr("Detections"));
   auto* history = new QUndoView(&undo_);
   history->setEmptyLabel(tr("<opened>"));
   details_->addTab(history, tr("History"));
   wireScoring(details_, 1);
   link_ = new SelectionLink(polar_, table_, cloud_, this);  // one selection across the three views
   connect(link_, &SelectionLink::selectionChanged, topDown_, &TopDownView::highlightDetection);
+  connect(table_, &DetectionTable::truthSelected, this, [this](int i) {  // a missed-truth row
+    tool_->selectTruth(i);
+    if (i >= 0 && i < static_cast<int>(doc_->truth().trunks.size())) {
+      const auto& t = doc_->truth().trunks[static_cast<std::size_t>(i)];
+      polar_->centreOnGround(t.x, t.y);
+      topDown_->centreOnGround(t.x, t.y);
+    }
+  });
 
   // Annotation: the same gestures in the polar, top-down and 3D views.
   polar_->setAnnotationTool(tool_);

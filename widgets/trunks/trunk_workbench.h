@@ -65,6 +65,7 @@ class TrunkWorkbench : public AnnotatedWorkbench {
   std::optional<orchard::Evaluation> evaluateOpenFrame() const override;
   std::vector<MetricsPanel::ErrorItem> frameErrors(const orchard::Evaluation& evaluation) const override;
   void jumpTo(const MetricsPanel::ErrorItem& error) override;
+  void frameScored(const orchard::Evaluation* evaluation) override;
   void addFigures(orchard::MetricsExport& m, const QString& reportPath) override;
   bool hasRun() const override { return snapshot_ != nullptr; }
 

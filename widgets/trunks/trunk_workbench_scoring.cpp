@@ -5,6 +5,7 @@
 
 #include "common/annotation_document.h"
 #include "trunks/annotation_tool.h"
+#include "trunks/detection_table.h"
 #include "trunks/polar_view.h"
 #include "trunks/top_down_view.h"
 #include "trunks/trunk_eval.h"
@@ -15,6 +16,10 @@ namespace orchard::gui {
 std::optional<orchard::Evaluation> TrunkWorkbench::evaluateOpenFrame() const {
   if (!snapshot_ || doc_->truth().trunks.empty()) return std::nullopt;
   return orchard::Evaluation(orchard::evaluateTrunks(trunks::acceptedTrunks(snapshot_->selection.detections), doc_->truth()));
+}
+
+void TrunkWorkbench::frameScored(const orchard::Evaluation* e) {
+  table_->setScore(e ? std::optional(std::any_cast<const orchard::TrunkEvaluation&>(*e)) : std::nullopt, doc_->truth());
 }
 
 std::vector<MetricsPanel::ErrorItem> trunkErrorItems(const orchard::TrunkEvaluation& e,

@@ -24,6 +24,7 @@
 #include "apples/apple_image_view.h"
 #include "apples/apple_runner.h"
 #include "apples/apple_workbench.h"
+#include "common/detection_status.h"
 #include "apples/apple_pipeline.h"
 #include "common/cloud_loader.h"
 #include "common/cloud_view.h"
@@ -90,7 +91,10 @@ TEST(AppleWorkbench, RunsOnItsDemoTreeAndDrawsWhatTheCoreFound) {
   AppleImageView* view = wb.imageView();
   EXPECT_TRUE(view->hasImage());
   EXPECT_EQ(view->itemCount(AppleImageView::Detections), static_cast<int>(frame.apples.size()));
-  EXPECT_EQ(wb.table()->rowCount(), static_cast<int>(frame.apples.size()));
+  int detectionRows = 0;  // the rows after them are ground-truth apples nothing found
+  for (int row = 0; row < wb.table()->rowCount(); ++row)
+    detectionRows += statusOf(*wb.table(), row, AppleWorkbench::kStatusColumn) != DetectionStatus::MissedTruth;
+  EXPECT_EQ(detectionRows, static_cast<int>(frame.apples.size()));
   int inImage = 0;
   for (const auto& c : frame.circles) inImage += c.inImage;
   EXPECT_EQ(view->itemCount(AppleImageView::HoughCircles), inImage);

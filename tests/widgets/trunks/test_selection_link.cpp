@@ -80,5 +80,5 @@ TEST(DetectionTable, OneRowPerDetectionWithItsValues) {
   auto v = makeViews();
   const auto& dets = v->snapshot->selection.detections;
   ASSERT_EQ(v->table.rowCount(), static_cast<int>(dets.size()));
-  EXPECT_EQ(v->table.item(0, 0)->text(), QString::number(dets[0].range, 'f', 2));
+  EXPECT_EQ(v->table.item(0, 1)->text(), QString::number(dets[0].range, 'f', 2));
 }
