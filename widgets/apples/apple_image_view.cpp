@@ -12,11 +12,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/view_legend.h"
+
 namespace orchard::gui {
 namespace {
 
 const QColor kGreen(40, 230, 70), kRed(255, 40, 40), kYellow(255, 230, 0), kTruth(40, 140, 255), kBall(170, 170, 170),
     kHough(255, 210, 0);
+const QColor kDistanceTint(60, 140, 255, 70), kColourTint(255, 0, 200, 110);  // P_d, P_r over the image
 constexpr double kRejectedMatch = 0.01;  // m: a rejection mark this close names the detection
 
 QPen cosmetic(const QColor& c, double width, Qt::PenStyle style = Qt::SolidLine) {
@@ -40,6 +43,33 @@ QImage toQImage(const cv::Mat& bgr) {
 }
 
 }  // namespace
+
+ViewLegend AppleImageView::legend() const {
+  if (!hasImage()) return {};
+  ViewLegend l;
+  l.title = tr("Colour image of the RGB-D frame, %1 × %2 px").arg(imageSize_.width()).arg(imageSize_.height());
+  const auto add = [&](Layer layer, QColor colour, const QString& text, bool outline) {
+    if (layerVisible(layer) && itemCount(layer) > 0) l.entries.push_back({colour, text, outline});
+  };
+  add(DistanceKept, QColor(kDistanceTint.rgb()), tr("P_d: kept by the distance filter"), false);
+  add(ColourKept, QColor(kColourTint.rgb()), tr("P_r: kept by the colour filter"), false);
+  add(HoughCircles, kHough, tr("Hough circle (split cluster)"), true);
+  add(Detections, kGreen, tr("detected apple (sphere)"), true);
+  add(GroundTruth, kTruth, tr("ground truth"), true);
+  add(Rejected, kRed, tr("rejected by the reviewer"), false);
+  l.scales.push_back({transform().m11(), QStringLiteral("px"), false});
+  return l;
+}
+
+void AppleImageView::drawForeground(QPainter* painter, const QRectF& rect) {
+  QGraphicsView::drawForeground(painter, rect);
+  const ViewLegend l = legend();
+  if (l.title.isEmpty()) return;
+  painter->save();
+  painter->resetTransform();
+  drawViewLegend(*painter, viewport()->rect(), l);
+  painter->restore();
+}
 
 AppleImageView::AppleImageView(QWidget* parent) : QGraphicsView(parent), scene_(new QGraphicsScene(this)) {
   setScene(scene_);
@@ -132,8 +162,8 @@ void AppleImageView::addTints() {
     item->setZValue(z);
     layerItems_[layer].push_back(item);
   };
-  tint(s.distanceKept, QColor(60, 140, 255, 70), DistanceKept, -9);
-  tint(s.colorKept, QColor(255, 0, 200, 110), ColourKept, -8);
+  tint(s.distanceKept, kDistanceTint, DistanceKept, -9);
+  tint(s.colorKept, kColourTint, ColourKept, -8);
 }
 
 void AppleImageView::addCircles() {

@@ -21,6 +21,7 @@
 
 #include "annotation/frame_truth.h"
 #include "apples/apple_runner.h"
+#include "common/view_legend.h"
 
 class QGraphicsPixmapItem;
 
@@ -60,6 +61,10 @@ class AppleImageView : public QGraphicsView {
   int truthAt(QPointF pixel, double tolerancePx = 3) const;
   int detectionAt(QPointF pixel, double tolerancePx = 3) const;
 
+  // What the view says about itself: the image, the visible layers'
+  // colours, the scale of image pixels at the current zoom.
+  ViewLegend legend() const;
+
   void zoomBy(double factor);
   void setZoom(double scale);  // screen pixels per image pixel
   double zoom() const { return transform().m11(); }
@@ -75,6 +80,7 @@ class AppleImageView : public QGraphicsView {
   void mousePressEvent(QMouseEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
   void resizeEvent(QResizeEvent* event) override;
+  void drawForeground(QPainter* painter, const QRectF& rect) override;
 
  private:
   struct Disc {  // what a drawn apple covers, for hit tests

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "common/view_legend.h"
 #include "convex/convex_frame_set.h"
 
 namespace orchard::gui {
@@ -41,6 +42,34 @@ QColor categoryColour(int category) {
 }
 
 }  // namespace
+
+ViewLegend ConvexImageView::legend() const {
+  if (composed_.isNull() || !snapshot_ || !snapshot_->input) return {};
+  const cx::DepthImage& depth = snapshot_->input->depth;
+  const bool colour = color_ && !depth.color.empty();
+  ViewLegend l;
+  l.title = colour ? tr("Colour image of the frame, %1 × %2 px").arg(base_.width()).arg(base_.height())
+                   : tr("Depth image, %1 × %2 px (near bright, far dark, no depth black)").arg(base_.width()).arg(base_.height());
+  const int events = static_cast<int>(snapshot_->growing.trace.size());
+  if (step_.event >= 0) l.title += tr(" — region growing, event %1 of %2").arg(step_.event + 1).arg(events);
+  if (layers_[Mesh]) l.entries.push_back({QColor(255, 255, 255, 120), tr("mesh (kept triangles)"), true});
+  if (layers_[Rejected]) {
+    l.entries.push_back({kGrazing, tr("triangle rejected: grazing (depth jump)")});
+    l.entries.push_back({kHoles, tr("triangle rejected: over a hole")});
+  }
+  if (layers_[Segments]) {
+    l.entries.push_back({segmentQColor(0), tr("segments (one colour each)")});
+    if (step_.event >= 0) l.entries.push_back({kRefused, tr("refused so far (hull distance over ε)")});
+  }
+  if (layers_[Truth] && !snapshot_->input->labels.empty()) l.entries.push_back({kOutline, tr("fruit outline (labels)"), true});
+  if (layers_[Marks] && !marks_.empty()) {
+    l.entries.push_back({categoryColour(1), tr("C1: one segment"), true});
+    l.entries.push_back({categoryColour(2), tr("C2: over-segmented"), true});
+    l.entries.push_back({categoryColour(3), tr("C3: merged with other surfaces"), true});
+  }
+  l.scales.push_back({imageRect().width() / composed_.width(), QStringLiteral("px"), false});
+  return l;
+}
 
 QImage bgrToQImage(const cv::Mat& mat) {
   if (mat.empty()) return {};
@@ -231,6 +260,7 @@ void ConvexImageView::paintEvent(QPaintEvent*) {
     p.setPen(QPen(e.kind == cx::GrowEvent::Kind::Refused ? kRefused : QColor(255, 255, 0), 2));
     p.drawPolygon(poly);
   }
+  drawViewLegend(p, rect(), legend());
 }
 
 void ConvexImageView::mousePressEvent(QMouseEvent* e) {

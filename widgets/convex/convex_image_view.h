@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "annotation/convex_truth.h"
+#include "common/view_legend.h"
 #include "convex/convex_runner.h"
 #include "convex/grow_trace_step.h"
 
@@ -47,6 +48,9 @@ class ConvexImageView : public QWidget {
   QPointF widgetAt(QPointF imagePixel) const;
   // The composed picture (image and visible pixel layers) at image resolution.
   QImage composed() const { return composed_; }
+  // What the view says about itself: the image (and the growing event shown),
+  // the visible layers' colours, the scale of image pixels.
+  ViewLegend legend() const;
   // The base picture alone (depth or colour), for comparisons.
   QImage base() const { return base_; }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "common/view_legend.h"
 #include "stereo/trunk_segmentation.h"
 
 namespace orchard::gui {
@@ -42,6 +43,47 @@ void outline(QImage& img, const cv::Mat& mask, QColor colour) {
 }
 
 }  // namespace
+
+// One colour per layer, for the drawing and its legend alike.
+QColor StereoImageView::layerColour(Layer layer) {
+  switch (layer) {
+    case Slices: return {255, 255, 255, 70};
+    case Valleys: return {255, 255, 255, 150};
+    case Boxes: return {255, 60, 60};
+    case BrightRemoved: return {255, 235, 0};
+    case MadRejected: return {255, 0, 220};
+    case Sky: return {0, 230, 255};
+    case ContinuityCut: return {255, 140, 0};
+    case Mask: return {40, 230, 60};
+    case Truth: return {40, 120, 255};
+    case LayerCount: break;
+  }
+  return {};
+}
+
+ViewLegend StereoImageView::legend() const {
+  if (composed_.isNull()) return {};
+  const QString side = side_ == 0 ? tr("Left") : tr("Right");
+  ViewLegend l;
+  if (raw_ && snapshot_ && snapshot_->input && !(side_ == 0 ? snapshot_->input->leftRaw : snapshot_->input->rightRaw).empty()) {
+    l.title = tr("%1 image as read (before rectification)").arg(side);
+  } else {
+    l.title = segmented_ ? tr("I_s: %1 image segmented (outside the mask black)").arg(side.toLower())
+                         : tr("%1 image%2").arg(side, snapshot_ && snapshot_->input && snapshot_->input->rectified
+                                                              ? tr(" (rectified)") : QString());
+    const QString names[] = {tr("slice borders"),        tr("valleys (every kernel size)"), tr("trunk boxes (after NMS)"),
+                             tr("bright points removed"), tr("MAD rejects"),                 tr("sky test discards"),
+                             tr("continuity cut"),        tr("trunk mask"),                  tr("ground-truth mask")};
+    for (int k = 0; k < LayerCount; ++k) {
+      const auto layer = static_cast<Layer>(k);
+      if (layer == Truth && truth_.empty()) continue;
+      const bool outline = layer == Valleys || layer == Boxes || layer == Truth || layer == Slices;
+      if (layerVisible(layer)) l.entries.push_back({layerColour(layer), names[k], outline});
+    }
+  }
+  l.scales.push_back({imageRect().width() / composed_.width(), QStringLiteral("px"), false});
+  return l;
+}
 
 QImage toQImage(const cv::Mat& mat) {
   if (mat.empty()) return {};
@@ -120,13 +162,13 @@ void StereoImageView::compose() {
     const orchard::stereo::Segmentation& seg = snapshot_->seg[side_];
     base_ = toQImage(segmented_ && !seg.mask.empty() ? orchard::stereo::segmentedImage(img, seg.mask) : img);
     composed_ = base_.copy();
-    if (layers_[Sky]) tint(composed_, seg.sky, QColor(0, 230, 255), 110);
-    if (layers_[Mask]) tint(composed_, seg.mask, QColor(40, 230, 60), 90);
-    if (layers_[BrightRemoved]) tint(composed_, seg.brightRemoved, QColor(255, 235, 0), 200);
-    if (layers_[MadRejected]) tint(composed_, seg.madRejected, QColor(255, 0, 220), 200);
-    if (layers_[ContinuityCut]) tint(composed_, seg.continuityCut, QColor(255, 140, 0), 150);
+    if (layers_[Sky]) tint(composed_, seg.sky, layerColour(Sky), 110);
+    if (layers_[Mask]) tint(composed_, seg.mask, layerColour(Mask), 90);
+    if (layers_[BrightRemoved]) tint(composed_, seg.brightRemoved, layerColour(BrightRemoved), 200);
+    if (layers_[MadRejected]) tint(composed_, seg.madRejected, layerColour(MadRejected), 200);
+    if (layers_[ContinuityCut]) tint(composed_, seg.continuityCut, layerColour(ContinuityCut), 150);
   }
-  if (!composed_.isNull() && layers_[Truth]) outline(composed_, truth_, QColor(40, 120, 255));
+  if (!composed_.isNull() && layers_[Truth]) outline(composed_, truth_, layerColour(Truth));
   update();
 }
 
@@ -165,19 +207,19 @@ void StereoImageView::paintEvent(QPaintEvent*) {
   if (snapshot_ && !raw_) {
     const orchard::stereo::Segmentation& seg = snapshot_->seg[side_];
     if (layers_[Slices]) {
-      p.setPen(QPen(QColor(255, 255, 255, 70), 1));
+      p.setPen(QPen(layerColour(Slices), 1));
       for (const auto& b : seg.bands) p.drawLine(QPointF(r.left(), r.top() + b.row0 * sy), QPointF(r.right(), r.top() + b.row0 * sy));
     }
     if (layers_[Valleys]) {
-      p.setPen(QPen(QColor(255, 255, 255, 150), 1));
+      p.setPen(QPen(layerColour(Valleys), 1));
       for (const auto& b : seg.valleys) p.drawRect(box(b.x0, b.row0, b.x1, b.row0 + b.rows));
     }
     if (layers_[Boxes]) {
-      p.setPen(QPen(QColor(255, 60, 60), 2));
+      p.setPen(QPen(layerColour(Boxes), 2));
       for (const auto& b : seg.boxes) p.drawRect(box(b.x0, b.row0, b.x1, b.row0 + b.rows));
     }
     if (layers_[ContinuityCut]) {
-      p.setPen(QPen(QColor(255, 140, 0), 1, Qt::DashLine));
+      p.setPen(QPen(layerColour(ContinuityCut), 1, Qt::DashLine));
       const double y = r.top() + seg.borderRow * sy;
       p.drawLine(QPointF(r.left(), y), QPointF(r.right(), y));
     }
@@ -203,6 +245,7 @@ void StereoImageView::paintEvent(QPaintEvent*) {
     p.setBrush(Qt::NoBrush);
     p.drawEllipse(widgetAt(cursor_), brushRadius_ * sx, brushRadius_ * sy);
   }
+  drawViewLegend(p, rect(), legend());
 }
 
 void StereoImageView::mousePressEvent(QMouseEvent* e) {

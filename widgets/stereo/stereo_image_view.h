@@ -17,6 +17,7 @@
 #include <QWidget>
 #include <array>
 
+#include "common/view_legend.h"
 #include "stereo/stereo_runner.h"
 
 namespace orchard::gui {
@@ -52,6 +53,10 @@ class StereoImageView : public QWidget {
   QPointF widgetAt(QPointF imagePixel) const;
   // The composed picture (image and visible layers) at image resolution.
   QImage composed() const { return composed_; }
+  // What the view says about itself: the image shown, the visible layers'
+  // colours, the scale (image pixels at the current size).
+  ViewLegend legend() const;
+  static QColor layerColour(Layer layer);
 
  signals:
   void hovered(int side, QPointF pixel);     // image pixel under the cursor
