@@ -3,13 +3,18 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli_common.h"
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
 #include "io/cloud_io.h"
+#include "annotation/frame_truth.h"
 #include "synth/orchard_scene.h"
+#include "synth/reobserve_frame.h"
+#include "synth/sensor_presets.h"
+#include "synth/viewpoint_check.h"
 #include "registry/pipelines.h"
 
 namespace orchard::cli {
@@ -18,16 +23,46 @@ namespace {
 struct ReobserveOptions {
   std::string in, out;
   std::vector<double> pose{0, 0, 1.5, 0, 10};
+  bool aboveGround = false;  // pose z is the height above the ground under (x, y)
   std::uint64_t seed = 1;
-  VirtualCamera camera;
+  std::string sensor = "zed";
+  VirtualCamera camera;      // the preset's, then what the flags below change
+  std::optional<int> width, height;
+  std::optional<double> hfov, noise;
 };
 
+// The scan's tree map (its sidecar, in the scan's x, y) is carried into the
+// view's ground frame beside the output, as the GUI's "view it as a sensor".
 void runReobserve(const ReobserveOptions& o) {
   const PointCloud world = loadCloud(o.in);
+  VirtualCamera camera = sensorPreset(o.sensor).camera;
+  if (o.width) camera.width = *o.width;
+  if (o.height) camera.height = *o.height;
+  if (o.hfov) camera.hfovDeg = *o.hfov;
+  if (o.noise) camera.noiseCoeff = *o.noise;
   SensorPose pose{o.pose[0], o.pose[1], o.pose[2], o.pose[3], o.pose[4]};
-  const PointCloud seen = reobserveCloud(world, pose, o.camera, o.seed);
-  saveCloud(seen, o.out);
-  std::cout << o.out << ": " << seen.countFinite() << " of " << world.size() << " points seen\n";
+  if (o.aboveGround) pose.z += groundHeightAt(world, pose.x, pose.y);
+  std::optional<FrameTruth> map;
+  const std::string sidecar = sidecarPathFor(o.in);
+  if (std::filesystem::exists(sidecar)) map = loadFrameTruth(sidecar);
+  ReobservedFrame f = reobserveFrame(world, map, pose, camera, o.seed);
+  saveCloud(f.cloud, o.out);
+  std::cout << o.out << ": " << f.cloud.countFinite() << " of " << world.size() << " points seen";
+  if (f.truth) {
+    f.truth->source = "re-observed from " + o.in + " (" + o.sensor + ")";
+    f.truth->frame = std::filesystem::path(o.out).filename().string();
+    saveFrameTruth(*f.truth, sidecarPathFor(o.out));
+    std::cout << "; " << f.truth->trunks.size() << " trees of the map in view, written to " << sidecarPathFor(o.out);
+  }
+  std::cout << "\n";
+}
+
+void runViewCheck(const std::vector<std::string>& clouds) {
+  for (const std::string& path : clouds) {
+    const ViewpointCheck c = checkViewpoint(loadCloud(path));
+    std::cout << path << ": " << (c.singleView ? "one sensor's view" : "not one sensor's view: " + c.reason)
+              << " (nearest 1 % at " << c.nearestRange << " m, " << 100 * c.behindFraction << " % behind)\n";
+  }
 }
 
 struct DemoOptions {
@@ -61,12 +96,21 @@ void addToolCommands(CLI::App& app) {
   re->add_option("cloud", ro->in, "Input cloud")->required();
   re->add_option("--pose", ro->pose, "x,y,z,yaw_deg,pitch_deg in the cloud's frame")->delimiter(',')->expected(5);
   re->add_option("--out", ro->out, "Cloud to write")->required();
+  re->add_flag("--above-ground", ro->aboveGround, "The pose's z is the height above the ground under x, y");
   re->add_option("--seed", ro->seed, "Seed for noise and dropouts");
-  re->add_option("--width", ro->camera.width, "Image width, pixels");
-  re->add_option("--height-px", ro->camera.height, "Image height, pixels");
-  re->add_option("--hfov", ro->camera.hfovDeg, "Horizontal field of view, deg");
-  re->add_option("--noise", ro->camera.noiseCoeff, "Depth noise: sigma = noise * range^2, m");
+  std::vector<std::string> sensorIds;
+  for (const auto& p : sensorPresets()) sensorIds.push_back(p.id);
+  re->add_option("--sensor", ro->sensor, "Sensor preset (" + sensorPresetIds() + "; default zed)")
+      ->check(CLI::IsMember(sensorIds));
+  re->add_option("--width", ro->width, "Image width, pixels (overrides the preset)");
+  re->add_option("--height-px", ro->height, "Image height, pixels (overrides the preset)");
+  re->add_option("--hfov", ro->hfov, "Horizontal field of view, deg (overrides the preset)");
+  re->add_option("--noise", ro->noise, "Depth noise: sigma = noise * range^2, m (overrides the preset)");
   re->callback([ro] { runReobserve(*ro); });
+  auto checked = std::make_shared<std::vector<std::string>>();
+  auto* check = sensor->add_subcommand("check", "Say whether each cloud looks like one sensor's view or a plot/map scan");
+  check->add_option("clouds", *checked, "Clouds")->required();
+  check->callback([checked] { runViewCheck(*checked); });
 
   auto dop = std::make_shared<DemoOptions>();
   auto* demo = app.add_subcommand("demo", "Run every pipeline (or those named) on its built-in synthetic scenes and score it");

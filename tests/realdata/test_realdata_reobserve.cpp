@@ -7,6 +7,8 @@
 #include "io/cloud_io.h"
 #include "realdata.h"
 #include "synth/orchard_scene.h"
+#include "synth/reobserve_frame.h"
+#include "synth/viewpoint_check.h"
 
 using namespace orchard;
 
@@ -77,4 +79,24 @@ TEST(RealDataReobserve, SameSeedSameView) {
     if (a.points[i].allFinite()) {
       EXPECT_EQ(a.points[i], b.points[i]);
     }
+}
+
+// The plot scan is recognised as a map, not a view (so the GUI offers "view
+// it as a sensor"); its re-observed view is one sensor's; a single sensor's
+// real frame (PCL's textured stereo table scene) passes.
+TEST(RealDataReobserve, ThePlotScanIsAMapItsViewAndARealFrameAreViews) {
+  ORCHARD_REQUIRE_DATA(dir, "treels-tls-pine");
+  const PointCloud world = loadCloud(dir + "/pine_plot.pcd");
+  const ViewpointCheck plot = checkViewpoint(world);
+  EXPECT_FALSE(plot.singleView);
+  EXPECT_NE(plot.reason.find("map or plot frame"), std::string::npos) << plot.reason;
+  // The ground under the west edge, and the view from 1.2 m above it.
+  SensorPose pose = westPose();
+  pose.z = groundHeightAt(world, pose.x + 1.5, pose.y) + 1.2;  // the scan starts at x = 0
+  EXPECT_GT(pose.z, 50.0);
+  EXPECT_LT(pose.z, 51.8);
+  const ViewpointCheck view = checkViewpoint(reobserveCloud(world, pose, idealCamera(), 1));
+  EXPECT_TRUE(view.singleView) << view.reason;
+  ORCHARD_REQUIRE_DATA(pcl, "pcl-testdata");
+  EXPECT_TRUE(checkViewpoint(loadCloud(pcl + "/table_scene_mug_stereo_textured.pcd")).singleView);
 }
