@@ -165,6 +165,19 @@ void FrameList::addPaths(const QStringList& paths) {
   emit framesChanged(this->paths());
 }
 
+void FrameList::openPath(const QString& path) {
+  const QString c = canonical(path);
+  if (rowOfCanonical(c) < 0) addPaths({path});
+  const int row = rowOfCanonical(c);
+  if (row < 0) return;
+  if (row == currentRow()) {
+    refresh(row);
+    emit frameChosen(item(row)->data(Qt::UserRole).toString());
+  } else {
+    setCurrentRow(row);
+  }
+}
+
 QStringList FrameList::paths() const {
   QStringList out;
   for (int i = 0; i < count(); ++i) out << item(i)->data(Qt::UserRole).toString();

@@ -23,6 +23,9 @@ class FrameList : public QListWidget {
   QString currentPath() const;
   QStringList paths() const;  // every frame, in list order
   void clearFrames();
+  // Adds a frame (if new) and opens it; a frame already open is read again
+  // (its file was just rewritten, e.g. a re-observed view made again).
+  void openPath(const QString& path);
   // The frames of a folder or dataset file (orchard::openDataset: the same
   // rule as the CLI). Throws orchard::Error.
   static QStringList framesIn(const QString& datasetOrFolder, const QString& pipeline);

@@ -57,6 +57,9 @@ class PipelineWorkbench : public QObject {
   void runFinished(const QString& status);  // status line (stage times and counts)
   void failed(const QString& message);
   void notice(const QString& message);  // for the status bar: done, nothing went wrong
+  // A frame the workbench made (a re-observed view, written to `path`): the
+  // window adds it to the frame list and opens it.
+  void frameCreated(const QString& path);
 };
 
 // Every pipeline the window offers, in menu order.

@@ -45,7 +45,12 @@ TrunkWorkbench::TrunkWorkbench() : AnnotatedWorkbench(orchard::pipelineById("tru
   split->addWidget(views2d_);
   split->addWidget(cloud_);
   split->setSizes({900, 600});  // the polar image is wide: bearing x range
-  views_ = split;
+  views_ = new QWidget;
+  auto* column = new QVBoxLayout(views_);
+  column->setContentsMargins(0, 0, 0, 0);
+  column->setSpacing(0);
+  column->addWidget(makeViewBar());
+  column->addWidget(split, 1);
   details_ = new QTabWidget;
   details_->addTab(table_->page(), tr("Detections"));
   auto* history = new QUndoView(&undo_);
@@ -104,6 +109,7 @@ void TrunkWorkbench::setFrame(const LoadedFrame& f) {
   tool_->selectTruth(-1);
   metricsPanel()->resetFrameBaseline();
   openAnnotations(f);  // commits the previous frame
+  checkViewpointOf(f);
   if (!keepViewsAcrossFrames()) fitted_ = false;  // the polar image is fitted to the new frame
   runner_.setFrame(f.cloud);
   runner_.runNow(model_->params());

@@ -9,6 +9,7 @@
 #include "common/annotated_workbench.h"
 #include "trunks/trunk_eval.h"
 
+class QLabel;
 class QTabWidget;
 
 namespace orchard::gui {
@@ -26,6 +27,7 @@ class CloudView;
 class CoinPlayer;
 class DetectionTable;
 class PolarView;
+class ReobserveDialog;
 class SelectionLink;
 class TopDownView;
 
@@ -57,10 +59,17 @@ class TrunkWorkbench : public AnnotatedWorkbench {
   AnnotationTool* annotationTool() const { return tool_; }
   SelectionLink* selection() const { return link_; }
   TrunkSnapshotPtr lastSnapshot() const { return snapshot_; }
+  // "View it as a sensor" (trunk_workbench_reobserve.cpp): the bar shown over
+  // the views when the open cloud is not one sensor's view, and the dialog
+  // that re-observes it from a pose (created on first use).
+  QWidget* notSingleViewBar() const { return viewBar_; }
+  ReobserveDialog* openReobserveDialog();
 
  private:
   void showRun(TrunkSnapshotPtr snapshot, const orchard::RunReport& report);
   void showTruth();
+  void checkViewpointOf(const LoadedFrame& frame);
+  QWidget* makeViewBar();
   // trunk_workbench_scoring.cpp: the frame's evaluation and errors.
   std::optional<orchard::Evaluation> evaluateOpenFrame() const override;
   std::vector<MetricsPanel::ErrorItem> frameErrors(const orchard::Evaluation& evaluation) const override;
@@ -70,7 +79,11 @@ class TrunkWorkbench : public AnnotatedWorkbench {
   bool hasRun() const override { return snapshot_ != nullptr; }
 
   TrunkRunner runner_;
-  QWidget* views_ = nullptr;  // owns the polar, top-down and 3D views (a splitter)
+  QWidget* views_ = nullptr;  // owns the bar and the polar, top-down and 3D views
+  QWidget* viewBar_ = nullptr;
+  QLabel* viewBarText_ = nullptr;
+  ReobserveDialog* reobserve_ = nullptr;
+  std::shared_ptr<const orchard::PointCloud> cloudShown_;  // the open frame's cloud, for re-observing
   QTabWidget* views2d_ = nullptr;
   PolarView* polar_ = nullptr;
   CoinPlayer* player_ = nullptr;

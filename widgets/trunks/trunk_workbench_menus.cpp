@@ -82,6 +82,9 @@ void TrunkWorkbench::populateAnnotateMenu(QMenu* menu) {
         t.trunks.push_back({d.x, d.y, d.diameter > 0 ? d.diameter : tool_->defaultDiameter(), true});
     doc_->replaceTruth(t, tr("Accept all accepted detections"));
   });
+  menu->addSeparator();
+  menu->addAction(tr("&View the cloud as a sensor… (re-observe a plot scan from a pose)"), this,
+                  [this] { openReobserveDialog(); });
   addSaveAndHelp(menu, tr("Double-click: add a trunk, or accept the detection there; drag a trunk to move it; "
                           "Shift+click in 3D: add a trunk"));
 }

@@ -49,6 +49,7 @@ MainWindow::MainWindow(const Options& options)
     details_->addWidget(wb->detailView());
     connect(wb.get(), &PipelineWorkbench::runFinished, this, &MainWindow::onRunFinished);
     connect(wb.get(), &PipelineWorkbench::failed, this, &MainWindow::reportError);
+    connect(wb.get(), &PipelineWorkbench::frameCreated, this, [this](const QString& path) { frames_->openPath(path); });
     connect(wb.get(), &PipelineWorkbench::notice, this, [this](const QString& m) {
       statusBar()->showMessage(m, 10000);
       if (frames_) frames_->refreshCurrent();  // "saved": the frame is annotated now
