@@ -11,6 +11,9 @@
 #include <QTextBrowser>
 #include <QTimer>
 #include <QUndoView>
+#include <QStyle>
+#include <QTimer>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <cmath>
 
@@ -75,6 +78,16 @@ ConvexWorkbench::ConvexWorkbench() : AnnotatedWorkbench(orchard::pipelineById("c
   stepText_ = new QLabel;
   colour_ = new QCheckBox(tr("Colour image"));
   colour_->setEnabled(false);
+  playGrowing_ = new QToolButton;
+  playGrowing_->setObjectName("playGrowing");
+  playGrowing_->setIcon(playGrowing_->style()->standardIcon(QStyle::SP_MediaPlay));
+  playGrowing_->setToolTip(tr("Replay the region growing (%1 s)").arg(kGrowingSeconds));
+  growTimer_ = new QTimer(this);
+  growTimer_->setObjectName("growTimer");
+  growTimer_->setInterval(kGrowingFrameMs);
+  connect(growTimer_, &QTimer::timeout, this, &ConvexWorkbench::advanceGrowing);
+  connect(playGrowing_, &QToolButton::clicked, this, [this] { growTimer_->isActive() ? stopGrowing() : playGrowing(); });
+  stepBar->addWidget(playGrowing_);
   stepBar->addWidget(stepSpin_);
   stepBar->addWidget(stepSlider_, 1);
   stepBar->addWidget(colour_);

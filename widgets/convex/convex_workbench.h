@@ -24,6 +24,8 @@ class QSlider;
 class QSpinBox;
 class QTabWidget;
 class QTextBrowser;
+class QTimer;
+class QToolButton;
 
 namespace orchard::gui {
 
@@ -63,6 +65,13 @@ class ConvexWorkbench : public AnnotatedWorkbench {
   // Stepping the growing: a trace event, or -1 for the finished segments.
   void setStep(int event);
   int traceLength() const;
+  int step() const;  // the event shown, -1: finished
+  // Replays the growing from its first event in kGrowingSeconds (the play
+  // button, and every demo-mode frame), then shows the finished segments.
+  static constexpr int kGrowingSeconds = 6, kGrowingFrameMs = 40;
+  void playGrowing();
+  void stopGrowing();
+  bool growingPlays() const;
   // What the tooltip says about an image pixel (empty: nothing there).
   QString hoverText(QPointF pixel) const;
 
@@ -75,6 +84,7 @@ class ConvexWorkbench : public AnnotatedWorkbench {
 
  private:
   void showRun(ConvexSnapshotPtr snapshot);
+  void advanceGrowing();
   void showTruth();
   void showTables();
   void showCloud();
@@ -93,6 +103,8 @@ class ConvexWorkbench : public AnnotatedWorkbench {
   ConvexImageView* image_ = nullptr;
   QSlider* stepSlider_ = nullptr;
   QSpinBox* stepSpin_ = nullptr;
+  QToolButton* playGrowing_ = nullptr;
+  QTimer* growTimer_ = nullptr;
   QLabel* stepText_ = nullptr;
   QCheckBox* colour_ = nullptr;
   CloudView* cloud_ = nullptr;
@@ -101,7 +113,6 @@ class ConvexWorkbench : public AnnotatedWorkbench {
   QTabWidget* details_ = nullptr;
   QTextBrowser* tables_ = nullptr;
   QString datasetText_;
-  int demoStage_ = 0;
   bool haveFrame_ = false;
 };
 

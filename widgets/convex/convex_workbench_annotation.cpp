@@ -4,7 +4,11 @@
 #include <QAction>
 #include <QCheckBox>
 #include <QMenu>
+#include <QSpinBox>
+#include <QStyle>
 #include <QTabWidget>
+#include <QTimer>
+#include <QToolButton>
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -96,18 +100,45 @@ bool ConvexWorkbench::removeSelectedMark() {
 
 void ConvexWorkbench::setDemoMode(bool on) {
   if (!on) {
+    stopGrowing();
     for (int l = 0; l < ConvexImageView::LayerCount; ++l)
       image_->setLayerVisible(static_cast<ConvexImageView::Layer>(l), true);
     setStep(-1);
   }
 }
 
-// Demo mode replays the growing in eight steps, then shows the finished segments.
-void ConvexWorkbench::demoTick() {
+// Each demo frame replays the growing in kGrowingSeconds (the audience sees
+// segments spread over each fruit), then holds the finished segments for
+// the rest of the frame's time.
+void ConvexWorkbench::demoTick() { playGrowing(); }
+
+void ConvexWorkbench::playGrowing() {
+  if (traceLength() == 0) return;
+  setStep(0);
+  growTimer_->start();
+  playGrowing_->setIcon(playGrowing_->style()->standardIcon(QStyle::SP_MediaStop));
+}
+
+int ConvexWorkbench::step() const { return stepSpin_->value(); }
+bool ConvexWorkbench::growingPlays() const { return growTimer_->isActive(); }
+
+void ConvexWorkbench::stopGrowing() {
+  growTimer_->stop();
+  playGrowing_->setIcon(playGrowing_->style()->standardIcon(QStyle::SP_MediaPlay));
+}
+
+// Events per frame so that the whole trace takes kGrowingSeconds, whatever
+// its length (a few thousand events on a 320 x 240 image).
+void ConvexWorkbench::advanceGrowing() {
   const int n = traceLength();
-  if (n == 0) return;
-  demoStage_ = (demoStage_ + 1) % 9;
-  setStep(demoStage_ == 8 ? -1 : demoStage_ * (n - 1) / 7);
+  const int frames = kGrowingSeconds * 1000 / kGrowingFrameMs;
+  const int next = stepSpin_->value() + std::max(1, (n + frames - 1) / frames);
+  if (n == 0 || next >= n) {
+    stopGrowing();
+    setStep(-1);
+    return;
+  }
+  setStep(next);
 }
 
 void ConvexWorkbench::populateAnnotateMenu(QMenu* menu) {

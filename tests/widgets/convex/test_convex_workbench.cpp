@@ -13,6 +13,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextBrowser>
+#include <QTimer>
 #include <QUndoStack>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -342,4 +343,36 @@ TEST(ConvexWorkbench, TheViewStateRoundTripsThroughASession) {
   EXPECT_EQ(b.viewState(), state);
   b.restoreViewState(nlohmann::json::array());  // not a state: ignored
   EXPECT_EQ(b.viewState(), state);
+}
+
+// The replay (play button, and each demo-mode frame) takes the same number
+// of frames whatever the trace's length: a talk-sized kGrowingSeconds.
+TEST(ConvexWorkbench, TheGrowingReplaysInAFixedNumberOfFramesThenShowsTheResult) {
+  ensureApp();
+  Opened o;
+  open(o);
+  ConvexWorkbench& wb = o.wb;
+  const int n = wb.traceLength();
+  ASSERT_GT(n, 1000);
+  auto* timer = wb.findChild<QTimer*>("growTimer");
+  ASSERT_NE(timer, nullptr);
+  wb.demoTick();
+  EXPECT_TRUE(wb.growingPlays());
+  EXPECT_EQ(wb.step(), 0);
+  int frames = 0, last = -1;
+  while (wb.growingPlays() && frames < 10000) {
+    QMetaObject::invokeMethod(timer, "timeout", Qt::DirectConnection);
+    ++frames;
+    if (wb.growingPlays()) {
+      EXPECT_GT(wb.step(), last) << "always forward";
+      last = wb.step();
+    }
+  }
+  const int budget = ConvexWorkbench::kGrowingSeconds * 1000 / ConvexWorkbench::kGrowingFrameMs;
+  EXPECT_LE(frames, budget + 1);
+  EXPECT_GE(frames, budget * 9 / 10);
+  EXPECT_EQ(wb.step(), -1) << "ends on the finished segments";
+  wb.playGrowing();
+  wb.setDemoMode(false);  // leaving demo mode stops it
+  EXPECT_FALSE(wb.growingPlays());
 }
