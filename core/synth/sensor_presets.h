@@ -17,6 +17,10 @@ struct SensorPreset {
   VirtualCamera camera;
 };
 
+// The camera without noise, dropouts, holes or flying pixels: an ideal range
+// camera of the same size and field of view.
+VirtualCamera withoutArtefacts(VirtualCamera camera);
+
 // In menu order; the first is the ZED of the RA-L 2018 paper.
 const std::vector<SensorPreset>& sensorPresets();
 // Throws orchard::Error naming the id and the known ones.

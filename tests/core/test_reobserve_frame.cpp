@@ -24,15 +24,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-VirtualCamera ideal(VirtualCamera c) {
-  c.noiseCoeff = 0;
-  c.dropoutNear = c.dropoutFar = 0;
-  c.dropoutBlobs = 0;
-  c.flyingPixels = 0;
-  c.correlatedNoise = 0;
-  return c;
-}
-
 OrchardSceneOptions plotScene() {
   OrchardSceneOptions o;
   o.layout = orchardLayout("plum-winter");
@@ -45,7 +36,7 @@ OrchardSceneOptions plotScene() {
   o.treesPerRow = 10;
   o.camera.width = 640;
   o.camera.height = 360;
-  o.camera = ideal(o.camera);
+  o.camera = withoutArtefacts(o.camera);
   return o;
 }
 
@@ -185,7 +176,7 @@ TEST(ReobserveFrame, TrunksOutsideTheViewAreLeftOutAndHiddenOnesAreNotAskedFor) 
   map.trunks = {{5, 0, 0.3, true}, {-5, 0, 0.3, true}, {0, 6, 0.3, true}};  // ahead, behind, beside
   SensorPose pose;
   pose.z = 1;
-  const ReobservedFrame f = reobserveFrame(ground, map, pose, ideal(sensorPreset("zed").camera), 1);
+  const ReobservedFrame f = reobserveFrame(ground, map, pose, withoutArtefacts(sensorPreset("zed").camera), 1);
   ASSERT_TRUE(f.truth);
   ASSERT_EQ(f.truth->trunks.size(), 1u) << "behind and beside a 90 degree camera are out of view";
   EXPECT_NEAR(f.truth->trunks[0].x, 5, 1e-9);

@@ -12,6 +12,7 @@
 #include "framework/errors.h"
 #include "framework/rng.h"
 #include "synth/orchard_scene.h"
+#include "synth/sensor_presets.h"
 
 using namespace orchard;
 
@@ -29,13 +30,7 @@ OrchardSceneOptions scene(const std::string& layout, std::uint64_t seed, int wid
   return o;
 }
 
-VirtualCamera ideal(VirtualCamera c) {
-  c.noiseCoeff = 0;
-  c.dropoutNear = c.dropoutFar = 0;
-  c.dropoutBlobs = 0;
-  c.flyingPixels = 0;
-  return c;
-}
+VirtualCamera ideal(VirtualCamera c) { return withoutArtefacts(c); }
 
 bool sameBits(const PointCloud& a, const PointCloud& b) {
   return a.size() == b.size() && a.width == b.width && a.height == b.height && a.rgb == b.rgb &&

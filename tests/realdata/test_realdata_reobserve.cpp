@@ -8,6 +8,7 @@
 #include "realdata.h"
 #include "synth/orchard_scene.h"
 #include "synth/reobserve_frame.h"
+#include "synth/sensor_presets.h"
 #include "synth/viewpoint_check.h"
 
 using namespace orchard;
@@ -21,11 +22,7 @@ VirtualCamera idealCamera() {
   VirtualCamera c;
   c.width = 640;
   c.height = 360;
-  c.noiseCoeff = 0;
-  c.dropoutNear = c.dropoutFar = 0;
-  c.dropoutBlobs = 0;
-  c.flyingPixels = 0;
-  return c;
+  return withoutArtefacts(c);
 }
 
 }  // namespace

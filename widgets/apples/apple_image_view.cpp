@@ -1,4 +1,5 @@
 #include "apples/apple_image_view.h"
+#include "common/view_pen.h"
 
 #include <QGraphicsEllipseItem>
 #include <QGraphicsPathItem>
@@ -21,12 +22,6 @@ const QColor kGreen(40, 230, 70), kRed(255, 40, 40), kYellow(255, 230, 0), kTrut
     kHough(255, 210, 0);
 const QColor kDistanceTint(60, 140, 255, 70), kColourTint(255, 0, 200, 110);  // P_d, P_r over the image
 constexpr double kRejectedMatch = 0.01;  // m: a rejection mark this close names the detection
-
-QPen cosmetic(const QColor& c, double width, Qt::PenStyle style = Qt::SolidLine) {
-  QPen p(c, width, style);
-  p.setCosmetic(true);  // screen pixels wide at any zoom
-  return p;
-}
 
 QPainterPath cross(QPointF c, double r) {
   QPainterPath p;
@@ -171,7 +166,7 @@ void AppleImageView::addCircles() {
     if (!c.inImage || !(c.radius > 0)) continue;  // circles of the orthographic fallback view live elsewhere
     const QPointF centre = sceneAt(c.u, c.v);
     auto* item = scene_->addEllipse(QRectF(centre - QPointF(c.radius, c.radius), QSizeF(2 * c.radius, 2 * c.radius)),
-                                    cosmetic(kHough, 1.5, Qt::DashLine));
+                                    cosmeticPen(kHough, 1.5, Qt::DashLine));
     item->setToolTip(tr("Hough circle of cluster %1, %2 votes").arg(c.cluster).arg(c.votes));
     layerItems_[HoughCircles].push_back(item);
   }
@@ -207,7 +202,7 @@ void AppleImageView::addDetections() {
                       .arg(a.indices.size())
                       .arg(a.inliers));
     auto* x = new QGraphicsPathItem(cross(d->centre, 0.6 * d->radius), e);
-    x->setPen(cosmetic(kRed, 2.5));
+    x->setPen(cosmeticPen(kRed, 2.5));
     auto* label = new QGraphicsSimpleTextItem(QString::number(i), e);
     label->setBrush(kGreen);
     label->setFlag(QGraphicsItem::ItemIgnoresTransformations);  // readable at any zoom
@@ -246,7 +241,7 @@ void AppleImageView::addTruth() {
     if (r.object != "apple") continue;
     const auto p = projected(r.position, 0.04);
     if (!p) continue;
-    auto* item = scene_->addPath(cross(p->centre, 6), cosmetic(kRed, 2));
+    auto* item = scene_->addPath(cross(p->centre, 6), cosmeticPen(kRed, 2));
     item->setToolTip(tr("Rejected detection (false positive)"));
     item->setZValue(3);
     layerItems_[Rejected].push_back(item);
@@ -262,7 +257,7 @@ void AppleImageView::restyle() {
         rejected_[i] = true;
     auto* e = static_cast<QGraphicsEllipseItem*>(detectionItems_[i]);
     if (!e) continue;
-    e->setPen(cosmetic(i == highlighted_ ? kYellow : rejected_[i] ? kRed : kGreen, i == highlighted_ ? 3 : 2));
+    e->setPen(cosmeticPen(i == highlighted_ ? kYellow : rejected_[i] ? kRed : kGreen, i == highlighted_ ? 3 : 2));
     for (QGraphicsItem* child : e->childItems())
       if (child->type() == QGraphicsPathItem::Type) child->setVisible(rejected_[i]);
   }
@@ -270,7 +265,7 @@ void AppleImageView::restyle() {
     auto* item = static_cast<QAbstractGraphicsShapeItem*>(truthItems_[i]);
     if (!item) continue;
     const bool ball = truth_.apples[static_cast<std::size_t>(i)].kind == "ball";
-    item->setPen(cosmetic(i == selectedTruth_ ? kYellow : ball ? kBall : kTruth, i == selectedTruth_ ? 3 : 1.5));
+    item->setPen(cosmeticPen(i == selectedTruth_ ? kYellow : ball ? kBall : kTruth, i == selectedTruth_ ? 3 : 1.5));
   }
 }
 

@@ -1,4 +1,5 @@
 #include "trunks/polar_view.h"
+#include "common/view_pen.h"
 
 #include <QGraphicsPathItem>
 #include <QGraphicsPixmapItem>
@@ -35,12 +36,6 @@ const QColor kGreen = qcolor(orchard::trunks::kAcceptedColour), kRed = qcolor(or
 PolarView::Layer layerOf(CoinEvent e) { return static_cast<PolarView::Layer>(static_cast<int>(e)); }
 
 QColor colourOf(CoinEvent e) { return qcolor(orchard::trunks::coinEventColour(e)); }
-
-QPen cosmetic(const QColor& c, double width) {
-  QPen p(c, width);
-  p.setCosmetic(true);  // one screen pixel wide at any zoom
-  return p;
-}
 
 // "start (r,c) → drop ×5 → entrance (r,c) → explore ×14 → stuck (r,c), 7.3 m, 12.1°":
 // runs of one event are collapsed, so long trajectories stay readable.
@@ -88,7 +83,7 @@ class CoinItem : public QGraphicsItem {
     if (steps_.size() > 1) {
       QPolygonF line;
       for (const CoinStep& s : steps_) line << QPointF(s.col + 0.5, s.row + 0.5);
-      p->setPen(cosmetic(QColor(255, 255, 255, 70), 1));
+      p->setPen(cosmeticPen(QColor(255, 255, 255, 70), 1));
       p->drawPolyline(line);
     }
     p->setPen(Qt::NoPen);
@@ -109,7 +104,7 @@ class CoinItem : public QGraphicsItem {
 class DetectionItem : public QGraphicsRectItem {
  public:
   DetectionItem(int index, const QRectF& r, const QColor& c) : QGraphicsRectItem(r), index_(index), colour_(c) {
-    setPen(cosmetic(c, 1.5));
+    setPen(cosmeticPen(c, 1.5));
     setFlag(ItemIsSelectable);
     setData(0, index);
   }
@@ -117,7 +112,7 @@ class DetectionItem : public QGraphicsRectItem {
   void paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget* w) override {
     QStyleOptionGraphicsItem plain(*o);
     plain.state &= ~QStyle::State_Selected;
-    setPen(cosmetic(isSelected() ? colour_.lighter(150) : colour_, isSelected() ? 4 : 1.5));
+    setPen(cosmeticPen(isSelected() ? colour_.lighter(150) : colour_, isSelected() ? 4 : 1.5));
     if (isSelected()) p->fillRect(rect(), QColor(colour_.red(), colour_.green(), colour_.blue(), 50));
     QGraphicsRectItem::paint(p, &plain, w);
   }
@@ -275,7 +270,7 @@ void PolarView::addCandidates() {
       const double r1 = gn.rowOfRange(g1.rangeNearEdge(s.row) + 1e-6);
       const double c0 = gn.colOfBearing(g1.bearingMaxDeg - s.col * g1.thetaDeg - 1e-6);
       const double c1 = gn.colOfBearing(g1.bearingMaxDeg - (s.col + 1) * g1.thetaDeg + 1e-6);
-      auto* item = scene_->addRect(QRectF(c0, r0, c1 - c0 + 1, r1 - r0 + 1), cosmetic(kYellow, 1));
+      auto* item = scene_->addRect(QRectF(c0, r0, c1 - c0 + 1, r1 - r0 + 1), cosmeticPen(kYellow, 1));
       item->setZValue(2);
       layerItems_[CoarseCandidates].push_back(item);
     }
@@ -311,7 +306,7 @@ void PolarView::addRangeLines() {
     const int row = g.rowOfRange(r);
     if (row < 0 || row >= g.rows) continue;
     // rowOfRange(r) is the row whose near edge is r: its bottom edge in the image.
-    auto* line = scene_->addLine(QLineF(0, row + 1, g.cols, row + 1), cosmetic(kRange, 1));
+    auto* line = scene_->addLine(QLineF(0, row + 1, g.cols, row + 1), cosmeticPen(kRange, 1));
     line->setZValue(4);
     auto* label = scene_->addSimpleText(QStringLiteral("%1 m").arg(r));
     label->setBrush(kRange);
@@ -337,7 +332,7 @@ void PolarView::addTruth() {
     const double ry = std::max(1.5, t.diameter / 2 / g.mu);
     const bool selected = static_cast<int>(i) == selectedTruth_;
     auto* item = scene_->addEllipse(QRectF(c.x() - rx, c.y() - ry, 2 * rx, 2 * ry),
-                                    cosmetic(selected ? QColor(255, 240, 60) : t.visible ? kTruth : kTruthHidden,
+                                    cosmeticPen(selected ? QColor(255, 240, 60) : t.visible ? kTruth : kTruthHidden,
                                              selected ? 3.5 : 2));
     item->setToolTip(QStringLiteral("Ground truth %5: x %1 m, y %2 m, diameter %3 m%4")
                          .arg(t.x, 0, 'f', 2)
@@ -360,7 +355,7 @@ void PolarView::addTruth() {
     cross.moveTo(c + QPointF(-2, 2));
     cross.lineTo(c + QPointF(2, -2));
     path->setPath(cross);
-    path->setPen(cosmetic(kRange, 2));
+    path->setPen(cosmeticPen(kRange, 2));
     path->setToolTip(QStringLiteral("Marked false positive"));
     path->setZValue(6);
     path->setAcceptedMouseButtons(Qt::NoButton);

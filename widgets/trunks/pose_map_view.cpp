@@ -1,4 +1,5 @@
 #include "trunks/pose_map_view.h"
+#include "common/view_pen.h"
 
 #include <QGraphicsEllipseItem>
 #include <QGraphicsPixmapItem>
@@ -17,12 +18,6 @@ namespace {
 
 const QColor kTree(40, 140, 255), kSensor(255, 220, 0);
 constexpr int kMaxImageSide = 1000;  // px of the height image's long side
-
-QPen cosmetic(const QColor& c, double width) {
-  QPen p(c, width);
-  p.setCosmetic(true);
-  return p;
-}
 
 }  // namespace
 
@@ -82,7 +77,7 @@ void PoseMapView::setScan(std::shared_ptr<const orchard::PointCloud> scan, const
     for (const auto& t : treeMap->trunks) {
       const double r = std::max(0.15, t.diameter / 2);
       const QPointF c = sceneAt(t.x, t.y);
-      auto* e = scene_->addEllipse(QRectF(c.x() - r, c.y() - r, 2 * r, 2 * r), cosmetic(kTree, 2));
+      auto* e = scene_->addEllipse(QRectF(c.x() - r, c.y() - r, 2 * r, 2 * r), cosmeticPen(kTree, 2));
       e->setToolTip(tr("Tree x %1 m, y %2 m, diameter %3 m").arg(t.x, 0, 'f', 2).arg(t.y, 0, 'f', 2).arg(t.diameter, 0, 'f', 2));
       hasTreeMap_ = true;
     }
@@ -114,10 +109,10 @@ void PoseMapView::drawSensor() {
   const QRectF arc(c.x() - range_, c.y() - range_, 2 * range_, 2 * range_);
   wedge.arcTo(arc, yawDeg_ - hfovDeg_ / 2, hfovDeg_);  // Qt: degrees counter-clockwise, y up on screen
   wedge.closeSubpath();
-  auto* fov = scene_->addPath(wedge, cosmetic(kSensor, 1.5), QColor(255, 220, 0, 40));
+  auto* fov = scene_->addPath(wedge, cosmeticPen(kSensor, 1.5), QColor(255, 220, 0, 40));
   const double yaw = yawDeg_ * M_PI / 180;
-  auto* heading = scene_->addLine(QLineF(c, sceneAt(x_ + 1.5 * std::cos(yaw), y_ + 1.5 * std::sin(yaw))), cosmetic(kSensor, 3));
-  auto* dot = scene_->addEllipse(QRectF(c.x() - 0.3, c.y() - 0.3, 0.6, 0.6), cosmetic(Qt::black, 1), kSensor);
+  auto* heading = scene_->addLine(QLineF(c, sceneAt(x_ + 1.5 * std::cos(yaw), y_ + 1.5 * std::sin(yaw))), cosmeticPen(kSensor, 3));
+  auto* dot = scene_->addEllipse(QRectF(c.x() - 0.3, c.y() - 0.3, 0.6, 0.6), cosmeticPen(Qt::black, 1), kSensor);
   for (QGraphicsItem* i : {static_cast<QGraphicsItem*>(fov), static_cast<QGraphicsItem*>(heading), static_cast<QGraphicsItem*>(dot)}) {
     i->setZValue(5);
     sensorItems_ << i;

@@ -1,4 +1,5 @@
 #include "trunks/top_down_view.h"
+#include "common/view_pen.h"
 #include "common/view_legend.h"
 
 #include <QGraphicsEllipseItem>
@@ -19,12 +20,6 @@ constexpr double kMinDrawn = 0.12;    // m: smallest circle drawn, to stay visib
 const QColor kTruth(0, 120, 255), kTruthHidden(0, 40, 120), kSelected(255, 240, 60);
 const QColor kAccepted(0, 200, 0), kRejected(230, 0, 0);
 constexpr int kOverlay = 1;  // data(0) of items redrawn when the truth changes
-
-QPen cosmetic(const QColor& c, double width) {
-  QPen p(c, width);
-  p.setCosmetic(true);
-  return p;
-}
 
 }  // namespace
 
@@ -77,7 +72,7 @@ void TopDownView::rebuild() {
   addDetections();
   // Range rings at 5 and 10 m: the bands of the evaluation.
   for (double r : {5.0, 10.0}) {
-    auto* ring = scene_->addEllipse(QRectF(-r, -r, 2 * r, 2 * r), cosmetic(QColor(120, 120, 120), 1));
+    auto* ring = scene_->addEllipse(QRectF(-r, -r, 2 * r, 2 * r), cosmeticPen(QColor(120, 120, 120), 1));
     ring->setZValue(1);
     ring->setAcceptedMouseButtons(Qt::NoButton);
   }
@@ -128,7 +123,7 @@ void TopDownView::addDetections() {
     const QPointF c = sceneAt(d.x, d.y);
     const bool hl = static_cast<int>(i) == highlighted_;
     auto* item = scene_->addEllipse(QRectF(c.x() - r, c.y() - r, 2 * r, 2 * r),
-                                    cosmetic(d.accepted ? kAccepted : kRejected, hl ? 4 : 1.5));
+                                    cosmeticPen(d.accepted ? kAccepted : kRejected, hl ? 4 : 1.5));
     item->setToolTip(tr("Detection %1: x %2 m, y %3 m, diameter %4 m, S_O %5%6")
                          .arg(i + 1)
                          .arg(d.x, 0, 'f', 2)
@@ -149,7 +144,7 @@ void TopDownView::addTruth() {
     const QPointF c = sceneAt(t.x, t.y);
     const bool sel = static_cast<int>(i) == selectedTruth_;
     auto* item = scene_->addEllipse(QRectF(c.x() - r, c.y() - r, 2 * r, 2 * r),
-                                    cosmetic(sel ? kSelected : t.visible ? kTruth : kTruthHidden, sel ? 3.5 : 2));
+                                    cosmeticPen(sel ? kSelected : t.visible ? kTruth : kTruthHidden, sel ? 3.5 : 2));
     item->setToolTip(tr("Ground truth %1: x %2 m, y %3 m, diameter %4 m")
                          .arg(i + 1)
                          .arg(t.x, 0, 'f', 2)
@@ -164,7 +159,7 @@ void TopDownView::addTruth() {
     const QPointF c = sceneAt(mark.position.x(), mark.position.y());
     constexpr double k = 0.12;
     for (const auto& [a, b] : {std::pair{QPointF(-k, -k), QPointF(k, k)}, std::pair{QPointF(-k, k), QPointF(k, -k)}}) {
-      auto* line = scene_->addLine(QLineF(c + a, c + b), cosmetic(QColor(255, 60, 60), 2));
+      auto* line = scene_->addLine(QLineF(c + a, c + b), cosmeticPen(QColor(255, 60, 60), 2));
       line->setData(0, kOverlay);
       line->setZValue(3);
       line->setAcceptedMouseButtons(Qt::NoButton);

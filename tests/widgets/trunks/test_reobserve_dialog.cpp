@@ -45,9 +45,7 @@ MapScan writeMapScan(const fs::path& dir) {
   o.slopeDeg = 0;
   o.camera.width = 640;
   o.camera.height = 360;
-  o.camera = sensorPreset("ideal").camera;
-  o.camera.width = 640;
-  o.camera.height = 360;
+  o.camera = withoutArtefacts(o.camera);
   const SyntheticFrame f = renderOrchard(o);
   PointCloud map;
   for (const auto& p : f.cloud.points)
