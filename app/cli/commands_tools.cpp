@@ -11,6 +11,7 @@
 #include "framework/errors.h"
 #include "io/cloud_io.h"
 #include "annotation/frame_truth.h"
+#include "forestry/stem_map.h"
 #include "synth/orchard_scene.h"
 #include "synth/reobserve_frame.h"
 #include "synth/sensor_presets.h"
@@ -55,6 +56,31 @@ void runReobserve(const ReobserveOptions& o) {
     std::cout << "; " << f.truth->trunks.size() << " trees of the map in view, written to " << sidecarPathFor(o.out);
   }
   std::cout << "\n";
+}
+
+struct StemOptions {
+  std::string in, out;
+  forestry::StemMapOptions map;
+  std::vector<double> slice{1.0, 1.6};
+};
+
+// The scan's tree map, written where `sensor reobserve` and the GUI read it
+// (the scan's sidecar) unless --out says otherwise; an existing file is
+// refused rather than overwritten (it may be the user's own inventory).
+void runStems(StemOptions o) {
+  const PointCloud scan = loadCloud(o.in);
+  o.map.sliceLow = o.slice[0];
+  o.map.sliceHigh = o.slice[1];
+  const forestry::StemMap map = forestry::mapStems(scan, o.map);
+  const std::string out = o.out.empty() ? sidecarPathFor(o.in) : o.out;
+  if (std::filesystem::exists(out)) throw Error(out + ": exists; remove it or give --out");
+  saveFrameTruth(forestry::stemMapTruth(map, std::filesystem::path(o.in).filename().string(), o.map), out);
+  std::cout << o.in << ": " << map.stems.size() << " stems (" << map.sections << " sections in the "
+            << o.map.sliceLow << "-" << o.map.sliceHigh << " m slice, " << map.rejected << " without a circle), written to "
+            << out << "\n";
+  for (const auto& s : map.stems)
+    std::cout << "  x " << s.x << "  y " << s.y << "  diameter " << s.diameter << " m  (" << s.octants << "/8 sides, rms "
+              << s.rms << " m)\n";
 }
 
 void runViewCheck(const std::vector<std::string>& clouds) {
@@ -107,6 +133,13 @@ void addToolCommands(CLI::App& app) {
   re->add_option("--hfov", ro->hfov, "Horizontal field of view, deg (overrides the preset)");
   re->add_option("--noise", ro->noise, "Depth noise: sigma = noise * range^2, m (overrides the preset)");
   re->callback([ro] { runReobserve(*ro); });
+  auto so = std::make_shared<StemOptions>();
+  auto* stems = sensor->add_subcommand("stems", "A tree map of a plot scan (breast-height slice, circles), as its ground truth");
+  stems->add_option("scan", so->in, "Plot scan (a terrestrial laser scan)")->required();
+  stems->add_option("--out", so->out, "Ground-truth file (default: the scan's sidecar)");
+  stems->add_option("--slice", so->slice, "Slice above the ground, m (low,high)")->delimiter(',')->expected(2);
+  stems->add_option("--seed", so->map.seed, "Seed of the circle fit");
+  stems->callback([so] { runStems(*so); });
   auto checked = std::make_shared<std::vector<std::string>>();
   auto* check = sensor->add_subcommand("check", "Say whether each cloud looks like one sensor's view or a plot/map scan");
   check->add_option("clouds", *checked, "Clouds")->required();

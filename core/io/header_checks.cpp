@@ -244,7 +244,13 @@ std::uint64_t checkPcdFile(const std::string& path) {
       if (t.size() != 1 || !parseU64(t[0], v)) throw bad();
     };
     const auto k = std::find(order.begin(), order.end(), key) - order.begin();
+    // A keyword given twice: PCL reads each line as it comes, and an empty
+    // first FIELDS line followed by a full one made it dereference null.
+    if (k < static_cast<long>(order.size()) && seenAt[k] >= 0)
+      throw IoError(path, "PCD header repeats its " + key + " line: '" + line.substr(0, 60) + "'");
     if (k < static_cast<long>(order.size())) seenAt[k] = static_cast<int>(ln);
+    if ((key == "FIELDS" || key == "SIZE" || key == "TYPE" || key == "COUNT") && t.empty())
+      throw IoError(path, "PCD header line " + key + " lists nothing");
     if (key == "FIELDS") fields = t;
     else if (key == "SIZE") numbers(sizes);
     else if (key == "TYPE") types = t;

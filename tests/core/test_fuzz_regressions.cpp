@@ -19,6 +19,7 @@
 #include "convex/convex_input.h"
 #include "convex/fruit_scenes.h"
 #include "framework/errors.h"
+#include "io/cloud_io.h"
 #include "rgbd/rgbd_io.h"
 #include "stereo/stereo_calibration.h"
 
@@ -146,4 +147,17 @@ TEST(FuzzRegressions, ImageOfAFormatWeDoNotReadNeverReachesOpenCvsOtherDecoders)
   const std::string path = asFile(regression("rgbd_frame", "dicom-content-gdcm-assert.bin"), "frame_depth.png");
   EXPECT_THROW(readDepthImage(path), IoError);
   EXPECT_THROW(readColorImage(path), IoError);
+}
+
+// fuzz_cloud_pcd: an empty FIELDS line, later a full header: PCL's reader
+// dereferenced null (SIGSEGV). A repeated header keyword is refused first.
+TEST(FuzzRegressions, PcdHeaderRepeatingFieldsIsRefusedBeforePcl) {
+  const std::string path = asFile(regression("cloud_pcd", "repeated-FIELDS-line-empty-first-segv.pcd"), "repeated.pcd");
+  try {
+    loadCloud(path);
+    FAIL() << "loaded";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("repeated.pcd"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("FIELDS"), std::string::npos) << e.what();
+  }
 }

@@ -5,7 +5,8 @@
 #       but do not fail the test
 #   fuzz_run.sh smoke BIN CORPUS RUNDIR   $ORCHARD_FUZZ_SECONDS s (default 30) of
 #       fuzzing on a scratch copy of CORPUS in RUNDIR/corpus (the seeds are never
-#       modified); crash/leak/timeout files land in RUNDIR/artifacts/.
+#       modified), seed $ORCHARD_FUZZ_SEED (default 1); crash/leak/timeout files
+#       land in RUNDIR/artifacts/.
 # Exit status non-zero on any crash, leak or sanitizer report.
 set -euo pipefail
 mode=$1 bin=$2
@@ -29,7 +30,8 @@ case "$mode" in
     rm -rf "$run"
     mkdir -p "$run/corpus" "$run/artifacts"
     cp "$corpus"/* "$run/corpus/"
-    exec "$bin" -max_total_time="${ORCHARD_FUZZ_SECONDS:-30}" -timeout=10 -print_final_stats=1 \
+    # Seeded, so a CI run can be replayed (ORCHARD_FUZZ_SEED=0: libFuzzer picks one).
+    exec "$bin" -seed="${ORCHARD_FUZZ_SEED:-1}" -max_total_time="${ORCHARD_FUZZ_SECONDS:-30}" -timeout=10 -print_final_stats=1 \
       -artifact_prefix="$run/artifacts/" "$run/corpus"
     ;;
   *) echo "usage: $0 regressions|smoke BIN DIR [RUNDIR]" >&2; exit 2 ;;

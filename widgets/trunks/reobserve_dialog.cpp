@@ -21,6 +21,7 @@
 #include <cmath>
 
 #include "annotation/frame_truth.h"
+#include "forestry/stem_map.h"
 #include "io/cloud_io.h"
 #include "synth/reobserve_frame.h"
 #include "synth/sensor_presets.h"
@@ -79,6 +80,10 @@ ReobserveDialog::ReobserveDialog(QWidget* parent) : QDialog(parent) {
   go_ = new QPushButton(tr("View it as a sensor"));
   go_->setObjectName("reobserveButton");
   go_->setDefault(true);
+  derive_ = new QPushButton(tr("Derive the tree map from the scan"));
+  derive_->setObjectName("deriveTreeMap");
+  derive_->setToolTip(tr("Stems of the breast-height slice (1.0-1.6 m above the ground), a circle fitted to each: "
+                         "the ground truth carried into the views"));
   status_ = new QLabel;
   status_->setWordWrap(true);
   status_->setObjectName("reobserveStatus");
@@ -88,6 +93,7 @@ ReobserveDialog::ReobserveDialog(QWidget* parent) : QDialog(parent) {
   side->addWidget(hint);
   side->addLayout(form);
   side->addWidget(go_);
+  side->addWidget(derive_);
   side->addWidget(status_);
   side->addStretch(1);
   auto* close = new QDialogButtonBox(QDialogButtonBox::Close);
@@ -99,6 +105,7 @@ ReobserveDialog::ReobserveDialog(QWidget* parent) : QDialog(parent) {
 
   connect(close, &QDialogButtonBox::rejected, this, &QDialog::hide);
   connect(go_, &QPushButton::clicked, this, &ReobserveDialog::reobserve);
+  connect(derive_, &QPushButton::clicked, this, &ReobserveDialog::deriveTreeMap);
   connect(map_, &PoseMapView::poseEdited, this, [this](double x, double y, double yaw) {
     const QSignalBlocker bx(x_), by(y_), byaw(yaw_);
     x_->setValue(x);
@@ -118,7 +125,8 @@ void ReobserveDialog::setScan(const QString& path, std::shared_ptr<const orchard
   map_->setScan(scan_, treeMap_);
   const QRectF b = map_->scanBounds();
   status_->setText(treeMap_ ? tr("The scan's tree map (%1 trees) is carried into the view.").arg(treeMap_->trunks.size())
-                            : tr("The scan has no tree map (sidecar): the view will have no ground truth."));
+                            : tr("The scan has no tree map (sidecar): derive one from the scan, or the view will "
+                                 "have no ground truth."));
   if (!b.isNull()) setPose(b.left() - 1.0, b.center().y(), height_->value(), 0, pitch_->value());
 }
 
@@ -162,10 +170,50 @@ QString ReobserveDialog::outputPath() const {
                                 .arg(seed_->value()));
 }
 
+void ReobserveDialog::setBusy(bool busy) {
+  busy_ = busy;
+  go_->setEnabled(!busy);
+  derive_->setEnabled(!busy);
+}
+
+void ReobserveDialog::deriveTreeMap() {
+  if (busy_ || !scan_) return;
+  setBusy(true);
+  status_->setText(tr("Deriving the tree map…"));
+  QPointer<ReobserveDialog> self(this);
+  auto scan = scan_;
+  const std::string name = path_.isEmpty() ? std::string("the built-in scene") : QFileInfo(path_).fileName().toStdString();
+  QThread* thread = QThread::create([self, scan, name] {
+    QString error;
+    std::optional<orchard::FrameTruth> map;
+    try {
+      map = orchard::forestry::stemMapTruth(orchard::forestry::mapStems(*scan), name);
+    } catch (const std::exception& e) {
+      error = QString::fromStdString(e.what());
+    }
+    QMetaObject::invokeMethod(QCoreApplication::instance(), [self, map, error] {
+      if (!self) return;
+      self->setBusy(false);
+      if (!error.isEmpty()) {
+        self->status_->setText(tr("No tree map: %1").arg(error));
+        emit self->failed(tr("Tree map: %1").arg(error));
+        return;
+      }
+      self->treeMap_ = map;
+      self->map_->setScan(self->scan_, self->treeMap_);
+      self->syncMap();
+      self->status_->setText(tr("Derived %1 stems from the scan's breast-height slice; they are carried into the view.")
+                                 .arg(map->trunks.size()));
+      emit self->treeMapReady(static_cast<int>(map->trunks.size()));
+    });
+  });
+  connect(thread, &QThread::finished, thread, &QObject::deleteLater);
+  thread->start();
+}
+
 void ReobserveDialog::reobserve() {
   if (busy_ || !scan_) return;
-  busy_ = true;
-  go_->setEnabled(false);
+  setBusy(true);
   status_->setText(tr("Re-observing…"));
   const QString out = outputPath();
   const double x = x_->value(), y = y_->value(), h = height_->value(), yaw = yaw_->value(), pitch = pitch_->value();
@@ -196,8 +244,7 @@ void ReobserveDialog::reobserve() {
     }
     QMetaObject::invokeMethod(QCoreApplication::instance(), [self, out, error, trees] {
       if (!self) return;
-      self->busy_ = false;
-      self->go_->setEnabled(true);
+      self->setBusy(false);
       if (!error.isEmpty()) {
         self->status_->setText(tr("Not re-observed: %1").arg(error));
         emit self->failed(tr("View it as a sensor: %1").arg(error));

@@ -47,14 +47,21 @@ class ReobserveDialog : public QDialog {
   QString outputPath() const;
   // Re-observes (off the GUI thread); created() or failed() follows.
   void reobserve();
+  // A tree map derived from the scan itself (forestry/stem_map.h: the
+  // breast-height slice), off the GUI thread, for a scan without a sidecar;
+  // treeMapReady() follows.
+  void deriveTreeMap();
+  const std::optional<orchard::FrameTruth>& treeMap() const { return treeMap_; }
   bool busy() const { return busy_; }
 
  signals:
   void created(const QString& path);
   void failed(const QString& message);
+  void treeMapReady(int stems);
 
  private:
   void syncMap();
+  void setBusy(bool busy);
 
   QString path_;
   std::shared_ptr<const orchard::PointCloud> scan_;
@@ -64,6 +71,7 @@ class ReobserveDialog : public QDialog {
   QDoubleSpinBox *x_, *y_, *height_, *yaw_, *pitch_;
   QSpinBox* seed_;
   QPushButton* go_;
+  QPushButton* derive_;
   QLabel* status_;
   bool busy_ = false;
 };

@@ -17,6 +17,7 @@
 #include "io/cloud_io.h"
 #include "synth/orchard_scene.h"
 #include "synth/sensor_presets.h"
+#include "synth/stem_plot.h"
 #include "test_temp.h"
 #include "trunks/pose_map_view.h"
 #include "trunks/reobserve_dialog.h"
@@ -139,4 +140,32 @@ TEST(ReobserveDialog, AMapScanIsViewedAsASensorAndTheViewJoinsTheFrameList) {
   ASSERT_TRUE(again.wait(60000));
   QTest::qWait(100);
   EXPECT_EQ(w.frames()->count(), 2);
+}
+
+// A plot scan without a sidecar: the dialog derives the tree map from the
+// scan's breast-height slice, draws it, and carries it into the view.
+TEST(ReobserveDialog, AScanWithoutATreeMapGetsOneDerivedFromItsStems) {
+  ensureApp();
+  const fs::path dir = orchard::testing::scratchDir("ReobserveDialogStems");
+  StemPlotOptions o;
+  o.seed = 9;
+  const std::string path = (dir / "stems.pcd").string();
+  saveCloud(renderStemPlot(o), path);
+  ReobserveDialog dialog;
+  dialog.setScan(QString::fromStdString(path), std::make_shared<const PointCloud>(loadCloud(path)), std::nullopt);
+  EXPECT_FALSE(dialog.treeMap());
+  QSignalSpy ready(&dialog, &ReobserveDialog::treeMapReady);
+  dialog.deriveTreeMap();
+  ASSERT_TRUE(ready.wait(60000));
+  ASSERT_TRUE(dialog.treeMap());
+  EXPECT_EQ(dialog.treeMap()->trunks.size(), o.stems.size());
+  EXPECT_EQ(ready.first().at(0).toInt(), static_cast<int>(o.stems.size()));
+  // From the west edge looking east, at 1.2 m: the view carries stems.
+  dialog.setPose(-1, 5, 1.2, 0, 10);
+  QSignalSpy created(&dialog, &ReobserveDialog::created);
+  dialog.reobserve();
+  ASSERT_TRUE(created.wait(60000));
+  const FrameTruth carried = loadFrameTruth(sidecarPathFor(created.first().at(0).toString().toStdString()));
+  EXPECT_GE(carried.trunks.size(), 2u);
+  EXPECT_NE(carried.source.find("stems.pcd"), std::string::npos);
 }

@@ -1,0 +1,89 @@
+// The TreeLS pine plot's tree map, derived from the scan by the breast-height
+// slice, and re-observations of the plot from ten poses scored against it
+// (the trunk pipeline with its defaults, as a user would run it).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+
+#include "forestry/stem_map.h"
+#include "io/cloud_io.h"
+#include "realdata.h"
+#include "synth/reobserve_frame.h"
+#include "synth/sensor_presets.h"
+#include "trunks/trunk_batch.h"
+#include "trunks/trunk_eval.h"
+#include "trunks/trunk_pipeline.h"
+
+using namespace orchard;
+
+TEST(RealDataStemMap, ThePinePlotsStemsAreFoundWithPlausibleDiameters) {
+  ORCHARD_REQUIRE_DATA(dir, "treels-tls-pine");
+  const PointCloud scan = loadCloud(dir + "/pine_plot.pcd");
+  const forestry::StemMap map = forestry::mapStems(scan);
+  std::cout << map.stems.size() << " stems of " << map.sections << " sections (" << map.rejected << " without a circle), "
+            << map.slicePoints << " slice points\n";
+  for (const auto& s : map.stems)
+    std::cout << std::fixed << std::setprecision(2) << "  x " << s.x << " y " << s.y << " d " << s.diameter << " m, "
+              << s.octants << "/8 sides, rms " << std::setprecision(3) << s.rms << " m, " << s.points << " points\n";
+  // The README's top view of the 50.5-51.5 m slice shows about 20 stem rings.
+  EXPECT_GE(map.stems.size(), 15u);
+  EXPECT_LE(map.stems.size(), 30u);
+  for (const auto& s : map.stems) {
+    EXPECT_GT(s.diameter, 0.08) << s.x << ", " << s.y;  // a plantation pine at breast height
+    EXPECT_LT(s.diameter, 0.6) << s.x << ", " << s.y;
+    EXPECT_LT(s.rms, 0.03) << "bark on a circle";
+    EXPECT_GT(s.x, -0.5);
+    EXPECT_LT(s.x, 10.5);
+    for (const auto& t : map.stems) {
+      if (&t == &s) continue;
+      EXPECT_GT(std::hypot(t.x - s.x, t.y - s.y), 0.4) << "one stem, one entry";
+    }
+  }
+  EXPECT_GE(map.stems.size() * 10, static_cast<std::size_t>(map.sections) * 7) << "most sections are stems";
+}
+
+// Ten poses at the plot's edges and inside it, heights 1.0-1.6 m, pitches
+// 5-15 degrees, each facing into the plot: the Table II figures over all.
+TEST(RealDataStemMap, ReObservationsOfThePlotCarryItsTreeMapAndAreScored) {
+  ORCHARD_REQUIRE_DATA(dir, "treels-tls-pine");
+  const PointCloud scan = loadCloud(dir + "/pine_plot.pcd");
+  const FrameTruth map = forestry::stemMapTruth(forestry::mapStems(scan), "pine_plot.pcd");
+  struct Pose {
+    double x, y, yaw, height, pitch;
+  };
+  const Pose poses[] = {{-1, 5, 0, 1.2, 10},   {11, 5, 180, 1.5, 10}, {5, -1, 90, 1.0, 5},  {5, 11, -90, 1.2, 15},
+                        {-1, -1, 45, 1.5, 10}, {11, 11, -135, 1.2, 5}, {2, 5, 0, 1.0, 10},  {5, 2, 90, 1.5, 15},
+                        {8, 5, 180, 1.2, 10},  {5, 5, 30, 1.6, 10}};
+  VirtualCamera cam = sensorPreset("zed").camera;
+  TrunkEvaluation total;
+  for (const Pose& p : poses) {
+    SensorPose pose{p.x, p.y, groundHeightAt(scan, std::clamp(p.x, 0.5, 9.5), std::clamp(p.y, 0.5, 9.5)) + p.height, p.yaw,
+                    p.pitch};
+    const ReobservedFrame f = reobserveFrame(scan, map, pose, cam, 1);
+    ASSERT_TRUE(f.truth);
+    int visible = 0;
+    for (const auto& t : f.truth->trunks) visible += t.visible;
+    EXPECT_GE(visible, 2) << "pose " << p.x << ", " << p.y << " looks into the plot";
+    trunks::TrunkFrame frame;
+    frame.setCloud(std::make_shared<const PointCloud>(f.cloud));
+    trunks::trunkPipeline().run(trunks::trunkPipeline().defaultParams(), frame);
+    const TrunkEvaluation e = evaluateTrunks(trunks::acceptedTrunks(frame), *f.truth);
+    std::cout << "pose " << p.x << "," << p.y << " yaw " << p.yaw << ": ";
+    for (const auto& b : e.bands)
+      std::cout << b.name << " " << b.matchedTruths << "/" << b.truths << " (" << b.truePositives << "/" << b.detections
+                << ")  ";
+    std::cout << "\n";
+    total.accumulate(e);
+  }
+  std::cout << evaluationMarkdown(total, "Pine plot, 10 re-observations (ZED model), derived tree map");
+  // What is asserted is the carried map: the views see the plot's trees
+  // near the sensor (23 visible at 0-5 m and 49 at 5-10 m today). The
+  // detector's figures are printed, not asserted: on these views (13,000
+  // points of a 114,000-point scan, far sparser than a camera's pixels) it
+  // finds no tree yet, which is the subject.
+  ASSERT_GE(total.bands.size(), 3u);
+  EXPECT_GE(total.bands[0].truths, 15) << "the views see trees near the sensor";
+  EXPECT_GE(total.bands[1].truths, 30);
+}
