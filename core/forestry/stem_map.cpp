@@ -8,88 +8,13 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "forestry/ground_grid.h"
 #include "framework/errors.h"
 #include "framework/rng.h"
 
 namespace orchard::forestry {
 
 namespace {
-
-constexpr float kGroundBand = 0.15f;  // m above the cell's lowest points still ground
-
-// The ground: per cell the median of its ground points, empty cells filled
-// from their neighbours, read bilinearly between cell centres.
-class GroundGrid {
- public:
-  GroundGrid(const std::vector<Eigen::Vector3f>& pts, double cell) : cell_(cell) {
-    x0_ = y0_ = 1e300;
-    double x1 = -1e300, y1 = -1e300;
-    for (const auto& p : pts) {
-      x0_ = std::min(x0_, double(p.x()));
-      y0_ = std::min(y0_, double(p.y()));
-      x1 = std::max(x1, double(p.x()));
-      y1 = std::max(y1, double(p.y()));
-    }
-    w_ = static_cast<int>((x1 - x0_) / cell_) + 1;
-    h_ = static_cast<int>((y1 - y0_) / cell_) + 1;
-    std::vector<std::vector<float>> z(static_cast<std::size_t>(w_) * h_);
-    for (const auto& p : pts) z[index(p.x(), p.y())].push_back(p.z());
-    height_.assign(z.size(), std::nanf(""));
-    for (std::size_t i = 0; i < z.size(); ++i) {
-      if (z[i].empty()) continue;
-      // The ground points: those within kGroundBand of the cell's 2nd
-      // percentile (noise below it, stems and shrubs above); their median is
-      // the ground at the cell's middle even on a slope, where a low
-      // percentile would be its downhill edge.
-      std::vector<float>& v = z[i];
-      std::sort(v.begin(), v.end());
-      const float low = v[v.size() / 50];
-      const auto end = std::upper_bound(v.begin(), v.end(), low + kGroundBand);
-      const auto first = std::lower_bound(v.begin(), v.end(), low);
-      height_[i] = *(first + (end - first) / 2);
-    }
-    // Fill holes (under a dense crown, outside the scan) from known neighbours.
-    for (bool changed = true; changed;) {
-      changed = false;
-      std::vector<float> next = height_;
-      for (int r = 0; r < h_; ++r)
-        for (int c = 0; c < w_; ++c) {
-          if (!std::isnan(at(c, r))) continue;
-          double sum = 0;
-          int n = 0;
-          for (int dr = -1; dr <= 1; ++dr)
-            for (int dc = -1; dc <= 1; ++dc)
-              if (inside(c + dc, r + dr) && !std::isnan(at(c + dc, r + dr))) sum += at(c + dc, r + dr), ++n;
-          if (n) {
-            next[static_cast<std::size_t>(r) * w_ + c] = static_cast<float>(sum / n);
-            changed = true;
-          }
-        }
-      height_.swap(next);
-    }
-  }
-
-  double groundAt(double x, double y) const {
-    const double fx = std::clamp((x - x0_) / cell_ - 0.5, 0.0, w_ - 1.0), fy = std::clamp((y - y0_) / cell_ - 0.5, 0.0, h_ - 1.0);
-    const int c = std::min(static_cast<int>(fx), w_ - 1), r = std::min(static_cast<int>(fy), h_ - 1);
-    const int c1 = std::min(c + 1, w_ - 1), r1 = std::min(r + 1, h_ - 1);
-    const double ax = fx - c, ay = fy - r;
-    return (1 - ay) * ((1 - ax) * at(c, r) + ax * at(c1, r)) + ay * ((1 - ax) * at(c, r1) + ax * at(c1, r1));
-  }
-
- private:
-  bool inside(int c, int r) const { return c >= 0 && r >= 0 && c < w_ && r < h_; }
-  float at(int c, int r) const { return height_[static_cast<std::size_t>(r) * w_ + c]; }
-  std::size_t index(double x, double y) const {
-    const int c = std::clamp(static_cast<int>((x - x0_) / cell_), 0, w_ - 1);
-    const int r = std::clamp(static_cast<int>((y - y0_) / cell_), 0, h_ - 1);
-    return static_cast<std::size_t>(r) * w_ + c;
-  }
-
-  double cell_, x0_, y0_;
-  int w_ = 1, h_ = 1;
-  std::vector<float> height_;
-};
 
 struct Circle {
   double x = 0, y = 0, r = 0;
@@ -160,7 +85,7 @@ StemMap mapStems(const PointCloud& scan, const StemMapOptions& o) {
   for (const auto& p : scan.points)
     if (p.allFinite()) pts.push_back(p);
   if (pts.size() < 100) throw Error(scan.source + ": stem map: fewer than 100 points");
-  const GroundGrid ground(pts, o.groundCell);
+  const GroundGrid ground(pts, o.groundCell);  // throws on no points
 
   StemMap map;
   std::vector<Eigen::Vector2d> slice;
@@ -207,7 +132,10 @@ StemMap mapStems(const PointCloud& scan, const StemMapOptions& o) {
       sq += d * d;
     }
     Stem s;
-    s.octants = static_cast<int>(std::count_if(std::begin(octant), std::end(octant), [](int n) { return n > 0; }));
+    // A side counts with a few points on it: one stray inlier across the
+    // boundary of a half-scanned stem is not bark seen from there.
+    const int enough = std::max(2, static_cast<int>(inliers.size() / 50));
+    s.octants = static_cast<int>(std::count_if(std::begin(octant), std::end(octant), [&](int n) { return n >= enough; }));
     if (s.octants < o.minArcOctants) {
       ++map.rejected;
       continue;

@@ -17,10 +17,11 @@
 
 namespace orchard {
 
-// The ground's height under (x, y): a low percentile of the heights of the
-// points within 1 m horizontally (widened up to 4 m where the scan is
-// sparse). Throws orchard::Error when no point is that near.
+// The ground's height under (x, y) (forestry::GroundGrid: the median of the
+// ground points of its 1 m cell). Throws orchard::Error more than
+// kGroundReach outside the scan.
 double groundHeightAt(const PointCloud& world, double x, double y);
+inline constexpr double kGroundReach = 4;  // m
 
 struct ReobservedFrame {
   PointCloud cloud;  // organized, sensor body frame

@@ -32,6 +32,7 @@ QWidget* TrunkWorkbench::makeViewBar() {
 }
 
 void TrunkWorkbench::checkViewpointOf(const LoadedFrame& f) {
+  if (f.cloud && f.cloud == cloudShown_) return;  // the same cloud again: the same verdict, the bar as it is
   cloudShown_ = f.cloud;
   const orchard::ViewpointCheck c = f.cloud ? orchard::checkViewpoint(*f.cloud) : orchard::ViewpointCheck{};
   viewBar_->setVisible(!c.singleView);
