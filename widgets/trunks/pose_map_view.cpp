@@ -10,6 +10,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/height_image.h"
 #include "common/view_legend.h"
 
 namespace orchard::gui {
@@ -54,23 +55,13 @@ void PoseMapView::setScan(std::shared_ptr<const orchard::PointCloud> scan, const
   const double ground = *low;
   cell_ = std::max(0.02, std::max(bounds_.width(), bounds_.height()) / kMaxImageSide);
   const int w = static_cast<int>(bounds_.width() / cell_) + 1, h = static_cast<int>(bounds_.height() / cell_) + 1;
-  std::vector<float> top(static_cast<std::size_t>(w) * h, -1e30f);
+  std::vector<float> top(static_cast<std::size_t>(w) * h, std::nanf(""));
   for (const auto& p : scan->points) {
     if (!p.allFinite()) continue;
     const int c = static_cast<int>((p.x() - x0) / cell_), r = static_cast<int>((y1 - p.y()) / cell_);
-    float& t = top[static_cast<std::size_t>(std::clamp(r, 0, h - 1)) * w + std::clamp(c, 0, w - 1)];
-    t = std::max(t, p.z());
+    keepHighest(top[static_cast<std::size_t>(std::clamp(r, 0, h - 1)) * w + std::clamp(c, 0, w - 1)], p.z());
   }
-  QImage img(w, h, QImage::Format_RGB32);
-  img.fill(QColor(20, 20, 20));
-  for (int r = 0; r < h; ++r)
-    for (int c = 0; c < w; ++c) {
-      const float z = top[static_cast<std::size_t>(r) * w + c];
-      if (z < -1e29f) continue;
-      const double t = std::clamp((z - ground) / 10.0, 0.0, 1.0);
-      img.setPixelColor(c, r, QColor::fromHsvF(0.66 * (1 - t), 0.8, 0.4 + 0.6 * t));
-    }
-  auto* item = scene_->addPixmap(QPixmap::fromImage(img));
+  auto* item = scene_->addPixmap(QPixmap::fromImage(heightImage(top, w, h, ground, 10.0)));
   item->setTransform(QTransform::fromScale(cell_, cell_));
   item->setPos(sceneAt(x0, y1));
   if (treeMap)

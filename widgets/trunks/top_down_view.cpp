@@ -1,4 +1,5 @@
 #include "trunks/top_down_view.h"
+#include "common/height_image.h"
 #include "common/view_pen.h"
 #include "common/view_legend.h"
 
@@ -88,26 +89,17 @@ void TopDownView::addPoints() {
   const int w = static_cast<int>(2 * kExtent / kCell), h = static_cast<int>(kExtent / kCell) + 20;
   // Highest point per cell (above the ground): trunks and canopy stand out
   // against the ground, which is what an annotator looks for.
-  std::vector<float> top(static_cast<std::size_t>(w) * h, -1e9f);
+  std::vector<float> top(static_cast<std::size_t>(w) * h, std::nanf(""));
   for (const auto& p : snapshot_->cloud->points) {
     if (!p.allFinite()) continue;
     const Eigen::Vector3f g = snapshot_->groundFromInput * p;
     const QPointF s = sceneAt(g.x(), g.y());
     const int c = static_cast<int>((s.x() + kExtent) / kCell), r = static_cast<int>((s.y() + kExtent) / kCell);
     if (c < 0 || c >= w || r < 0 || r >= h) continue;
-    float& t = top[static_cast<std::size_t>(r) * w + c];
-    t = std::max(t, std::min(g.z(), 3.0f));
+    keepHighest(top[static_cast<std::size_t>(r) * w + c], std::min(g.z(), 3.0f));
   }
-  QImage img(w, h, QImage::Format_RGB32);
-  img.fill(QColor(20, 20, 20));
-  for (int r = 0; r < h; ++r)
-    for (int c = 0; c < w; ++c) {
-      const float z = top[static_cast<std::size_t>(r) * w + c];
-      if (z < -1e8f) continue;
-      const double t = std::clamp((z + 0.2) / 2.5, 0.0, 1.0);
-      img.setPixelColor(c, r, QColor::fromHsvF(0.66 * (1 - t), 0.8, 0.45 + 0.55 * t));
-    }
-  auto* item = scene_->addPixmap(QPixmap::fromImage(img));
+  // From 0.2 m below the ground plane (its noise) to 2.3 m above it.
+  auto* item = scene_->addPixmap(QPixmap::fromImage(heightImage(top, w, h, -0.2, 2.5)));
   item->setTransform(QTransform::fromScale(kCell, kCell));
   item->setPos(-kExtent, -kExtent);
   item->setZValue(0);
