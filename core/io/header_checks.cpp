@@ -228,10 +228,18 @@ std::uint64_t checkPcdFile(const std::string& path) {
   // PCL needs these lines, and FIELDS, SIZE, TYPE, COUNT in this order.
   const std::vector<std::string> order = {"FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "POINTS", "DATA"};
   std::vector<int> seenAt(order.size(), -1);
+  std::size_t blankLine = 0;  // the first, 1-based; 0: none
   for (std::size_t ln = 0; ln < lines.size(); ++ln) {
     const std::string& line = lines[ln];
     auto t = tokens(line);
-    if (t.empty() || t[0][0] == '#') continue;
+    // PCL writes no blank header line, and its reader dereferenced null on
+    // one holding only spaces before the header (a fuzz find): refused after
+    // the lines' own errors, which say more.
+    if (t.empty()) {
+      if (blankLine == 0) blankLine = ln + 1;
+      continue;
+    }
+    if (t[0][0] == '#') continue;
     const std::string key = t[0] == "COLUMNS" ? "FIELDS" : t[0];
     t.erase(t.begin());
     const auto bad = [&] { return IoError(path, "invalid PCD header line: '" + line.substr(0, 60) + "'"); };
@@ -263,6 +271,7 @@ std::uint64_t checkPcdFile(const std::string& path) {
     else if (key != "VERSION" && key != "VIEWPOINT")
       throw IoError(path, "not a PCD file: unexpected header line '" + line.substr(0, 60) + "'");
   }
+  if (blankLine) throw IoError(path, "PCD header has a blank line (line " + std::to_string(blankLine) + ")");
   for (std::size_t k = 0; k < order.size(); ++k)
     if (seenAt[k] < 0 && order[k] != "COUNT")
       throw IoError(path, "not a PCD file, or an incomplete header: no " + order[k] + " line");

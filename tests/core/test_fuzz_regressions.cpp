@@ -161,3 +161,16 @@ TEST(FuzzRegressions, PcdHeaderRepeatingFieldsIsRefusedBeforePcl) {
     EXPECT_NE(std::string(e.what()).find("FIELDS"), std::string::npos) << e.what();
   }
 }
+
+// fuzz_cloud_pcd: a first line of one space before "# .PCD": PCL's reader
+// dereferenced null (SIGSEGV). A blank header line is refused first.
+TEST(FuzzRegressions, PcdHeaderWithABlankLineIsRefusedBeforePcl) {
+  const std::string path = asFile(regression("cloud_pcd", "blank-first-header-line-segv.pcd"), "blank.pcd");
+  try {
+    loadCloud(path);
+    FAIL() << "loaded";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("blank.pcd"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("blank line"), std::string::npos) << e.what();
+  }
+}
