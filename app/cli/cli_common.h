@@ -63,6 +63,7 @@ int runCommandLine(int argc, char** argv);
 
 void addRunCommands(CLI::App& app);  // run, ID run, params, pipelines
 void addDatasetCommands(CLI::App& app);
+void addBatchCommands(CLI::App& app);  // batch, merge
 void addToolCommands(CLI::App& app);
 void addSynthCommands(CLI::App& app);  // `synth NAME` for every pipeline's scenes
 

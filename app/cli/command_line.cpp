@@ -64,6 +64,7 @@ int runCommandLine(int argc, char** argv) {
   addToolCommands(app);
   addSynthCommands(app);
   addDatasetCommands(app);
+  addBatchCommands(app);
   decimalNumbersOnly(app);
   int rc = 0;
   try {

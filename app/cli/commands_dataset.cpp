@@ -63,24 +63,38 @@ void evalResults(const EvalOptions& o) {
                                    ? pipelineById(j["pipeline"].get<std::string>())
                                    : *pipelines().front();
   const auto& frames = j["frames"];
-  if (frames.size() != o.truths.size())
+  // Without --gt, each frame's own "truth" (a merged batch records the
+  // sidecar it was scored against); frames without one are not scored.
+  if (!o.truths.empty() && frames.size() != o.truths.size())
     throw Error(o.results + " has " + std::to_string(frames.size()) + " frames but --gt is given " +
                 std::to_string(o.truths.size()) + " times");
-  const double radius = o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius();
+  const double radius = o.matchRadius > 0 ? o.matchRadius
+                        : j.contains("match_radius") && j["match_radius"].is_number()
+                            ? j["match_radius"].get<double>()
+                            : p.defaultMatchRadius();
   BatchResult scored;
+  std::vector<std::string> files{o.results};
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    BatchFrame f{frames[i].value("file", "frame " + std::to_string(i + 1)), {},
-                 p.scoreResults(frames[i], loadFrameTruth(o.truths[i]), radius), ""};
+    const std::string name = frames[i].value("file", "frame " + std::to_string(i + 1));
+    if (frames[i].contains("error")) {
+      scored.frames.push_back({name, {}, std::nullopt, frames[i]["error"].get<std::string>()});
+      continue;
+    }
+    const std::string truth = !o.truths.empty() ? o.truths[i] : frames[i].value("truth", "");
+    if (truth.empty()) continue;
+    files.push_back(truth);
+    BatchFrame f{name, {}, p.scoreResults(frames[i], loadFrameTruth(truth), radius), ""};
     if (!scored.total) scored.total.emplace();
     p.accumulate(*scored.total, *f.evaluation);
     scored.frames.push_back(std::move(f));
   }
-  std::vector<std::string> files{o.results};
-  files.insert(files.end(), o.truths.begin(), o.truths.end());
+  if (!scored.total)
+    throw Error(o.results + ": no frame has ground truth (give --gt, one per frame, or merge a batch run with sidecars)");
   nlohmann::json provenance = exportProvenance(files, o.params.build(p.defaultParams(), p.id()), p.id());
   if (j.contains("params")) provenance["params"] = j["params"];  // the run's, not ours
   if (j.contains("seed")) provenance["seed"] = j["seed"];
   report(batchMetricsExport(p, scored, p.evaluationTitle(), provenance), o, 0);
+  reportFailedFrames(scored, frames.size());
 }
 
 struct SweepOptions {
@@ -120,7 +134,8 @@ void addDatasetCommands(CLI::App& app) {
   eval->add_option("dataset", eo->dataset,
                    "Dataset file, folder (frames with .truth.json sidecars), or frames with --gt");
   eval->add_option("--gt", eo->truths, "Ground-truth JSON, one per frame, in order");
-  eval->add_option("--results", eo->results, "Instead of running: score this results JSON of `run --out`");
+  eval->add_option("--results", eo->results,
+                  "Instead of running: score this results JSON of `run --out` or `merge` (truth: --gt, else each frame's own)");
   eval->add_option("--metrics", eo->metrics, "Write the metrics (.md, .html, .csv or .json, with provenance); repeatable");
   eval->add_option("--match-radius", eo->matchRadius, "Matching radius, m (default: the pipeline's)")
       ->check(CLI::Range(0.001, 10.0));
