@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "batch/stored_batch.h"
+#include "batch/sweep_merge.h"
+#include "framework/atomic_file.h"
 #include "cli_common.h"
 #include "framework/errors.h"
 #include "progress_meter.h"
@@ -50,9 +52,16 @@ void runBatchCommand(const BatchOptions& o) {
 struct MergeOptions {
   std::vector<std::string> dirs;
   std::string out;
+  bool sweep = false;
 };
 
 void runMerge(const MergeOptions& o) {
+  if (o.sweep) {
+    std::vector<std::pair<std::string, std::string>> parts;
+    for (const std::string& f : o.dirs) parts.emplace_back(f, readFile(f));
+    writeOutput(o.out, mergeSweepCsv(parts));
+    return;
+  }
   const nlohmann::json merged = mergeBatches(o.dirs);
   writeOutput(o.out, merged.dump(1) + "\n");
   if (o.out != "-")
@@ -85,8 +94,10 @@ void addBatchCommands(CLI::App& app) {
 
   auto mo = std::make_shared<MergeOptions>();
   auto* merge = app.add_subcommand(
-      "merge", "Gather the batch folders of one batch (its shards) into one results JSON for `eval --results`");
-  merge->add_option("dirs", mo->dirs, "Batch folders (`batch --out`)")->required();
+      "merge", "Gather the batch folders of one batch (its shards) into one results JSON for `eval --results`, "
+               "or (--sweep) the parts of a sharded sweep into one CSV");
+  merge->add_option("inputs", mo->dirs, "Batch folders (`batch --out`), or with --sweep the CSV parts")->required();
+  merge->add_flag("--sweep", mo->sweep, "Gather the CSV parts of a sharded sweep (`sweep --shard I/N`) instead");
   merge->add_option("--out", mo->out, "Results JSON to write; - for stdout")->required();
   merge->callback([mo] { runMerge(*mo); });
 }

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "annotation/frame_truth.h"
+#include "batch/shard.h"
 #include "cli_common.h"
 #include "eval/metrics_export.h"
 #include "framework/atomic_file.h"
@@ -100,7 +101,7 @@ void evalResults(const EvalOptions& o) {
 struct SweepOptions {
   std::string pipeline;
   std::vector<std::string> dataset, truths;
-  std::string key, range, out = "-";
+  std::string key, range, out = "-", shard;
   double matchRadius = 0;  // 0: the pipeline's default
   ParamOptions params;
 };
@@ -110,12 +111,21 @@ void runSweep(const SweepOptions& o) {
   const ParamSet params = o.params.build(p.defaultParams(), p.id());
   std::vector<std::string> files;
   const auto frames = p.load(frameFiles(datasetFromArgs(o.dataset, o.truths, p.id())), &files);
-  const auto points = sweepParameter(p, *frames, params, o.key, SweepRange::parse(o.range),
+  SweepRange range = SweepRange::parse(o.range);
+  std::string shardLine;
+  if (!o.shard.empty()) {  // one value in N per task; `merge --sweep` gathers the parts
+    const Shard shard = parseShard(o.shard);
+    range.first = shard.index, range.every = shard.count;
+    shardLine = "# shard: " + shard.text() + "\n";
+  }
+  const auto points = sweepParameter(p, *frames, params, o.key, range,
                                      o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius());
-  writeOutput(o.out, csvProvenanceHeader(exportProvenance(files, params, p.id())) + p.sweepCsv(o.key, points));
+  writeOutput(o.out,
+              csvProvenanceHeader(exportProvenance(files, params, p.id())) + shardLine + p.sweepCsv(o.key, points));
   const int best = p.bestSweepPoint(points);
   if (best >= 0 && o.out != "-")
-    std::cout << "best " << o.key << " = " << points[best].value << " (" << p.bestSweepText(points[best]) << ")\n";
+    std::cout << "best " << o.key << " = " << points[best].value << " (" << p.bestSweepText(points[best]) << ")"
+              << (shardLine.empty() ? "" : " of this shard's values") << "\n";
 }
 
 void addPipelineOption(CLI::App* cmd, std::string& target) {
@@ -158,6 +168,9 @@ void addDatasetCommands(CLI::App& app) {
   sweep->add_option("--param", so->key, "Parameter key (see `params ID`)")->required();
   sweep->add_option("--range", so->range, "A:B:STEP")->required();
   sweep->add_option("--out", so->out, "CSV to write; - for stdout");
+  sweep->add_option("--shard", so->shard,
+                    "Only every N-th value of the range from the I-th (I = 0..N-1): one task of a sharded sweep; "
+                    "`merge --sweep` gathers the parts");
   sweep->add_option("--match-radius", so->matchRadius, "Matching radius, m (default: the pipeline's)")
       ->check(CLI::Range(0.001, 10.0));
   addPipelineOption(sweep, so->pipeline);

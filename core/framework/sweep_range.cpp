@@ -22,7 +22,7 @@ SweepRange SweepRange::parse(const std::string& text) {
 std::vector<double> SweepRange::values() const {
   std::vector<double> v;
   const long n = static_cast<long>(std::floor((to - from) / step + 1e-9));
-  for (long i = 0; i <= n; ++i) v.push_back(from + static_cast<double>(i) * step);
+  for (long i = static_cast<long>(first); i <= n; i += static_cast<long>(every)) v.push_back(from + static_cast<double>(i) * step);
   return v;
 }
 

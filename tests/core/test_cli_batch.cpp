@@ -138,6 +138,54 @@ TEST(CliBatch, AFolderIsNeverOverwrittenNorMixedWithOtherParameters) {
   EXPECT_FALSE(fs::exists(tmp("x")));
 }
 
+std::string withoutDate(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind("# date: ", 0) != 0) out += line + "\n";
+  return out;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// A sweep as three tasks of one value in three: gathered, the very CSV of
+// one unsharded sweep (but its date); parts of other sweeps are refused.
+TEST(CliBatch, AShardedSweepMergesToTheUnshardedCsv) {
+  const std::string dir = orchard::testing::batchFrames(ORCHARD_CLI), three = frames(dir, 3);
+  const std::string sweep = " --param t_o --range 50:400:50 --seed 3";
+  CliRun r = cli("sweep" + three + sweep + " --out " + tmp("sweep.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::string parts;
+  for (int i = 0; i < 3; ++i) {
+    const std::string part = tmp("sweep_" + std::to_string(i) + ".csv");
+    r = cli("sweep" + three + sweep + " --shard " + std::to_string(i) + "/3 --out " + part);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(readText(part).find("# shard: " + std::to_string(i) + "/3\n"), std::string::npos);
+    parts = " " + part + parts;  // in reverse: the merge orders the rows by value
+  }
+  r = cli("merge --sweep" + parts + " --out " + tmp("sweep_merged.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string whole = readText(tmp("sweep.csv"));
+  ASSERT_NE(whole.find("\n400,"), std::string::npos) << whole;
+  EXPECT_EQ(withoutDate(readText(tmp("sweep_merged.csv"))), withoutDate(whole));
+  // A missing shard, and a part of a sweep with another seed.
+  r = cli("merge --sweep " + tmp("sweep_0.csv") + " " + tmp("sweep_2.csv") + " --out " + tmp("sweep_bad.csv"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("shard 1/3 of this sweep is not among the parts given"), std::string::npos) << r.output;
+  ASSERT_EQ(cli("sweep" + three + " --param t_o --range 50:400:50 --seed 4 --shard 1/3 --out " + tmp("sweep_x.csv"))
+                .status,
+            0);
+  r = cli("merge --sweep " + tmp("sweep_0.csv") + " " + tmp("sweep_x.csv") + " " + tmp("sweep_2.csv") + " --out " +
+          tmp("sweep_bad.csv"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(tmp("sweep_x.csv") + ": is another sweep than " + tmp("sweep_0.csv")), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(tmp("sweep_bad.csv")));
+}
+
 TEST(CliBatch, ProgressIsABarOnATerminalAndPlainLinesInALog) {
   const std::string dir = orchard::testing::batchFrames(ORCHARD_CLI);
   const std::string eight = frames(dir, 8);
