@@ -58,3 +58,33 @@ if(ORCHARD_BUILD_GUI)
     VTK::FiltersSources VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType
     VTK::InteractionStyle)
 endif()
+
+# Robot recordings (core/io/bag). ROS 2 bags need only sqlite3. ROS 1 bags are
+# read through Debian's rosbag_storage and sensor_msgs (librosbag-storage-dev,
+# libsensor-msgs-dev); without them a .bag is refused with that advice. Their
+# headers pull in ROS 2's pluginlib, class_loader, rcpputils, rcutils and
+# ament_index, whose Debian packages install under include/<package>, so only
+# the one source file that reads ROS 1 bags sees those folders.
+find_package(SQLite3 REQUIRED)
+find_path(ORCHARD_ROSBAG_INCLUDE rosbag/bag.h)
+find_path(ORCHARD_SENSOR_MSGS_INCLUDE sensor_msgs/PointCloud2.h)
+find_library(ORCHARD_ROSBAG_LIB rosbag_storage)
+set(_orchard_ros1_libs)
+foreach(_lib roscpp_serialization rostime cpp_common roslz4 console_bridge bz2)
+  find_library(ORCHARD_ROS1_${_lib} ${_lib})
+  list(APPEND _orchard_ros1_libs ${ORCHARD_ROS1_${_lib}})
+endforeach()
+set(ORCHARD_ROS1_INCLUDES)
+foreach(_pkg pluginlib class_loader rcpputils rcutils ament_index_cpp)
+  if(EXISTS "/usr/include/${_pkg}")
+    list(APPEND ORCHARD_ROS1_INCLUDES "/usr/include/${_pkg}")
+  endif()
+endforeach()
+if(ORCHARD_ROSBAG_INCLUDE AND ORCHARD_SENSOR_MSGS_INCLUDE AND ORCHARD_ROSBAG_LIB AND EXISTS "/usr/include/pluginlib")
+  set(ORCHARD_HAVE_ROS1 ON)
+  set(ORCHARD_ROS1_LIBS ${ORCHARD_ROSBAG_LIB} ${_orchard_ros1_libs})
+  message(STATUS "ROS 1 bags: through rosbag_storage")
+else()
+  set(ORCHARD_HAVE_ROS1 OFF)
+  message(STATUS "ROS 1 bags: not read (install librosbag-storage-dev libsensor-msgs-dev)")
+endif()

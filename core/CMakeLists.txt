@@ -19,6 +19,12 @@ target_compile_definitions(orchard_core PRIVATE ${PCL_DEFINITIONS})
 # Only provenance.cpp sees the commit, so a new commit recompiles one file.
 set_source_files_properties(framework/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "ORCHARD_VERSION=\"${PROJECT_VERSION}\";ORCHARD_GIT_COMMIT=\"${ORCHARD_GIT_COMMIT}\"")
+target_link_libraries(orchard_core PRIVATE SQLite::SQLite3)
+if(ORCHARD_HAVE_ROS1)
+  target_link_libraries(orchard_core PRIVATE ${ORCHARD_ROS1_LIBS})
+  set_property(SOURCE io/bag/ros1_bag.cpp APPEND PROPERTY INCLUDE_DIRECTORIES ${ORCHARD_ROS1_INCLUDES})
+  set_property(SOURCE io/bag/ros1_bag.cpp APPEND PROPERTY COMPILE_DEFINITIONS ORCHARD_HAVE_ROS1)
+endif()
 set_target_properties(orchard_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # sqrt without errno lets the compiler vectorise the per-point loops.
 target_compile_options(orchard_core PRIVATE -fno-math-errno -fopenmp-simd)

@@ -8,6 +8,7 @@
 #include "annotation/frame_truth.h"
 #include "framework/builtin_presets.h"
 #include "framework/errors.h"
+#include "io/bag/bag_frames.h"
 #include "registry/pipelines.h"
 
 namespace orchard::cli {
@@ -42,6 +43,51 @@ ParamSet ParamOptions::build(const ParamSet& defaults, const std::string& pipeli
   return p;
 }
 
+void BagOptions::add(CLI::App& cmd) {
+  cmd.add_option("--topic", topic, "A bag's topic whose messages are the frames (PointCloud2, Image, CompressedImage)");
+  cmd.add_option("--depth-topic", depthTopic, "A bag's depth image topic, paired with --topic by stamp (RGB-D)");
+  cmd.add_option("--right-topic", rightTopic, "A bag's right image topic, paired with --topic by stamp (stereo)");
+  cmd.add_option("--every", every, "Every N-th message of a bag's topic")->check(CLI::Range(1, 1000000000));
+  cmd.add_option("--from", from, "Start at this many seconds after the topic's first message")->check(CLI::Range(0.0, 1e9));
+  cmd.add_option("--to", to, "End at this many seconds after the topic's first message")->check(CLI::Range(0.0, 1e9));
+  cmd.add_option("--pair-tolerance", tolerance, "Pairing: stamps at most this far apart, s (default 0.02)")
+      ->check(CLI::Range(0.0, 10.0));
+}
+
+std::vector<std::string> BagOptions::expand(const std::vector<std::string>& args) const {
+  std::vector<std::string> out;
+  bool anyBag = false;
+  for (const std::string& a : args) {
+    if (!bag::isBagPath(a)) {
+      out.push_back(a);
+      continue;
+    }
+    anyBag = true;
+    if (!depthTopic.empty() && !rightTopic.empty()) throw Error("give --depth-topic or --right-topic, not both");
+    if (topic.empty()) {
+      std::string list;
+      for (const bag::TopicInfo& t : bag::openBag(a)->topics())
+        list += (list.empty() ? "" : ", ") + t.name + " (" + t.type + ", " + std::to_string(t.count) + ")";
+      throw Error(a + ": a recording; give --topic (its topics: " + (list.empty() ? "none" : list) + ")");
+    }
+    if (from >= 0 && to >= 0 && to < from) throw Error("--to " + std::to_string(to) + " is before --from");
+    bag::BagSelection s{topic, depthTopic.empty() ? rightTopic : depthTopic, every, from, to, tolerance};
+    const bag::BagFrames frames = bag::selectBagFrames(a, s);
+    if (frames.frames.empty()) throw Error(a + ": no message of " + topic + " is a frame (check --from, --to, the pair topic)");
+    if (!s.pairTopic.empty() && frames.unmatched > 0)
+      std::cerr << "orchardlab-cli: " << a << ": " << frames.unmatched << " messages of " << topic << " and "
+                << s.pairTopic << " had no partner within " << tolerance << " s and were dropped\n";
+    if (!frames.damage.empty()) {
+      std::cerr << "orchardlab-cli: error: " << frames.damage << "\n";
+      setExitCode(kExitSomeFramesFailed);
+    }
+    out.insert(out.end(), frames.frames.begin(), frames.frames.end());
+  }
+  if (!anyBag && (!topic.empty() || !depthTopic.empty() || !rightTopic.empty()))
+    throw Error("--topic, --depth-topic and --right-topic select a bag's messages, and no bag is given");
+  return out;
+}
+
 namespace {
 int gExitCode = 0;
 }
@@ -73,6 +119,12 @@ void writeOutput(const std::string& path, const std::string& text) {
 // folder's files or the frames given.
 const PipelineInterface& pipelineForInputs(const std::vector<std::string>& args, const std::string& flag) {
   if (!flag.empty()) return pipelineById(flag);
+  // A bag's frames go where files of their kind go: a cloud's, an image's.
+  if (!args.empty())
+    if (const auto ref = bag::parseBagFrameRef(args.front())) {
+      const bool cloud = bag::kindOfType(bag::openBag(ref->bag)->typeOf(ref->first.topic)) == bag::MsgKind::PointCloud2;
+      return pipelineForFrames({cloud ? "frame.pcd" : "frame.png"});
+    }
   namespace fs = std::filesystem;
   std::error_code ec;
   if (args.size() == 1) {
@@ -93,7 +145,7 @@ Dataset datasetFromArgs(const std::vector<std::string>& args, const std::vector<
                         const std::string& pipeline) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (args.size() == 1 && (fs::is_directory(args[0], ec) || extensionOf(args[0]) == "json")) {
+  if (args.size() == 1 && !bag::isBagPath(args[0]) && (fs::is_directory(args[0], ec) || extensionOf(args[0]) == "json")) {
     if (!truths.empty()) throw Error("--gt cannot be combined with a dataset (" + args[0] + "): its file lists the ground truth");
     return openDataset(args[0], pipeline);
   }

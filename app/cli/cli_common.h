@@ -22,6 +22,21 @@ struct ParamOptions {
   ParamSet build(const ParamSet& defaults, const std::string& pipeline, bool lenient = false) const;
 };
 
+// Frames from robot recordings: a bag among the inputs stands for the
+// messages --topic selects (io/bag/bag_frames.h), paired with --depth-topic
+// or --right-topic by stamp.
+struct BagOptions {
+  std::string topic, depthTopic, rightTopic;
+  std::size_t every = 1;
+  double from = -1, to = -1;  // s from the topic's first message; < 0: open
+  double tolerance = 0.02;    // s
+  void add(CLI::App& cmd);
+  // `args` with every bag replaced by its frames; on stderr, how many
+  // messages were left unpaired and, for a damaged bag, its one error (the
+  // exit code then says some frames failed). Errors name the bag and option.
+  std::vector<std::string> expand(const std::vector<std::string>& args) const;
+};
+
 // Exit codes: 0 success, 2 an error (one line on stderr names the file or
 // key), 3 an internal error, 4 a multi-frame run or eval in which some frames
 // failed (each named on stderr and in the results; the others are scored).
@@ -64,6 +79,7 @@ int runCommandLine(int argc, char** argv);
 void addRunCommands(CLI::App& app);  // run, ID run, params, pipelines
 void addDatasetCommands(CLI::App& app);
 void addBatchCommands(CLI::App& app);  // batch, merge
+void addBagCommands(CLI::App& app);    // bag info
 void addToolCommands(CLI::App& app);
 void addSynthCommands(CLI::App& app);  // `synth NAME` for every pipeline's scenes
 

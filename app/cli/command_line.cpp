@@ -65,6 +65,7 @@ int runCommandLine(int argc, char** argv) {
   addSynthCommands(app);
   addDatasetCommands(app);
   addBatchCommands(app);
+  addBagCommands(app);
   decimalNumbersOnly(app);
   int rc = 0;
   try {

@@ -23,14 +23,16 @@ struct BatchOptions {
   bool resume = false, failFast = false;
   double matchRadius = 0;  // 0: the pipeline's default
   ParamOptions params;
+  BagOptions bag;
 };
 
 void runBatchCommand(const BatchOptions& o) {
-  const PipelineInterface& p = pipelineForInputs(o.dataset, o.pipeline);
+  const std::vector<std::string> inputs = o.bag.expand(o.dataset);
+  const PipelineInterface& p = pipelineForInputs(inputs, o.pipeline);
   const ParamSet params = o.params.build(p.defaultParams(), p.id());
   const Shard shard = parseShard(o.shard);
   const ProgressStyle style = progressStyle(o.progress);
-  const Dataset dataset = datasetFromArgs(o.dataset, o.truths, p.id());
+  const Dataset dataset = datasetFromArgs(inputs, o.truths, p.id());
   const BatchStore store = BatchStore::create(
       o.out, batchManifest(p, dataset.frames, params, o.matchRadius > 0 ? o.matchRadius : p.defaultMatchRadius()));
   ProgressMeter meter(std::cerr, style, "batch " + shard.text());
@@ -90,6 +92,7 @@ void addBatchCommands(CLI::App& app) {
   batch->add_option("--progress", bo->progress, "auto (a bar on a terminal, lines in a log), bar, lines or none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
   bo->params.add(*batch);
+  bo->bag.add(*batch);
   batch->callback([bo] { runBatchCommand(*bo); });
 
   auto mo = std::make_shared<MergeOptions>();

@@ -27,6 +27,7 @@ struct EvalOptions {
   bool perFrame = false;
   bool failFast = false;
   ParamOptions params;
+  BagOptions bag;
 };
 
 void report(const MetricsExport& m, const EvalOptions& o, std::size_t frames) {
@@ -40,8 +41,9 @@ void report(const MetricsExport& m, const EvalOptions& o, std::size_t frames) {
 
 // Runs the pipeline on every frame and scores the annotated ones.
 void evalDataset(const EvalOptions& o) {
-  const PipelineInterface& p = pipelineForInputs(o.dataset, o.pipeline);
-  const Dataset dataset = datasetFromArgs(o.dataset, o.truths, p.id());
+  const std::vector<std::string> inputs = o.bag.expand(o.dataset);
+  const PipelineInterface& p = pipelineForInputs(inputs, o.pipeline);
+  const Dataset dataset = datasetFromArgs(inputs, o.truths, p.id());
   const ParamSet params = o.params.build(p.defaultParams(), p.id());
   std::vector<std::string> files, unreadable;
   const auto frames = p.load(frameFiles(dataset), &files, o.failFast ? nullptr : &unreadable);
@@ -104,13 +106,15 @@ struct SweepOptions {
   std::string key, range, out = "-", shard;
   double matchRadius = 0;  // 0: the pipeline's default
   ParamOptions params;
+  BagOptions bag;
 };
 
 void runSweep(const SweepOptions& o) {
-  const PipelineInterface& p = pipelineForInputs(o.dataset, o.pipeline);
+  const std::vector<std::string> inputs = o.bag.expand(o.dataset);
+  const PipelineInterface& p = pipelineForInputs(inputs, o.pipeline);
   const ParamSet params = o.params.build(p.defaultParams(), p.id());
   std::vector<std::string> files;
-  const auto frames = p.load(frameFiles(datasetFromArgs(o.dataset, o.truths, p.id())), &files);
+  const auto frames = p.load(frameFiles(datasetFromArgs(inputs, o.truths, p.id())), &files);
   SweepRange range = SweepRange::parse(o.range);
   std::string shardLine;
   if (!o.shard.empty()) {  // one value in N per task; `merge --sweep` gathers the parts
@@ -154,6 +158,7 @@ void addDatasetCommands(CLI::App& app) {
   eval->add_flag("--fail-fast", eo->failFast,
                  "Stop at the first frame that fails (default: report it, score the others, exit 4)");
   eo->params.add(*eval);
+  eo->bag.add(*eval);
   eval->callback([eo] {
     if (!eo->results.empty() && !eo->dataset.empty()) throw Error("give a DATASET or --results, not both");
     if (eo->results.empty() && eo->dataset.empty()) throw Error("give a DATASET (or --results with --gt)");
@@ -175,6 +180,7 @@ void addDatasetCommands(CLI::App& app) {
       ->check(CLI::Range(0.001, 10.0));
   addPipelineOption(sweep, so->pipeline);
   so->params.add(*sweep);
+  so->bag.add(*sweep);
   sweep->callback([so] { runSweep(*so); });
 }
 

@@ -24,6 +24,7 @@ struct RunOptions {
   bool noTruth = false;
   bool failFast = false;
   ParamOptions params;
+  BagOptions bag;
 };
 
 // One value for every frame, or one per frame in order.
@@ -49,7 +50,8 @@ void requireOffered(const std::vector<std::string>& offered, const std::string& 
 }
 
 void runPipeline(const RunOptions& o) {
-  const PipelineInterface& p = pipelineForInputs(o.frames, o.pipeline);
+  const std::vector<std::string> inputs = o.bag.expand(o.frames);
+  const PipelineInterface& p = pipelineForInputs(inputs, o.pipeline);
   ParamOptions withOptions = o.params;
   const std::vector<std::string> offered = p.optionParams();
   for (const auto& [key, value] : o.paramValues)
@@ -57,7 +59,7 @@ void runPipeline(const RunOptions& o) {
   for (const auto& [key, on] : o.paramFlags)
     if (on) requireOffered(offered, key, p), withOptions.assignments.push_back(key + "=true");
   const ParamSet params = withOptions.build(p.defaultParams(), p.id());
-  std::vector<FrameFiles> files = frameFiles(datasetFromArgs(o.frames, o.truths, p.id()), !o.noTruth);
+  std::vector<FrameFiles> files = frameFiles(datasetFromArgs(inputs, o.truths, p.id()), !o.noTruth);
   for (const auto& [key, values] : o.companions) {
     if (values.empty()) continue;
     const auto list = p.companions();
@@ -165,6 +167,7 @@ void addRunOptions(CLI::App* run, const std::shared_ptr<RunOptions>& o, const Pi
   run->add_option("--match-radius", o->matchRadius, "Detection-to-truth matching radius, m (default: the pipeline's)")
       ->check(CLI::Range(0.001, 10.0));
   o->params.add(*run);
+  o->bag.add(*run);
   run->callback([o] { runPipeline(*o); });
 }
 

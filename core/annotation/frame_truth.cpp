@@ -1,4 +1,5 @@
 #include "annotation/frame_truth.h"
+#include "io/bag/bag_frames.h"
 
 #include <cmath>
 #include <filesystem>
@@ -159,6 +160,11 @@ FrameTruth loadFrameTruth(const std::string& path) { return frameTruthFromJson(r
 
 void saveFrameTruth(const FrameTruth& truth, const std::string& path) {
   const std::string json = frameTruthToJson(truth, path);  // refuses bad values before any file is written
+  // A bag frame's sidecar lives in a folder of the bag's (made on first save).
+  std::error_code ec;
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::exists(parent, ec) && parent.parent_path().extension() == ".truth")
+    std::filesystem::create_directories(parent, ec);
   for (const PipelineInterface* p : pipelines()) p->saveTruthFiles(truth, path);
   writeFileAtomically(path, json);
 }
@@ -200,6 +206,7 @@ std::string frameTruthCsv(const FrameTruth& truth) {
 }
 
 std::string sidecarPathFor(const std::string& framePath) {
+  if (const auto ref = bag::parseBagFrameRef(framePath)) return bag::bagFrameSidecar(*ref);
   const std::filesystem::path p(framePath);
   return (p.parent_path() / (p.stem().string() + ".truth.json")).string();
 }

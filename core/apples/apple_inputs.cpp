@@ -5,6 +5,7 @@
 #include "annotation/frame_truth.h"
 #include "apples/grap_truth.h"
 #include "framework/errors.h"
+#include "io/bag/bag_frames.h"
 #include "io/cloud_io.h"
 #include "rgbd/rgbd_io.h"
 
@@ -15,7 +16,7 @@ AppleBatchInput loadAppleInput(const AppleInputFiles& in, std::vector<std::strin
   auto note = [&](const std::string& f) {
     if (files && !f.empty()) files->push_back(f);
   };
-  if (!fs::is_regular_file(in.frame)) throw IoError(in.frame, "frame not found");
+  if (!bag::isBagFrameRef(in.frame) && !fs::is_regular_file(in.frame)) throw IoError(in.frame, "frame not found");
   AppleBatchInput out;
   out.name = in.frame;
   const RgbdPaths found = findRgbdCompanions(in.frame);

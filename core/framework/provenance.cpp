@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/errors.h"
+#include "io/bag/bag_frames.h"
 #include "framework/input_limits.h"
 
 namespace orchard {
@@ -43,7 +44,12 @@ std::string fileHash(const std::string& path) {
 
 nlohmann::json provenanceJson(const std::vector<std::string>& inputs) {
   nlohmann::json files = nlohmann::json::array();
-  for (const auto& f : inputs) files.push_back({{"file", f}, {"fnv1a64", fileHash(f)}});
+  for (const auto& f : inputs) {
+    // A recording's message is named by its bag, topic and stamp; hashing the
+    // whole bag for each of its frames would read it once per frame.
+    if (bag::isBagFrameRef(f)) files.push_back({{"file", f}});
+    else files.push_back({{"file", f}, {"fnv1a64", fileHash(f)}});
+  }
   return {{"orchardlab_version", orchardVersion()},
           {"git_commit", orchardGitCommit()},
           {"date", utcTimestamp()},

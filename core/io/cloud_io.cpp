@@ -2,6 +2,7 @@
 // decoders live in pcl_formats.cpp (PCD, PLY), text_cloud.cpp and
 // las_reader.cpp; the PCD/PLY header checks in header_checks.cpp.
 #include "io/cloud_io.h"
+#include "io/bag/bag_frames.h"
 
 
 #include <algorithm>
@@ -63,6 +64,7 @@ void checkWritable(const PointCloud& cloud, const std::string& path) {
 }
 
 PointCloud loadCloud(const std::string& path) {
+  if (bag::isBagFrameRef(path)) return bag::readBagCloud(path);  // a PointCloud2 of a recording
   const std::string ext = extensionOf(path);
   const auto& known = supportedCloudExtensions();
   if (std::find(known.begin(), known.end(), ext) == known.end())

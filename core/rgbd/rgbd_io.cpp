@@ -1,4 +1,5 @@
 #include "rgbd/rgbd_io.h"
+#include "io/bag/bag_frames.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/persistence.hpp>
@@ -144,6 +145,11 @@ void validateIntrinsics(const CameraIntrinsics& k, const std::string& path) {
 }
 
 CameraIntrinsics loadIntrinsics(const std::string& path) {
+  if (bag::isBagFrameRef(path)) {  // the CameraInfo recorded beside the image
+    CameraIntrinsics k = bag::readBagIntrinsics(path);
+    validateIntrinsics(k, path);
+    return k;
+  }
   if (!fs::exists(path)) throw IoError(path, "intrinsics file not found");
   requireRegularFile(path);
   const std::string ext = lowerExt(path);
@@ -170,6 +176,7 @@ bool isImagePath(const std::string& path) {
 }
 
 cv::Mat readDepthImage(const std::string& path) {
+  if (bag::isBagFrameRef(path)) return bag::readBagDepthImage(path);  // the pair's depth message
   if (!fs::exists(path)) throw IoError(path, "depth image not found");
   cv::Mat m;
   try {
@@ -185,6 +192,7 @@ cv::Mat readDepthImage(const std::string& path) {
 }
 
 cv::Mat readColorImage(const std::string& path) {
+  if (bag::isBagFrameRef(path)) return bag::readBagColorImage(path);
   if (!fs::exists(path)) throw IoError(path, "colour image not found");
   requireRegularFile(path);
   if (!isImagePath(path)) {
@@ -239,6 +247,8 @@ RgbdFrame readRgbdFrame(const std::string& colorPath, const std::string& depthPa
 }
 
 RgbdPaths findRgbdCompanions(const std::string& framePath) {
+  // A recording's RGB-D pair names both messages; the intrinsics are its CameraInfo.
+  if (const auto ref = bag::parseBagFrameRef(framePath)) return {framePath, ref->second ? framePath : "", framePath};
   const fs::path p(framePath);
   const fs::path dir = p.parent_path();
   const std::string stem = p.stem().string();

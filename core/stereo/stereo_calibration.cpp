@@ -1,6 +1,7 @@
 // Reading stereo calibrations (three formats), rectification and
 // disparity -> points (stereo_calibration.h).
 #include "stereo/stereo_calibration.h"
+#include "io/bag/bag_frames.h"
 
 #include <algorithm>
 #include <cmath>
@@ -134,6 +135,13 @@ StereoCalibration readOpenCv(const std::string& path) {
 }  // namespace
 
 StereoCalibration readStereoCalibration(const std::string& path, const std::string& kittiPair) {
+  if (bag::isBagFrameRef(path)) {  // the rectified rig of the left and right CameraInfos
+    const bag::StereoRig rig = bag::readBagStereoRig(path);
+    StereoCalibration c;
+    c.source = path;
+    c.focal = rig.focal, c.cx = rig.cx, c.cy = rig.cy, c.baseline = rig.baseline;
+    return c;
+  }
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError(path, "no such calibration file");
   requireRegularFile(path);

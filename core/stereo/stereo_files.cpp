@@ -1,5 +1,6 @@
 // The naming rules of stereo frames (stereo_files.h).
 #include "stereo/stereo_files.h"
+#include "io/bag/bag_frames.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -166,6 +167,13 @@ StereoFiles findStereoFiles(const std::string& first, const std::string& right, 
   StereoFiles f;
   f.left = first;
   std::error_code ec;
+  if (bag::isBagFrameRef(first)) {  // a recording's left and right messages, paired by stamp
+    f.right = right.empty() ? bag::pairedRef(first) : right;
+    if (f.right.empty()) throw IoError(first, "a single image of a bag; a stereo frame needs --right-topic");
+    // No --calib: the two CameraInfos recorded beside the images, when there are.
+    f.calibration = !calibration.empty() ? calibration : bag::hasCameraInfo(first) ? first : "";
+    return f;
+  }
   if (!fs::is_regular_file(first, ec)) throw IoError(first, "no such image");
   const std::optional<StereoLayout> layout = firstImageLayout(first);
   if (!layout && right.empty())

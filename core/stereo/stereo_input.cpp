@@ -1,4 +1,5 @@
 #include "stereo/stereo_input.h"
+#include "io/bag/bag_frames.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -29,6 +30,7 @@ cv::Mat readMask(const std::string& path) {
 }  // namespace
 
 cv::Mat readImageBgr(const std::string& path) {
+  if (bag::isBagFrameRef(path)) return bag::readBagColorImage(path);
   cv::Mat img;
   try {
     img = readImageFile(path, cv::IMREAD_COLOR);  // RGBA (two ISCC cut-outs) and grey become BGR
