@@ -119,12 +119,7 @@ void writeOutput(const std::string& path, const std::string& text) {
 // folder's files or the frames given.
 const PipelineInterface& pipelineForInputs(const std::vector<std::string>& args, const std::string& flag) {
   if (!flag.empty()) return pipelineById(flag);
-  // A bag's frames go where files of their kind go: a cloud's, an image's.
-  if (!args.empty())
-    if (const auto ref = bag::parseBagFrameRef(args.front())) {
-      const bool cloud = bag::kindOfType(bag::openBag(ref->bag)->typeOf(ref->first.topic)) == bag::MsgKind::PointCloud2;
-      return pipelineForFrames({cloud ? "frame.pcd" : "frame.png"});
-    }
+
   namespace fs = std::filesystem;
   std::error_code ec;
   if (args.size() == 1) {

@@ -7,7 +7,7 @@
 
 #include "cli_common.h"
 #include "framework/errors.h"
-#include "io/bag/bag_reader.h"
+#include "io/bag/bag_frames.h"
 
 namespace orchard::cli {
 namespace {
@@ -18,47 +18,32 @@ struct BagInfoOptions {
 };
 
 void bagInfo(const BagInfoOptions& o) {
-  const auto bag = bag::openBag(o.bag);
-  std::int64_t first = 0, last = 0;
-  bool any = false;
-  nlohmann::json topics = nlohmann::json::array();
-  for (const bag::TopicInfo& t : bag->topics()) {
-    std::int64_t tFirst = 0, tLast = 0;
-    bool tAny = false;
-    for (const bag::MessageRef& m : bag->messages(t.name)) {
-      if (!tAny || m.stampNs < tFirst) tFirst = m.stampNs;
-      if (!tAny || m.stampNs > tLast) tLast = m.stampNs;
-      tAny = true;
-    }
-    if (tAny) {
-      first = any ? std::min(first, tFirst) : tFirst;
-      last = any ? std::max(last, tLast) : tLast;
-      any = true;
-    }
-    nlohmann::json j = {{"topic", t.name}, {"type", t.type}, {"messages", t.count}};
-    if (tAny) j["first"] = bag::stampText(tFirst), j["last"] = bag::stampText(tLast);
-    topics.push_back(j);
-  }
-  const double seconds = any ? static_cast<double>(last - first) * 1e-9 : 0;
+  const bag::BagSummary s = bag::summarizeBag(o.bag);
+  const double seconds = s.empty ? 0 : static_cast<double>(s.lastNs - s.firstNs) * 1e-9;
   if (o.json) {
-    nlohmann::json j = {{"bag", o.bag}, {"format", bag->format()}, {"topics", topics}, {"duration_s", seconds}};
-    if (any) j["first"] = bag::stampText(first), j["last"] = bag::stampText(last);
-    if (!bag->damage().empty()) j["damage"] = bag->damage();
+    nlohmann::json topics = nlohmann::json::array();
+    for (const auto& t : s.topics) {
+      nlohmann::json j = {{"topic", t.info.name}, {"type", t.info.type}, {"messages", t.info.count}};
+      if (t.info.count > 0) j["first"] = bag::stampText(t.firstNs), j["last"] = bag::stampText(t.lastNs);
+      topics.push_back(j);
+    }
+    nlohmann::json j = {{"bag", o.bag}, {"format", s.format}, {"topics", topics}, {"duration_s", seconds}};
+    if (!s.empty) j["first"] = bag::stampText(s.firstNs), j["last"] = bag::stampText(s.lastNs);
+    if (!s.damage.empty()) j["damage"] = s.damage;
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << o.bag << ": " << bag->format() << "\n";
-    if (any)
-      std::cout << "stamps " << bag::stampText(first) << " to " << bag::stampText(last) << " (" << std::fixed
+    std::cout << o.bag << ": " << s.format << "\n";
+    if (!s.empty)
+      std::cout << "stamps " << bag::stampText(s.firstNs) << " to " << bag::stampText(s.lastNs) << " (" << std::fixed
                 << std::setprecision(3) << seconds << " s)\n";
     std::size_t width = 5;
-    for (const auto& t : topics) width = std::max(width, t["topic"].get<std::string>().size());
-    for (const auto& t : topics)
-      std::cout << "  " << std::left << std::setw(static_cast<int>(width)) << t["topic"].get<std::string>() << "  "
-                << std::setw(30) << t["type"].get<std::string>() << std::right << std::setw(8)
-                << t["messages"].get<std::size_t>() << " messages\n";
+    for (const auto& t : s.topics) width = std::max(width, t.info.name.size());
+    for (const auto& t : s.topics)
+      std::cout << "  " << std::left << std::setw(static_cast<int>(width)) << t.info.name << "  " << std::setw(30)
+                << t.info.type << std::right << std::setw(8) << t.info.count << " messages\n";
   }
-  if (!bag->damage().empty()) {
-    std::cerr << "orchardlab-cli: error: " << bag->damage() << "\n";
+  if (!s.damage.empty()) {
+    std::cerr << "orchardlab-cli: error: " << s.damage << "\n";
     setExitCode(kExitSomeFramesFailed);
   }
 }

@@ -32,7 +32,7 @@ void checkPipeline(const std::string& pipeline, const std::string& origin) {
 }  // namespace
 
 bool isFrameFile(const std::string& pipeline, const std::string& path) {
-  return pipelineById(pipeline).acceptsFrame(path);
+  return pipelineById(pipeline).accepts(path);
 }
 
 Dataset loadDataset(const std::string& file) {

@@ -190,6 +190,20 @@ class AppleInterface : public PipelineInterface {
     return appleEvaluationMarkdown(typed(e), title);
   }
   MetricList metrics(const Evaluation& e) const override { return appleMetrics(typed(e)); }
+  // A results file's apples (`run --out`, `merge`) against a sidecar, as the
+  // frame set scores a run (the same matching options, a pixel unknown: NaN).
+  Evaluation scoreResults(const nlohmann::json& frame, const FrameTruth& truth, double matchRadius) const override {
+    const auto number = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+    std::vector<DetectedApple> dets;
+    for (const auto& a : frame.at("apples"))
+      dets.push_back({{a.at("x").get<double>(), a.at("y").get<double>(), a.at("z").get<double>()},
+                      a.at("diameter").get<double>(), number(a.value("u", nlohmann::json())),
+                      number(a.value("v", nlohmann::json()))});
+    AppleEvalOptions o;
+    o.matchRadius = matchRadius;
+    o.exhaustiveTruth = truth.exhaustive;
+    return Evaluation(evaluateApples(dets, truth.apples, o));
+  }
 
   std::string sweepCsv(const std::string& key, const std::vector<SweepPoint>& points) const override {
     return appleSweepCsv(key, typedPoints(points));

@@ -7,6 +7,7 @@
 
 #include "annotation/frame_truth.h"
 #include "framework/errors.h"
+#include "io/bag/bag_frames.h"
 
 namespace orchard {
 
@@ -25,6 +26,9 @@ void FrameSet::writeOutput(std::size_t, const std::string& key, const std::strin
 }
 
 std::any PipelineInterface::openFrame(const std::string&) const { return {}; }
+
+bool PipelineInterface::accepts(const std::string& path) const { return acceptsFrame(bag::frameStandIn(path)); }
+bool PipelineInterface::claims(const std::string& path) const { return claimsFrame(bag::frameStandIn(path)); }
 
 void PipelineInterface::readTruth(const JsonFields&, long long, FrameTruth&) const {}
 void PipelineInterface::writeTruth(const FrameTruth&, nlohmann::ordered_json&, const std::string&) const {}

@@ -205,6 +205,11 @@ class PipelineInterface {
   // matched), over pipelines that take any file of its type: the GUI opens
   // it there whichever pipeline is shown. Default: no claim.
   virtual bool claimsFrame(const std::string& path) const { return false; }
+  // The two above for any frame name, a recording's message among them
+  // (io/bag/bag_frames.h: decided by what the message holds): what generic
+  // code calls.
+  bool accepts(const std::string& path) const;
+  bool claims(const std::string& path) const;
   virtual std::vector<CompanionFile> companions() const { return {}; }
   // Files a run can write per frame (--KEY PATH).
   virtual std::vector<OutputFile> outputs() const { return {}; }

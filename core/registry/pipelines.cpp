@@ -55,7 +55,7 @@ const PipelineInterface& pipelineById(const std::string& id) {
 const PipelineInterface& pipelineForFrames(const std::vector<std::string>& frames) {
   for (const auto& p : registry()) {
     bool all = !frames.empty();
-    for (const auto& f : frames) all = all && p->acceptsFrame(f);
+    for (const auto& f : frames) all = all && p->accepts(f);
     if (all) return *p;
   }
   const std::string what = frames.size() == 1 ? frames.front() : std::to_string(frames.size()) + " inputs";

@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "cli_run.h"
@@ -51,6 +52,16 @@ inline std::string batchFrames(const std::string& cli) {
   ::flock(fd, LOCK_UN);
   ::close(fd);
   return dir.string();
+}
+
+// The figures of an `eval` output: its table rows and the position error
+// line, which two runs that score alike print alike.
+inline std::string evalFigures(const std::string& output) {
+  std::istringstream in(output);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind("|", 0) == 0 || line.rfind("Position error", 0) == 0) out += line + "\n";
+  return out;
 }
 
 }  // namespace orchard::testing

@@ -249,35 +249,54 @@ TEST(Bags, AnRgbdPairFromABagDetectsApplesAsTheFilesDo) {
 }
 
 // A stereo rig's left and right topics with their CameraInfos (the right
-// one's P carries the baseline): the same trunk masks as the files.
+// one's P carries the baseline), as raw images in a ROS 1 bag and as
+// PNG-compressed ones in a ROS 2 bag: the same trunk masks as the files.
 TEST(Bags, AStereoPairFromABagSegmentsAsTheFilesDo) {
   const std::string dir = tmp("stereo/");
   ASSERT_EQ(cli("synth stereo --seed 2 --disparity 30 --out " + dir).status, 0);
   const cv::Mat left = cv::imread(dir + "stereo_s2_ref.png"), right = cv::imread(dir + "stereo_s2_tar.png");
   ASSERT_FALSE(left.empty());
-  const CameraIntrinsics k{500, 500, left.cols / 2.0, left.rows / 2.0, left.cols, left.rows, 0.001};
-  std::vector<bag::OutMessage> m = {
-      {"/stereo/left/image_rect", kStart, bag::colorMessage(left, kStart, "left")},
-      {"/stereo/right/image_rect", kStart + 1000000, bag::colorMessage(right, kStart + 1000000, "right")},
-      {"/stereo/left/camera_info", kStart, bag::cameraInfoMessage(k, kStart, "left")},
-      {"/stereo/right/camera_info", kStart, bag::cameraInfoMessage(k, kStart, "right", 0.12)}};
-  const std::string bagPath = tmp("stereo.bag");
-  bag::writeRos1Bag(bagPath, m);
   CliRun r = cli("stereo run " + dir + "stereo_s2_ref.png " + dir + "stereo_s2_tar.png --no-gt --mask-out " +
                  tmp("mask_files.png"));
   ASSERT_EQ(r.status, 0) << r.output;
-  r = cli("run " + bagPath + " --pipeline stereo --topic /stereo/left/image_rect --right-topic /stereo/right/image_rect "
-          "--no-gt --mask-out " + tmp("mask_bag.png") + " --out " + tmp("stereo_bag.json"));
-  ASSERT_EQ(r.status, 0) << r.output;
-  const cv::Mat a = cv::imread(tmp("mask_files.png"), cv::IMREAD_GRAYSCALE), b = cv::imread(tmp("mask_bag.png"), cv::IMREAD_GRAYSCALE);
+  const cv::Mat a = cv::imread(tmp("mask_files.png"), cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(a.empty());
-  ASSERT_EQ(a.size(), b.size());
   EXPECT_GT(cv::countNonZero(a), 0);
-  EXPECT_EQ(cv::countNonZero(a != b), 0);
-  // The rig came from the CameraInfos: f = 500 px, baseline 0.12 m.
-  const auto c = bag::readBagStereoRig(readJson(tmp("stereo_bag.json"))["frames"][0]["file"].get<std::string>());
-  EXPECT_DOUBLE_EQ(c.focal, 500);
-  EXPECT_DOUBLE_EQ(c.baseline, 0.12);
+  const CameraIntrinsics k{500, 500, left.cols / 2.0, left.rows / 2.0, left.cols, left.rows, 0.001};
+  const auto png = [](const cv::Mat& image, std::int64_t t) {
+    bag::CompressedImageMsg m;
+    m.header = {t, "cam"};
+    m.format = "bgr8; png compressed";
+    cv::imencode(".png", image, m.data);
+    return m;
+  };
+  for (const bool ros2 : {false, true}) {
+    std::vector<bag::OutMessage> m = {
+        {"/stereo/left/camera_info", kStart, bag::cameraInfoMessage(k, kStart, "left")},
+        {"/stereo/right/camera_info", kStart, bag::cameraInfoMessage(k, kStart, "right", 0.12)}};
+    if (ros2) {
+      m.push_back({"/stereo/left/image_rect/compressed", kStart, png(left, kStart)});
+      m.push_back({"/stereo/right/image_rect/compressed", kStart + 1000000, png(right, kStart + 1000000)});
+    } else {
+      m.push_back({"/stereo/left/image_rect", kStart, bag::colorMessage(left, kStart, "left")});
+      m.push_back({"/stereo/right/image_rect", kStart + 1000000, bag::colorMessage(right, kStart + 1000000, "right")});
+    }
+    const std::string bagPath = tmp(ros2 ? "stereo_ros2" : "stereo.bag"), suffix = ros2 ? "/compressed" : "";
+    if (ros2) bag::writeRos2Bag(bagPath, m);
+    else bag::writeRos1Bag(bagPath, m);
+    r = cli("run " + bagPath + " --pipeline stereo --topic /stereo/left/image_rect" + suffix +
+            " --right-topic /stereo/right/image_rect" + suffix + " --no-gt --mask-out " + tmp("mask_bag.png") +
+            " --out " + tmp("stereo_bag.json"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const cv::Mat b = cv::imread(tmp("mask_bag.png"), cv::IMREAD_GRAYSCALE);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(cv::countNonZero(a != b), 0) << bagPath;
+    // The rig came from the CameraInfos (beside .../image_rect/compressed too):
+    // f = 500 px, baseline 0.12 m.
+    const auto c = bag::readBagStereoRig(readJson(tmp("stereo_bag.json"))["frames"][0]["file"].get<std::string>());
+    EXPECT_DOUBLE_EQ(c.focal, 500);
+    EXPECT_DOUBLE_EQ(c.baseline, 0.12);
+  }
 }
 
 // A recording cut short (the recorder was killed): the frames before the cut

@@ -47,14 +47,6 @@ TEST(Shard, EveryFrameFallsInExactlyOneShard) {
 CliRun cli(const std::string& args) { return orchard::testing::runCli(ORCHARD_CLI, args); }
 std::string tmp(const std::string& name) { return orchard::testing::scratchPath("orchard_cli_batch", name); }
 
-// The figures of an eval's output: its table rows and the error line.
-std::string figures(const std::string& output) {
-  std::istringstream in(output);
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.rfind("|", 0) == 0 || line.rfind("Position error", 0) == 0) out += line + "\n";
-  return out;
-}
 
 std::string frames(const std::string& dir, int count) {
   std::string out;
@@ -90,8 +82,26 @@ TEST(CliBatch, ThreeShardsMergedScoreAsOneEval) {
   EXPECT_EQ(j["params"]["seed"], 7);
   r = cli("eval --results " + merged);
   ASSERT_EQ(r.status, 0) << r.output;
-  ASSERT_FALSE(figures(whole.output).empty()) << whole.output;
-  EXPECT_EQ(figures(r.output), figures(whole.output)) << r.output << "\n---\n" << whole.output;
+  ASSERT_FALSE(orchard::testing::evalFigures(whole.output).empty()) << whole.output;
+  EXPECT_EQ(orchard::testing::evalFigures(r.output), orchard::testing::evalFigures(whole.output)) << r.output << "\n---\n" << whole.output;
+}
+
+// Not only the trunks: a batch of the apple pipeline merges and scores too.
+TEST(CliBatch, AnAppleBatchMergedScoresAsOneEval) {
+  const std::string dir = tmp("apple_frames/"), out = tmp("apple_batch");
+  for (int seed : {3, 4}) ASSERT_EQ(cli("synth apples --seed " + std::to_string(seed) + " --out " + dir).status, 0);
+  const CliRun whole = cli("eval " + dir + " --pipeline apples");
+  ASSERT_EQ(whole.status, 0) << whole.output;
+  for (int i = 0; i < 2; ++i)
+    ASSERT_EQ(cli("batch " + dir + " --pipeline apples --progress none --out " + out + " --shard " + std::to_string(i) + "/2")
+                  .status,
+              0);
+  ASSERT_EQ(cli("merge " + out + " --out " + tmp("apples.json")).status, 0);
+  const CliRun r = cli("eval --results " + tmp("apples.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto table = [](const std::string& s) { return s.substr(s.find("| | Total fruits")); };
+  ASSERT_NE(whole.output.find("| | Total fruits"), std::string::npos) << whole.output;
+  EXPECT_EQ(table(r.output), table(whole.output)) << r.output << "\n---\n" << whole.output;
 }
 
 TEST(CliBatch, AFolderIsNeverOverwrittenNorMixedWithOtherParameters) {

@@ -27,13 +27,6 @@ using orchard::testing::runShell;
 CliRun cli(const std::string& args) { return orchard::testing::runCli(ORCHARD_CLI, args); }
 std::string tmp(const std::string& name) { return orchard::testing::scratchPath("orchard_cli_batch_engines", name); }
 
-std::string figures(const std::string& output) {
-  std::istringstream in(output);
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.rfind("|", 0) == 0 || line.rfind("Position error", 0) == 0) out += line + "\n";
-  return out;
-}
 
 std::size_t entries(const std::string& batchDir, const std::string& indexFile) {
   std::ifstream in(batchDir + "/" + indexFile);
@@ -100,8 +93,8 @@ TEST(CliBatchEngines, FortyFramesAsFourShardsUnderGnuParallelKilledResumedAndMer
   EXPECT_NE(r.output.find("merged 40 frames of 1 folder"), std::string::npos) << r.output;
   r = cli("eval --results " + tmp("parallel.json"));
   ASSERT_EQ(r.status, 0) << r.output;
-  ASSERT_FALSE(figures(whole.output).empty());
-  EXPECT_EQ(figures(r.output), figures(whole.output)) << r.output << "\n---\n" << whole.output;
+  ASSERT_FALSE(orchard::testing::evalFigures(whole.output).empty());
+  EXPECT_EQ(orchard::testing::evalFigures(r.output), orchard::testing::evalFigures(whole.output)) << r.output << "\n---\n" << whole.output;
 }
 
 // The job array script of resources/slurm on a Slurm the test starts: four
@@ -123,7 +116,7 @@ TEST(CliBatchEngines, ASlurmJobArrayRunsTheSameBatchOnASingleNode) {
   const CliRun whole = cli("eval " + dataset + " --seed 7");
   ASSERT_EQ(scored.status, 0) << scored.output;
   ASSERT_EQ(whole.status, 0) << whole.output;
-  EXPECT_EQ(figures(scored.output), figures(whole.output));
+  EXPECT_EQ(orchard::testing::evalFigures(scored.output), orchard::testing::evalFigures(whole.output));
 }
 
 // Peak RSS of a child process (kB), by wait4.

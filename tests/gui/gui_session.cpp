@@ -6,6 +6,7 @@
 
 #include <QApplication>
 #include <QScreen>
+#include <QSlider>
 #include <QSignalSpy>
 #include <QTest>
 #include <QWindow>
@@ -22,7 +23,10 @@
 #include <fstream>
 #include <map>
 
+#include "common/bag_dialog.h"
+#include "common/bag_time_slider.h"
 #include "common/cloud_view.h"
+#include "io/bag/bag_writer.h"
 #include "annotation/frame_truth.h"
 #include "common/annotation_document.h"
 #include "common/frame_list.h"
@@ -182,6 +186,55 @@ TEST(GuiSession, ANewFrameIsFittedUnlessTheUserKeepsTheView) {
   setKeepViewsAcrossFrames(false);
   EXPECT_LT(changed(turnedAgain, onScreen(view)), 0.02);
   EXPECT_GT(changed(fitted, onScreen(view)), 0.2);
+}
+
+// A robot recording: the window asks for its topic, the user clicks Open,
+// and its clouds show in the 3D view like files; the time slider under the
+// frame list goes to another frame, and the view changes with it.
+TEST(GuiSession, ARecordingOpensThroughItsTopicDialogAndItsFramesShowLikeFiles) {
+  const std::string bag = (orchard::testing::scratchDir("GuiSession") / "orchard.bag").string();
+  std::vector<orchard::bag::OutMessage> m;
+  for (int i = 0; i < 3; ++i) {
+    const std::int64_t t = 1690000000LL * 1000000000LL + i * 500000000LL;
+    m.push_back({"/zed/points", t, orchard::bag::cloudMessage(orchard::loadCloud(orchardFile("bag" + std::to_string(i) + ".pcd", 20 + i)), t, "zed")});
+  }
+  orchard::bag::writeRos1Bag(bag, m);
+  MainWindow w(options({QString::fromStdString(bag)}));
+  w.resize(1600, 1000);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  BagDialog* dialog = nullptr;
+  for (int i = 0; i < 100 && !(dialog && dialog->isVisible()); ++i) QTest::qWait(20), dialog = w.findChild<BagDialog*>();
+  ASSERT_TRUE(dialog && dialog->isVisible()) << "opening a bag shows its topics";
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(dialog));
+  QTest::qWait(200);
+  const QImage dialogShot = dialog->windowHandle()->screen()->grabWindow(dialog->winId()).toImage();
+  dialogShot.save(shotDir() + "/bag-dialog.png");
+  EXPECT_GT(nonBlank(dialogShot), 0.05) << "the dialog on screen is blank";
+  QPushButton* open = nullptr;
+  for (QPushButton* b : dialog->findChildren<QPushButton*>())
+    if (b->text().remove('&') == "Open") open = b;
+  ASSERT_TRUE(open && open->isEnabled());
+  QSignalSpy done(&w.activeWorkbench(), &PipelineWorkbench::runFinished);
+  QTest::mouseClick(open, Qt::LeftButton);
+  ASSERT_TRUE(done.wait(30000));
+  QTest::qWait(500);
+  ASSERT_EQ(w.frames()->count(), 3);
+  CloudView* cloud = visible<CloudView>(w);
+  ASSERT_NE(cloud, nullptr);
+  const QImage first = onScreen(cloud);
+  EXPECT_GT(nonBlank(first), 0.2) << "the bag's first cloud is not on screen";
+  auto* slider = w.findChild<BagTimeSlider*>();
+  ASSERT_TRUE(slider && slider->isVisible());
+  QSignalSpy next(&w.activeWorkbench(), &PipelineWorkbench::runFinished);
+  slider->slider()->setValue(1000);  // the frame 1 s after the first
+  ASSERT_TRUE(next.wait(30000));
+  QTest::qWait(500);
+  EXPECT_EQ(w.frames()->currentRow(), 2);
+  EXPECT_EQ(slider->text(), "+1.000 s of 1.000 s, frame 3 of 3");
+  const QImage last = onScreen(cloud);
+  EXPECT_GT(nonBlank(last), 0.2);
+  EXPECT_GT(changed(first, last), 0.01) << "another frame, and the view did not change";
 }
 
 TEST(GuiSession, AFrameThatFailsToLoadShowsItsErrorInsteadOfThePreviousFrame) {

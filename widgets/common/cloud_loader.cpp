@@ -39,7 +39,7 @@ void loadImageFrame(const QString& path, LoadedFrame& out) {
 bool loadPipelineFrame(const QString& path, LoadedFrame& out) {
   const std::string frame = path.toStdString();
   for (const orchard::PipelineInterface* p : orchard::pipelines()) {
-    if (!p->acceptsFrame(frame)) continue;
+    if (!p->accepts(frame)) continue;
     std::any input = p->openFrame(frame);
     if (!input.has_value()) continue;
     out.input = std::move(input);

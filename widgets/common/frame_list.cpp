@@ -11,6 +11,7 @@
 #include "annotation/frame_truth.h"
 #include "common/annotation_document.h"
 #include "framework/errors.h"
+#include "io/bag/bag_frames.h"
 
 namespace orchard::gui {
 
@@ -41,6 +42,16 @@ QString canonical(const QString& path) {
 }
 
 }  // namespace
+
+QString FrameList::displayName(const QString& path) {
+  // "run.bag  /zed/points @ 1690000000.100": the bag, the topic, the stamp to the ms.
+  if (const auto r = orchard::bag::parseBagFrameRef(path.toStdString())) {
+    const QString stamp = QString::fromStdString(orchard::bag::stampText(r->first.stampNs)).left(14);
+    return QString("%1  %2 @ %3").arg(QFileInfo(QString::fromStdString(r->bag)).fileName(),
+                                      QString::fromStdString(r->first.topic), stamp);
+  }
+  return QFileInfo(path).fileName();
+}
 
 // Lists up to this many frames have every sidecar read when added (about a
 // millisecond each); longer ones only when their frame is visited.
@@ -107,7 +118,7 @@ void FrameList::show(int row) {
                                                  QStyle::SP_MessageBoxCritical};
   const int s = static_cast<int>(state);
   const QString pipeline = pipelineAt(row);
-  const QString name = QFileInfo(it->data(Qt::UserRole).toString()).fileName();
+  const QString name = displayName(it->data(Qt::UserRole).toString());
   it->setText(state == State::NoTruth ? name : QString("%1  — %2").arg(name, tr(words[s])));
   it->setIcon(style()->standardIcon(icons[s]));
   QString tip = it->data(Qt::UserRole).toString() + "\n" + tr(words[s]);
@@ -130,6 +141,11 @@ void FrameList::addPaths(const QStringList& paths) {
   QStringList already;
   int lastAlready = -1, added = 0;
   for (const QString& p : paths) {
+    // A recording: which of its messages are frames is the user's choice.
+    if (orchard::bag::isBagPath(p.toStdString())) {
+      emit bagOpened(p);
+      continue;
+    }
     // A folder or a dataset file means the same as on the command line.
     QStringList files{p};
     if (QFileInfo(p).isDir() || p.endsWith(".json", Qt::CaseInsensitive)) {
@@ -147,7 +163,7 @@ void FrameList::addPaths(const QStringList& paths) {
         lastAlready = row;
         continue;
       }
-      auto* it = new QListWidgetItem(QFileInfo(f).fileName(), this);
+      auto* it = new QListWidgetItem(displayName(f), this);
       it->setData(Qt::UserRole, QFileInfo(f).absoluteFilePath());
       it->setData(kCanonicalRole, c);
       known_.insert(c);

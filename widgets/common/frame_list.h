@@ -45,12 +45,18 @@ class FrameList : public QListWidget {
   void refresh(int row, bool shallow = false);
   void refreshCurrent() { refresh(currentRow()); }
   void markFailed(const QString& path, const QString& message);
+  // What a frame is called in the list: its file name, or for a recording's
+  // message the bag, topic and stamp.
+  static QString displayName(const QString& path);
 
  signals:
   void frameChosen(const QString& path);
   void framesChanged(const QStringList& paths);
   void error(const QString& message);
   void notice(const QString& message);  // for the status bar: nothing went wrong
+  // A bag was opened: the window asks which of its messages are frames
+  // (common/bag_dialog.h) and adds them.
+  void bagOpened(const QString& bag);
 
  private:
   int rowOfCanonical(const QString& canonicalPath) const;

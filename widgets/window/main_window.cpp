@@ -27,6 +27,8 @@
 #include "common/cloud_loader.h"
 #include "framework/errors.h"
 #include "registry/pipelines.h"
+#include "common/bag_dialog.h"
+#include "common/bag_time_slider.h"
 #include "common/frame_list.h"
 #include "common/param_model.h"
 #include "common/param_panel.h"
@@ -87,7 +89,13 @@ MainWindow::MainWindow(const Options& options)
   });
 
   QDockWidget* params = addDock(panels_, tr("Parameters"), Qt::LeftDockWidgetArea);
-  QDockWidget* frames = addDock(frames_, tr("Frames"), Qt::LeftDockWidgetArea);
+  // The frame list, with a time slider under it while a recording's frames are shown.
+  auto* frameColumn = new QWidget;
+  auto* frameLayout = new QVBoxLayout(frameColumn);
+  frameLayout->setContentsMargins(0, 0, 0, 0);
+  frameLayout->addWidget(frames_, 1);
+  frameLayout->addWidget(new BagTimeSlider(frames_, frameColumn));
+  QDockWidget* frames = addDock(frameColumn, tr("Frames"), Qt::LeftDockWidgetArea);
   QDockWidget* details = addDock(details_, tr("Results"), Qt::BottomDockWidgetArea);
   log_ = new MessageLog;
   logDock_ = addDock(log_, tr("Messages"), Qt::BottomDockWidgetArea);
@@ -143,6 +151,21 @@ MainWindow::MainWindow(const Options& options)
   connect(frames_, &FrameList::frameChosen, this, &MainWindow::loadFrame);
   connect(frames_, &FrameList::framesChanged, this, [this](const QStringList& p) { active().setFrames(p); });
   connect(frames_, &FrameList::error, this, &MainWindow::reportError);
+  // A bag opened (command line, File > Open, a dropped file): its topics in a
+  // dialog, then the chosen messages as frames.
+  connect(frames_, &FrameList::bagOpened, this, [this](const QString& bag) {
+    try {
+      auto* dialog = new BagDialog(bag, this);
+      dialog->setAttribute(Qt::WA_DeleteOnClose);
+      connect(dialog, &QDialog::accepted, this, [this, dialog] {
+        frames_->addPaths(dialog->frames());
+        statusBar()->showMessage(dialog->summary(), 10000);
+      });
+      dialog->open();
+    } catch (const orchard::Error& e) {
+      reportError(QString::fromStdString(e.what()));
+    }
+  });
   connect(frames_, &FrameList::notice, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
 
   buildMenus();
@@ -174,7 +197,8 @@ void MainWindow::buildMenus() {
   file->addAction(tr("&Open frames..."), QKeySequence::Open, this, [this] {
     frames_->addPaths(QFileDialog::getOpenFileNames(
         this, tr("Open frames"), {},
-        tr("Frames (*.pcd *.ply *.xyz *.txt *.csv *.las *.png *.jpg *.jpeg *.tif *.tiff);;"
+        tr("Frames (*.pcd *.ply *.xyz *.txt *.csv *.las *.png *.jpg *.jpeg *.tif *.tiff *.bag *.db3);;"
+           "Robot recordings (*.bag *.db3);;"
            "Point clouds (*.pcd *.ply *.xyz *.txt *.csv *.las);;Colour images of RGB-D frames (*.png *.jpg *.jpeg *.tif *.tiff)")));
   });
   file->addAction(tr("Open &folder or dataset..."), this, [this] {
@@ -334,7 +358,7 @@ void MainWindow::loadFrame(const QString& path) {
   // A file one pipeline claims (a stereo pair's first image) opens there.
   for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i) {
     const auto* p = orchard::findPipeline(workbenches_[static_cast<std::size_t>(i)]->name().toStdString());
-    if (i != active_ && p && p->claimsFrame(file)) {
+    if (i != active_ && p && p->claims(file)) {
       activate(i);
       if (frames_->currentPath() == path) return;  // activate() loaded it
       break;

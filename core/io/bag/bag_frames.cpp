@@ -219,6 +219,26 @@ BagFrames selectBagFrames(const std::string& bagPath, const BagSelection& s) {
   return out;
 }
 
+BagSummary summarizeBag(const std::string& bagPath) {
+  std::lock_guard<std::mutex> lock(gBagsMutex);
+  OpenBag& b = openCached(bagPath);
+  BagSummary out;
+  out.format = b.reader->format();
+  out.damage = b.reader->damage();
+  for (const TopicInfo& t : b.reader->topics()) {
+    TopicSummary s{t, 0, 0};
+    const auto& list = sortedMessages(b, t.name);
+    if (!list.empty()) {
+      s.firstNs = list.front().stampNs, s.lastNs = list.back().stampNs;
+      out.firstNs = out.empty ? s.firstNs : std::min(out.firstNs, s.firstNs);
+      out.lastNs = out.empty ? s.lastNs : std::max(out.lastNs, s.lastNs);
+      out.empty = false;
+    }
+    out.topics.push_back(s);
+  }
+  return out;
+}
+
 PointCloud readBagCloud(const std::string& ref) {
   return withMessage(ref, false, [](const BagReader& bag, const MessageRef& m, const std::string& where) {
     PointCloud2Msg msg;
@@ -278,6 +298,23 @@ bool hasCameraInfo(const std::string& ref) {
   std::lock_guard<std::mutex> lock(gBagsMutex);
   OpenBag& b = openCached(r.bag);
   return kindOfType(b.reader->typeOf(cameraNamespace(r.first.topic) + "/camera_info")) == MsgKind::CameraInfo;
+}
+
+std::string frameStandIn(const std::string& path) {
+  const auto r = parseBagFrameRef(path);
+  if (!r) return path;
+  try {
+    std::lock_guard<std::mutex> lock(gBagsMutex);
+    OpenBag& b = openCached(r->bag);
+    if (kindOfType(b.reader->typeOf(r->first.topic)) == MsgKind::PointCloud2) return "frame.pcd";
+    // A pair is colour + depth when its second topic is a depth image by
+    // name (REP 118's .../depth/..., depth_registered) -- the message's
+    // encoding would need a read; otherwise it is a stereo pair.
+    if (!r->second || r->second->topic.find("depth") != std::string::npos) return "frame.png";
+    return "frame_ref.png";
+  } catch (const Error&) {
+    return path;
+  }
 }
 
 std::string pairedRef(const std::string& ref) {

@@ -54,6 +54,20 @@ struct BagFrames {
 // a type no pipeline reads.
 BagFrames selectBagFrames(const std::string& bag, const BagSelection& selection);
 
+// What a bag holds, for `bag info` and the GUI's dialog (the bag is kept
+// open for its frames).
+struct TopicSummary {
+  TopicInfo info;
+  std::int64_t firstNs = 0, lastNs = 0;  // header stamps; equal when no message
+};
+struct BagSummary {
+  std::string format, damage;
+  std::vector<TopicSummary> topics;
+  std::int64_t firstNs = 0, lastNs = 0;
+  bool empty = true;  // no message at all
+};
+BagSummary summarizeBag(const std::string& bag);  // IoError naming the bag
+
 // The readers of a reference (the bag stays open for the next frame of it).
 PointCloud readBagCloud(const std::string& ref);
 cv::Mat readBagColorImage(const std::string& ref);   // the first message
@@ -70,6 +84,13 @@ struct StereoRig {
 StereoRig readBagStereoRig(const std::string& ref);
 // Whether the bag has a CameraInfo topic beside the reference's first topic.
 bool hasCameraInfo(const std::string& ref);
+// A file name that stands for what a reference holds, for the pipelines'
+// file-name rules (acceptsFrame, claimsFrame): "frame.pcd" for a PointCloud2,
+// "frame.png" for an image or a colour + depth pair, "frame_ref.png" (the
+// first image of a stereo pair by the ISCC rule) for a pair of two images.
+// A plain path is returned as it is. A bag that cannot be opened gives the
+// path back (no pipeline accepts it; loading it names the problem).
+std::string frameStandIn(const std::string& path);
 // The pair's second message as its own reference (a stereo pair's right
 // image); "" when the reference has none.
 std::string pairedRef(const std::string& ref);

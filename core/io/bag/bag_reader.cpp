@@ -22,6 +22,25 @@ std::string BagReader::typeOf(const std::string& topic) const {
   return "";
 }
 
+std::vector<TopicInfo> IndexedBag::topics() const {
+  std::vector<TopicInfo> out;
+  for (const auto& [name, t] : topics_) out.push_back({name, t.type, t.messages.size()});
+  return out;
+}
+
+std::vector<MessageRef> IndexedBag::messages(const std::string& topic) const {
+  const auto it = topics_.find(topic);
+  return it == topics_.end() ? std::vector<MessageRef>{} : it->second.messages;
+}
+
+std::string IndexedBag::requireKind(const MessageRef& m, MsgKind kind) const {
+  std::string where = messageName(*this, m);
+  const auto t = topics_.find(m.topic);
+  if (t == topics_.end() || kindOfType(t->second.type) != kind)
+    throw IoError(where, "the topic's type is " + (t == topics_.end() ? std::string("unknown") : t->second.type));
+  return where;
+}
+
 std::string stampText(std::int64_t ns) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%lld.%09lld", static_cast<long long>(ns / 1000000000LL),

@@ -5,6 +5,7 @@
 // sqlite3 .db3 files, or one .db3; CDR messages). MCAP storage is refused
 // with the command that converts it.
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,28 @@ class BagReader {
   virtual std::string damage() const { return ""; }
 
   std::string typeOf(const std::string& topic) const;  // "" when absent
+};
+
+// What both formats share: the topics and their messages, indexed when the
+// bag is opened, and the damage found doing so.
+class IndexedBag : public BagReader {
+ public:
+  std::string path() const override { return path_; }
+  std::vector<TopicInfo> topics() const override;
+  std::vector<MessageRef> messages(const std::string& topic) const override;
+  std::string damage() const override { return damage_; }
+
+ protected:
+  explicit IndexedBag(std::string path) : path_(std::move(path)) {}
+  struct Topic {
+    std::string type;
+    std::vector<MessageRef> messages;
+  };
+  // The message's name for errors; IoError when its topic is not of `kind`.
+  std::string requireKind(const MessageRef& m, MsgKind kind) const;
+  std::string path_;
+  std::map<std::string, Topic> topics_;
+  std::string damage_;
 };
 
 // "BAG (/zed/points @ 1690000000.123456789)": for messages.

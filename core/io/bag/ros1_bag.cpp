@@ -295,9 +295,9 @@ class RecordScanner {
   std::uint64_t cachedChunk_ = ~0ULL;
 };
 
-class Ros1Bag final : public BagReader {
+class Ros1Bag final : public IndexedBag {
  public:
-  explicit Ros1Bag(std::string path) : path_(std::move(path)) {
+  explicit Ros1Bag(std::string path) : IndexedBag(std::move(path)) {
     try {
       bag_.open(path_, rosbag::bagmode::Read);
       view_ = std::make_unique<rosbag::View>(bag_);
@@ -340,37 +340,19 @@ class Ros1Bag final : public BagReader {
               std::to_string(read) + " messages before it are read (`rosbag reindex` repairs the bag)";
   }
 
-  std::string path() const override { return path_; }
   std::string format() const override { return "ROS 1 bag"; }
-  std::vector<TopicInfo> topics() const override {
-    std::vector<TopicInfo> out;
-    for (const auto& [name, t] : topics_) out.push_back({name, t.type, t.messages.size()});
-    return out;
-  }
-  std::vector<MessageRef> messages(const std::string& topic) const override {
-    const auto it = topics_.find(topic);
-    return it == topics_.end() ? std::vector<MessageRef>{} : it->second.messages;
-  }
   void read(const MessageRef& m, PointCloud2Msg& out) const override { decode<sensor_msgs::PointCloud2>(m, out, MsgKind::PointCloud2); }
   void read(const MessageRef& m, ImageMsg& out) const override { decode<sensor_msgs::Image>(m, out, MsgKind::Image); }
   void read(const MessageRef& m, CompressedImageMsg& out) const override {
     decode<sensor_msgs::CompressedImage>(m, out, MsgKind::CompressedImage);
   }
   void read(const MessageRef& m, CameraInfoMsg& out) const override { decode<sensor_msgs::CameraInfo>(m, out, MsgKind::CameraInfo); }
-  std::string damage() const override { return damage_; }
 
  private:
-  struct Topic {
-    std::string type;
-    std::vector<MessageRef> messages;
-  };
 
   template <class RosMsg, class Msg>
   void decode(const MessageRef& m, Msg& out, MsgKind kind) const {
-    const std::string where = messageName(*this, m);
-    const auto t = topics_.find(m.topic);
-    if (t == topics_.end() || kindOfType(t->second.type) != kind)
-      throw IoError(where, "the topic's type is " + (t == topics_.end() ? std::string("unknown") : t->second.type));
+    const std::string where = requireKind(m, kind);
     std::vector<std::uint8_t> bytes;
     if (scanner_) {
       bytes = scanner_->bytes(locations_.at(m.handle));
@@ -387,14 +369,12 @@ class Ros1Bag final : public BagReader {
     convert(deserialize<RosMsg>(bytes, where), out);
   }
 
-  std::string path_;
   rosbag::Bag bag_;
   std::unique_ptr<rosbag::View> view_;
   std::vector<rosbag::MessageInstance> instances_;
   std::unique_ptr<RecordScanner> scanner_;
   std::vector<Location> locations_;
-  std::map<std::string, Topic> topics_;
-  std::string damage_, libraryError_;
+  std::string libraryError_;
 };
 
 }  // namespace

@@ -64,9 +64,9 @@ struct Statement {
   ~Statement() { sqlite3_finalize(s); }
 };
 
-class Ros2Bag final : public BagReader {
+class Ros2Bag final : public IndexedBag {
  public:
-  explicit Ros2Bag(std::string path) : path_(std::move(path)) {
+  explicit Ros2Bag(std::string path) : IndexedBag(std::move(path)) {
     std::vector<fs::path> files;
     std::error_code ec;
     if (fs::is_directory(path_, ec)) {
@@ -89,28 +89,13 @@ class Ros2Bag final : public BagReader {
     for (const fs::path& f : files) openDb(f.string());
   }
 
-  std::string path() const override { return path_; }
   std::string format() const override { return "ROS 2 bag (sqlite3)"; }
-  std::vector<TopicInfo> topics() const override {
-    std::vector<TopicInfo> out;
-    for (const auto& [name, t] : topics_) out.push_back({name, t.type, t.messages.size()});
-    return out;
-  }
-  std::vector<MessageRef> messages(const std::string& topic) const override {
-    const auto it = topics_.find(topic);
-    return it == topics_.end() ? std::vector<MessageRef>{} : it->second.messages;
-  }
   void read(const MessageRef& m, PointCloud2Msg& out) const override { decode(m, out, MsgKind::PointCloud2); }
   void read(const MessageRef& m, ImageMsg& out) const override { decode(m, out, MsgKind::Image); }
   void read(const MessageRef& m, CompressedImageMsg& out) const override { decode(m, out, MsgKind::CompressedImage); }
   void read(const MessageRef& m, CameraInfoMsg& out) const override { decode(m, out, MsgKind::CameraInfo); }
-  std::string damage() const override { return damage_; }
 
  private:
-  struct Topic {
-    std::string type;
-    std::vector<MessageRef> messages;
-  };
 
   void openDb(const std::string& file) {
     auto db = std::make_unique<Db>();
@@ -170,10 +155,7 @@ class Ros2Bag final : public BagReader {
 
   template <class Msg>
   void decode(const MessageRef& m, Msg& out, MsgKind kind) const {
-    const std::string where = messageName(*this, m);
-    const auto t = topics_.find(m.topic);
-    if (t == topics_.end() || kindOfType(t->second.type) != kind)
-      throw IoError(where, "the topic's type is " + (t == topics_.end() ? std::string("unknown") : t->second.type));
+    const std::string where = requireKind(m, kind);
     const Db& db = *dbs_.at(m.handle >> 48);
     Statement s(db.db, "SELECT data FROM messages WHERE id = ?", db.path);
     sqlite3_bind_int64(s.s, 1, static_cast<sqlite3_int64>(m.handle & ((1ULL << 48) - 1)));
@@ -183,10 +165,7 @@ class Ros2Bag final : public BagReader {
     decodeCdr(bytes, out, where);
   }
 
-  std::string path_;
   std::vector<std::unique_ptr<Db>> dbs_;
-  std::map<std::string, Topic> topics_;
-  std::string damage_;
 };
 
 }  // namespace
