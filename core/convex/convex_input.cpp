@@ -16,6 +16,7 @@
 #include "framework/errors.h"
 #include "framework/image_file.h"
 #include "framework/json_fields.h"
+#include "io/bag/bag_frames.h"
 #include "io/cloud_io.h"
 #include "rgbd/rgbd_io.h"
 
@@ -65,7 +66,8 @@ ConvexFiles depthCompanions(const std::string& depthPath) {
 cv::Mat depthMetres(const std::string& path, double unit) {
   cv::Mat raw;
   try {
-    raw = readImageFile(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+    // A recording's depth comes as counts in mm (bag::toDepthImage), below.
+    if (!bag::isBagFrameRef(path)) raw = readImageFile(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
   } catch (const cv::Exception&) {
     raw.release();
   }
@@ -157,11 +159,14 @@ ObjectLabels loadObjectLabels(const std::string& labelsPath, const cv::Size& exp
 ConvexInput loadConvexInput(const std::string& frame, const std::string& intrinsics, const std::string& labels,
                             bool findLabels, std::vector<std::string>* filesRead) {
   std::error_code ec;
-  if (!fs::is_regular_file(frame, ec)) throw IoError(frame, "no such file");
+  // A recording's message: a PointCloud2 reads as a cloud, an image (or a
+  // colour + depth pair) as a depth image with its CameraInfo.
+  const bool recorded = bag::isBagFrameRef(frame);
+  if (!recorded && !fs::is_regular_file(frame, ec)) throw IoError(frame, "no such file");
   ConvexInput in;
   in.name = frame;
   in.depth.source = frame;
-  const std::string ext = lower(fs::path(frame).extension().string());
+  const std::string ext = lower(fs::path(recorded ? bag::frameStandIn(frame) : frame).extension().string());
   const auto read = [&](const std::string& f) {
     if (filesRead && !f.empty()) filesRead->push_back(f);
   };
@@ -184,10 +189,13 @@ ConvexInput loadConvexInput(const std::string& frame, const std::string& intrins
       }
     }
   } else {
-    cv::Mat probe = readImageFile(frame, cv::IMREAD_UNCHANGED);
-    if (probe.empty()) throw IoError(frame, "cannot read the image");
-    std::string colorPath;
-    if (probe.channels() == 1 && (probe.depth() != CV_8U || isDepthImageName(frame))) {
+    cv::Mat probe = recorded ? cv::Mat() : readImageFile(frame, cv::IMREAD_UNCHANGED);
+    if (!recorded && probe.empty()) throw IoError(frame, "cannot read the image");
+    if (recorded) {
+      in.files.depth = frame;  // readDepthImage takes the pair's depth message, or the only one
+      in.files.intrinsics = frame;  // loadIntrinsics: the CameraInfo beside it
+      if (!bag::pairedRef(frame).empty()) in.files.color = frame;
+    } else if (probe.channels() == 1 && (probe.depth() != CV_8U || isDepthImageName(frame))) {
       in.files = depthCompanions(frame);
     } else {
       // A colour image: the depth beside it by the RGB-D naming rule.

@@ -240,6 +240,22 @@ TEST(Bags, AnRgbdPairFromABagDetectsApplesAsTheFilesDo) {
     ASSERT_FALSE(files["frames"][0]["apples"].empty());
     EXPECT_EQ(bagged["frames"][0]["apples"], files["frames"][0]["apples"]);
     EXPECT_EQ(bagged["frames"][1]["apples"], files["frames"][0]["apples"]);
+    // The convex-surface pipeline takes the same pair as a depth image with
+    // its colour: the same segments as from the files.
+    // (1.5 m: the synthetic tree stands beyond the paper's 0.6 m working range.)
+    r = cli("run " + color + " --pipeline convex --set max_range=1.5 --no-gt --out " + tmp("convex_files.json"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = cli("run " + bagPath + " --pipeline convex --topic /cam/color/image_raw --depth-topic /cam/depth/image_raw "
+            "--set max_range=1.5 --no-gt --out " + tmp("convex_bag.json"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto results = [](nlohmann::json f) {
+      for (const char* key : {"file", "depth", "timings_ms", "repeat", "stages"}) f.erase(key);
+      return f.dump();
+    };
+    const auto convexFiles = readJson(tmp("convex_files.json")), convexBag = readJson(tmp("convex_bag.json"));
+    ASSERT_EQ(convexBag["frames"].size(), 2u);
+    EXPECT_FALSE(convexFiles["frames"][0]["segments"].empty());
+    EXPECT_EQ(results(convexBag["frames"][0]), results(convexFiles["frames"][0]));
     // Outside the tolerance nothing pairs.
     r = cli("run " + bagPath + " --pipeline apples --topic /cam/color/image_raw --depth-topic /cam/depth/image_raw "
             "--pair-tolerance 0.001 --no-gt");
