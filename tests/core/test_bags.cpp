@@ -73,6 +73,42 @@ TEST(Cdr, EveryMessageRoundTripsAndACutOneIsRefused) {
   }
 }
 
+// The fuzz target's seeds (tests/fuzz/corpus/bag_messages: a type byte, then
+// CDR) are valid messages, so fuzzing starts from inputs that decode.
+TEST(Cdr, TheFuzzSeedsAreValidMessages) {
+  const fs::path dir = fs::path(ORCHARD_SOURCE_DIR) / "tests/fuzz/corpus/bag_messages";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+    ASSERT_GE(bytes.size(), 5u);
+    const std::uint8_t kind = bytes[0];
+    bytes.erase(bytes.begin());
+    const std::string name = e.path().filename().string();
+    if (kind == 0) {
+      bag::PointCloud2Msg m;
+      bag::decodeCdr(bytes, m, name);
+      EXPECT_GT(bag::toCloud(m, name).size(), 0u) << name;
+    } else if (kind == 1) {
+      bag::ImageMsg m;
+      bag::decodeCdr(bytes, m, name);
+      if (m.encoding == "rgb8") EXPECT_EQ(bag::toColorImage(m, name).cols, 4) << name;
+      else EXPECT_GT(bag::toDepthImage(m, name).cols, 0) << name;
+    } else if (kind == 2) {
+      bag::CompressedImageMsg m;
+      bag::decodeCdr(bytes, m, name);
+      EXPECT_EQ(m.format, "png") << name;
+    } else {
+      bag::CameraInfoMsg m;
+      bag::decodeCdr(bytes, m, name);
+      EXPECT_DOUBLE_EQ(bag::toIntrinsics(m, name).fx, 600) << name;
+      EXPECT_DOUBLE_EQ(m.p[3], -72) << name;
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, 7);
+}
+
 #ifdef ORCHARD_CLI
 CliRun cli(const std::string& args) { return orchard::testing::runCli(ORCHARD_CLI, args); }
 

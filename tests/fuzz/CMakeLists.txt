@@ -10,7 +10,7 @@ set(ORCHARD_FUZZ_TARGETS
   cloud_pcd cloud_ply cloud_text cloud_las
   rgbd_frame intrinsics_json intrinsics_yaml intrinsics_xml
   stereo_calib_yaml stereo_calib_txt
-  frame_truth dataset session preset convex_objects)
+  frame_truth dataset session preset convex_objects bag_messages)
 
 # Not fuzzed in the CI smoke (their regressions still run): OpenCV 4.6's own
 # YAML parser (cv::FileStorage) does not return on some malformed files. Our
