@@ -407,6 +407,12 @@ TEST(Bags, McapAndNonBagsAreRefusedByName) {
   r = cli("bag info " + folder);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("ros2 bag convert"), std::string::npos) << r.output;
+  std::ofstream(folder + "/metadata.yaml") << "rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n"
+                                              "  compression_format: zstd\n  compression_mode: FILE\n";
+  r = cli("bag info " + folder);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("compressed with zstd"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ros2 bag convert"), std::string::npos) << r.output;
   const std::string fake = tmp("fake.bag");
   std::ofstream(fake) << "not a bag at all";
   r = cli("bag info " + fake);

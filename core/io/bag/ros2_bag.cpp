@@ -19,7 +19,7 @@ namespace {
 // The two fields of metadata.yaml that matter here; the file is rosbag2's
 // own plain block YAML, so a line scan reads it.
 struct Metadata {
-  std::string storage;
+  std::string storage, compression;
   std::vector<std::string> files;
 };
 
@@ -37,6 +37,7 @@ Metadata readMetadata(const fs::path& yaml) {
   for (std::string line; std::getline(in, line);) {
     const std::string t = trimmed(line);
     if (t.rfind("storage_identifier:", 0) == 0) m.storage = trimmed(t.substr(19));
+    if (t.rfind("compression_format:", 0) == 0) m.compression = trimmed(t.substr(19));
     if (t.rfind("relative_file_paths:", 0) == 0) {
       inFiles = true;
       continue;
@@ -77,6 +78,10 @@ class Ros2Bag final : public IndexedBag {
                              "BAG_sqlite, storage_id: sqlite3}])");
       if (!meta.storage.empty() && meta.storage != "sqlite3")
         throw IoError(path_, "storage '" + meta.storage + "' (OrchardLab reads sqlite3 bags)");
+      if (!meta.compression.empty())
+        throw IoError(path_, "a ROS 2 bag compressed with " + meta.compression +
+                                 ", which OrchardLab does not read; write it uncompressed with `ros2 bag convert -i BAG -o "
+                                 "out.yaml` (out.yaml: output_bags: [{uri: BAG_plain, storage_id: sqlite3}])");
       for (const std::string& f : meta.files) files.push_back(fs::path(path_) / f);
       if (files.empty())
         for (const auto& e : fs::directory_iterator(path_, ec))
