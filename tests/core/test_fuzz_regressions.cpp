@@ -19,6 +19,8 @@
 #include "convex/convex_input.h"
 #include "convex/fruit_scenes.h"
 #include "framework/errors.h"
+#include "io/bag/bag_messages.h"
+#include "io/bag/cdr.h"
 #include "io/cloud_io.h"
 #include "rgbd/rgbd_io.h"
 #include "stereo/stereo_calibration.h"
@@ -50,6 +52,31 @@ std::string asFile(const std::string& bytes, const std::string& name) {
 
 // fuzz_session: "current": 1e300 with an empty frame list passed the bound
 // check and was cast to int (UBSan: outside the range of int).
+// A PointCloud2 of width 0 and about 4 billion rows fits any data (0 bytes a
+// row): the conversion walked every empty row for minutes. It is an empty
+// cloud at once.
+TEST(FuzzRegressions, ABagCloudWithoutWidthIsEmptyAtOnce) {
+  const std::string bytes = regression("bag_messages", "cloud-no-width-four-billion-rows-timeout.cdr");
+  ASSERT_EQ(bytes[0], 0);  // the target's type byte: PointCloud2
+  const std::vector<std::uint8_t> cdr(bytes.begin() + 1, bytes.end());
+  bag::PointCloud2Msg m;
+  bag::decodeCdr(cdr, m, "fuzz");
+  EXPECT_EQ(m.width, 0u);
+  EXPECT_GT(m.height, 1000000u);
+  EXPECT_TRUE(bag::toCloud(m, "fuzz").empty());
+}
+
+// A depth image whose row step is an odd number of bytes: cv::Mat threw its
+// own exception past ours. It is an IoError naming the message.
+TEST(FuzzRegressions, ABagImageWithAnOddRowStepIsAnIoError) {
+  const std::string bytes = regression("bag_messages", "depth-image-odd-row-step-cv-exception.cdr");
+  ASSERT_EQ(bytes[0] % 4, 1);  // Image
+  const std::vector<std::uint8_t> cdr(bytes.begin() + 1, bytes.end());
+  bag::ImageMsg m;
+  bag::decodeCdr(cdr, m, "fuzz image");
+  EXPECT_THROW(bag::toDepthImage(m, "fuzz image"), IoError);
+}
+
 TEST(FuzzRegressions, SessionCurrentFarOutOfRangeIsRefused) {
   const std::string path =
       asFile(regression("session", "current-1e300-no-frames.orchardlab"), "work.orchardlab");

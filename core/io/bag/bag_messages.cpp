@@ -89,6 +89,11 @@ PointCloud toCloud(const PointCloud2Msg& m, const std::string& where) {
                              ") does not fit its " + std::to_string(m.data.size()) + " bytes");
   const bool swap = m.bigEndian;  // this build runs on little-endian machines
   PointCloud c;
+  c.source = where;
+  // No points (a scan that saw nothing is published so): an empty cloud,
+  // without walking the rows -- a width of 0 lets any height fit the data
+  // (fuzz find: 4 billion empty rows).
+  if (n == 0) return c;
   c.points.resize(n);
   if (rgb) c.rgb.resize(n);
   if (intensity) c.intensity.resize(n);
@@ -119,6 +124,14 @@ namespace {
 cv::Mat imageData(const ImageMsg& m, int type, const std::string& where) {
   const std::size_t pixel = CV_ELEM_SIZE(type);
   if (m.width == 0 || m.height == 0) throw IoError(where, "an empty image (" + m.encoding + ")");
+  constexpr std::uint32_t kMaxSide = 1u << 20;  // cv::Mat sizes are int; no camera comes near
+  if (m.width > kMaxSide || m.height > kMaxSide)
+    throw IoError(where, "a " + std::to_string(m.width) + " x " + std::to_string(m.height) + " image (over " +
+                             std::to_string(kMaxSide) + " px a side)");
+  // A row must start on a whole channel value (cv::Mat refuses others; fuzz find).
+  if (m.step % CV_ELEM_SIZE1(type) != 0)
+    throw IoError(where, "a " + m.encoding + " image whose row step " + std::to_string(m.step) +
+                             " is not a whole number of " + std::to_string(CV_ELEM_SIZE1(type)) + "-byte values");
   if (m.step < m.width * pixel || static_cast<std::uint64_t>(m.step) * m.height > m.data.size())
     throw IoError(where, "a " + std::to_string(m.width) + " x " + std::to_string(m.height) + " " + m.encoding +
                              " image (step " + std::to_string(m.step) + ") does not fit its " +
