@@ -133,7 +133,6 @@ class RecordScanner {
         std::vector<std::uint8_t> chunk;
         const std::string problem = decompress(fields, dataAt, dataSize, chunk);
         if (!problem.empty()) return "the chunk at byte " + std::to_string(pos) + " " + problem;
-        chunks_[pos] = {};
         scanChunk(chunk, pos, topics);
       } else if (op == 0x07) {
         connection(fields, readBytes(dataAt, dataSize));
@@ -290,7 +289,6 @@ class RecordScanner {
   std::ifstream in_;
   std::uint64_t size_ = 0;
   std::map<std::uint32_t, std::pair<std::string, std::string>> connections_;  // id -> topic, type
-  std::map<std::uint64_t, int> chunks_;
   std::vector<std::uint8_t> cache_;
   std::uint64_t cachedChunk_ = ~0ULL;
 };
