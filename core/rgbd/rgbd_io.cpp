@@ -2,7 +2,6 @@
 #include "io/bag/bag_frames.h"
 
 #include <opencv2/core.hpp>
-#include <opencv2/core/persistence.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -16,7 +15,7 @@
 
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
-#include "framework/file_storage.h"
+#include "framework/calibration_tree.h"
 #include "framework/image_file.h"
 #include "framework/input_limits.h"
 #include "framework/json_fields.h"
@@ -60,36 +59,35 @@ CameraIntrinsics intrinsicsFromJson(const std::string& path) {
   return k;
 }
 
-// OpenCV FileStorage calibration (YAML, or XML with an opencv_storage root).
-// framework/file_storage.h checks what FileStorage itself trusts (matrix sizes
-// against their data, a root that is a map, exceptions that are no cv::Exception).
-CameraIntrinsics intrinsicsFromFileStorage(const std::string& path) {
+// OpenCV FileStorage calibration (YAML, or XML with an opencv_storage root),
+// or a ROS camera_info YAML (camera_matrix with rows, cols, data). Read by
+// framework/calibration_tree, which never lets a declared size allocate.
+CameraIntrinsics intrinsicsFromCalibration(const std::string& path) {
+  const CalibNode root = readCalibrationFile(path, "OpenCV calibration file");
   CameraIntrinsics k;
-  readFileStorage(path, "OpenCV calibration file", [&](const cv::FileStorage& fsr) {
-    cv::Mat K;
-    const char* matKey = nullptr;
-    for (const char* key : {"camera_matrix", "K"}) {
-      K = fileStorageMat(fsr, key, path);
-      if (!K.empty()) {
-        matKey = key;
-        break;
-      }
+  cv::Mat K;
+  const char* matKey = nullptr;
+  for (const char* key : {"camera_matrix", "K"}) {
+    K = calibMatrix(root, key, path);
+    if (!K.empty()) {
+      matKey = key;
+      break;
     }
-    if (!matKey) throw IoError(path, "missing key \"camera_matrix\" (or \"K\")");
-    if (K.rows != 3 || K.cols != 3) throw IoError(path, std::string("\"") + matKey + "\" must be a 3x3 matrix");
-    K.convertTo(K, CV_64F);
-    k.fx = K.at<double>(0, 0);
-    k.fy = K.at<double>(1, 1);
-    k.cx = K.at<double>(0, 2);
-    k.cy = K.at<double>(1, 2);
-    k.width = fileStorageInt(fsr, "image_width", 0, 1000000, path);
-    k.height = fileStorageInt(fsr, "image_height", 0, 1000000, path);
-    for (const char* key : {"depth_unit_m", "depth_unit", "depth_scale"})
-      if (!fsr[key].empty()) {
-        k.depthUnitM = fsr[key].real();
-        break;
-      }
-  });
+  }
+  if (!matKey) throw IoError(path, "missing key \"camera_matrix\" (or \"K\")");
+  if (K.rows != 3 || K.cols != 3 || K.channels() != 1)
+    throw IoError(path, std::string("\"") + matKey + "\" must be a 3x3 matrix");
+  k.fx = K.at<double>(0, 0);
+  k.fy = K.at<double>(1, 1);
+  k.cx = K.at<double>(0, 2);
+  k.cy = K.at<double>(1, 2);
+  k.width = calibInt(root, "image_width", 0, 1000000, path);
+  k.height = calibInt(root, "image_height", 0, 1000000, path);
+  for (const char* key : {"depth_unit_m", "depth_unit", "depth_scale"})
+    if (const std::optional<double> unit = calibNumber(root, key, path)) {
+      k.depthUnitM = *unit;
+      break;
+    }
   return k;
 }
 
@@ -157,10 +155,10 @@ CameraIntrinsics loadIntrinsics(const std::string& path) {
   if (ext == ".json") {
     k = intrinsicsFromJson(path);
   } else if (ext == ".yaml" || ext == ".yml") {
-    k = intrinsicsFromFileStorage(path);
+    k = intrinsicsFromCalibration(path);
   } else if (ext == ".xml") {
     const std::string text = readFile(path);
-    if (text.find("<opencv_storage") != std::string::npos) k = intrinsicsFromFileStorage(path);
+    if (text.find("<opencv_storage") != std::string::npos) k = intrinsicsFromCalibration(path);
     else return intrinsicsFromGrabberXml(path, text);  // size comes later, from the images
   } else {
     throw IoError(path, "unknown intrinsics format (expected .json, .yaml, .yml or .xml)");

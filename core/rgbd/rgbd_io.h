@@ -7,8 +7,9 @@
 //   .json        {"fx","fy","cx","cy","width","height","depth_unit_m"}; depth_unit_m
 //                optional (default 0.001), every other key required
 //   .yaml .yml   OpenCV FileStorage: camera_matrix or K (3x3), image_width and
-//   (.xml with   image_height; depth_unit_m / depth_unit / depth_scale optional
-//   opencv_storage)
+//   (.xml with   image_height; depth_unit_m / depth_unit / depth_scale optional.
+//   opencv_storage) A ROS camera_info YAML (camera_matrix: rows, cols, data) is
+//                read the same way (framework/calibration_tree.h).
 //   .xml         PCL grabber ("<rgb><focal_length_x>.. <principal_point_y>",
 //                "<depth><z_multiplication_factor>"); width/height come from the images
 // Every problem (missing key, non-positive focal length, principal point outside

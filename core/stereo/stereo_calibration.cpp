@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "framework/errors.h"
-#include "framework/file_storage.h"
+#include "framework/calibration_tree.h"
 #include "framework/input_limits.h"
 
 namespace orchard::stereo {
@@ -90,45 +90,36 @@ StereoCalibration readKitti(const std::string& path, const std::string& pair) {
   return c;
 }
 
-cv::Mat readMat(const cv::FileStorage& fs, const std::string& key, const std::string& path, bool required) {
-  // Rows x cols checked against the data before FileStorage allocates them.
-  cv::Mat m = fileStorageMat(fs, key, path);
-  if (m.empty()) {
-    if (required) throw IoError(path, "calibration has no " + key);
-    return m;
-  }
-  m.convertTo(m, CV_64F);
+cv::Mat readMat(const CalibNode& root, const std::string& key, const std::string& path, bool required) {
+  cv::Mat m = calibMatrix(root, key, path);  // rows x cols checked against the data
+  if (m.empty() && required) throw IoError(path, "calibration has no " + key);
+  if (m.channels() != 1) throw IoError(path, key + " must have one channel");
   return m;
 }
 
 StereoCalibration readOpenCv(const std::string& path) {
   StereoCalibration c;
-  readFileStorage(path, "OpenCV YAML/XML calibration", [&](const cv::FileStorage& fs) {
-    double unit = 1;
-    if (!fs["units"].empty() && fs["units"].isString() && lower(static_cast<std::string>(fs["units"])) == "mm")
-      unit = 1e-3;
-    const cv::Mat p1 = readMat(fs, "P1", path, false), p2 = readMat(fs, "P2", path, false);
-    if (!p1.empty() && !p2.empty()) {
-      // 3x4 exactly: at<double>(1, 2) of a 1x12 matrix would read past its end.
-      if (p1.rows != 3 || p1.cols != 4 || p2.rows != 3 || p2.cols != 4)
-        throw IoError(path, "P1 and P2 must be 3x4");
-      c.focal = p1.at<double>(0, 0), c.cx = p1.at<double>(0, 2), c.cy = p1.at<double>(1, 2);
-      c.baseline = (p1.at<double>(0, 3) - p2.at<double>(0, 3)) / c.focal * unit;
-      c.doffs = p1.at<double>(0, 2) - p2.at<double>(0, 2);
-      return;
-    }
-    c.K1 = readMat(fs, "K1", path, true), c.D1 = readMat(fs, "D1", path, true);
-    c.K2 = readMat(fs, "K2", path, true), c.D2 = readMat(fs, "D2", path, true);
-    c.R = readMat(fs, "R", path, true), c.T = readMat(fs, "T", path, true);
-    if (c.K1.rows != 3 || c.K1.cols != 3 || c.K2.rows != 3 || c.K2.cols != 3)
-      throw IoError(path, "K1 and K2 must be 3x3");
-    if (c.R.total() != 9) throw IoError(path, "R must be 3x3");
-    if (c.T.total() != 3) throw IoError(path, "T must have 3 numbers");
-    c.T = c.T.reshape(1, 3) * unit;
-    c.needsRectification = true;
-    c.focal = c.K1.at<double>(0, 0), c.cx = c.K1.at<double>(0, 2), c.cy = c.K1.at<double>(1, 2);
-    c.baseline = -c.T.at<double>(0);  // refined by rectificationFor
-  });
+  const CalibNode root = readCalibrationFile(path, "OpenCV YAML/XML calibration");
+  const double unit = lower(calibString(root, "units").value_or("m")) == "mm" ? 1e-3 : 1.0;
+  const cv::Mat p1 = readMat(root, "P1", path, false), p2 = readMat(root, "P2", path, false);
+  if (!p1.empty() && !p2.empty()) {
+    // 3x4 exactly: at<double>(1, 2) of a 1x12 matrix would read past its end.
+    if (p1.rows != 3 || p1.cols != 4 || p2.rows != 3 || p2.cols != 4) throw IoError(path, "P1 and P2 must be 3x4");
+    c.focal = p1.at<double>(0, 0), c.cx = p1.at<double>(0, 2), c.cy = p1.at<double>(1, 2);
+    c.baseline = (p1.at<double>(0, 3) - p2.at<double>(0, 3)) / c.focal * unit;
+    c.doffs = p1.at<double>(0, 2) - p2.at<double>(0, 2);
+    return c;
+  }
+  c.K1 = readMat(root, "K1", path, true), c.D1 = readMat(root, "D1", path, true);
+  c.K2 = readMat(root, "K2", path, true), c.D2 = readMat(root, "D2", path, true);
+  c.R = readMat(root, "R", path, true), c.T = readMat(root, "T", path, true);
+  if (c.K1.rows != 3 || c.K1.cols != 3 || c.K2.rows != 3 || c.K2.cols != 3) throw IoError(path, "K1 and K2 must be 3x3");
+  if (c.R.total() != 9) throw IoError(path, "R must be 3x3");
+  if (c.T.total() != 3) throw IoError(path, "T must have 3 numbers");
+  c.T = c.T.reshape(1, 3) * unit;
+  c.needsRectification = true;
+  c.focal = c.K1.at<double>(0, 0), c.cx = c.K1.at<double>(0, 2), c.cy = c.K1.at<double>(1, 2);
+  c.baseline = -c.T.at<double>(0);  // refined by rectificationFor
   return c;
 }
 

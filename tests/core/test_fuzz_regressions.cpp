@@ -88,7 +88,7 @@ TEST(FuzzRegressions, SessionCurrentFarOutOfRangeIsRefused) {
   }
 }
 
-// fuzz_intrinsics_yaml: OpenCV FileStorage intrinsics.
+// fuzz_intrinsics_yaml: calibration YAML intrinsics (read by OpenCV FileStorage when found).
 //  * image_width 1e300 was cast to int (UBSan);
 //  * a malformed key made FileStorage throw std::length_error, which is no
 //    cv::Exception and escaped the reader;
@@ -129,33 +129,30 @@ TEST(FuzzRegressions, ConvexObjectIdOutOfRangeIsIoError) {
 
 // fuzz_intrinsics_yaml, fuzz_stereo_calib_yaml: OpenCV 4.6's YAML parser
 // never returned on these (a number with garbage alone on a line less
-// indented than its map). The shape check refuses them before OpenCV opens
-// them, naming the line; a regression here hangs until ctest's timeout.
-TEST(FuzzRegressions, YamlThatHangsOpenCvsParserIsRefusedFirst) {
-  const std::string intrinsics =
-      asFile(regression("intrinsics_yaml", "opencv-yaml-parser-hangs.yaml"), "hang.intrinsics.yaml");
-  const std::string rig = asFile(regression("stereo_calib_yaml", "opencv-yaml-parser-hangs.yaml"), "hang_rig.yaml");
-  for (const auto& [path, read] : std::vector<std::pair<std::string, std::function<void()>>>{
-           {intrinsics, [&] { loadIntrinsics(intrinsics); }}, {rig, [&] { stereo::readStereoCalibration(rig); }}}) {
-    try {
-      read();
-      FAIL() << path << " was accepted";
-    } catch (const IoError& e) {
-      EXPECT_NE(std::string(e.what()).find("expected 'key: value'"), std::string::npos) << e.what();
-    }
-  }
-  // Found by the CI smoke after the first check: keys no writer makes, tags
-  // OpenCV does not know, and (XML) NUL bytes that made OpenCV read through
-  // a null pointer.
+// indented than its map, keys and tags no writer makes). OrchardLab's own
+// parser (framework/calibration_yaml.cpp) refuses each at once, naming the
+// line; a regression here hangs until ctest's timeout. And (XML) NUL bytes
+// that made OpenCV read through a null pointer.
+TEST(FuzzRegressions, YamlThatHangsOpenCvsParserIsRefusedNamingTheLine) {
   for (const auto& [target, name] : std::vector<std::pair<std::string, std::string>>{
+           {"intrinsics_yaml", "opencv-yaml-parser-hangs.yaml"},
            {"intrinsics_yaml", "opencv-yaml-parser-hangs-2.yaml"},
+           {"intrinsics_yaml", "opencv-yaml-parser-hangs-3.yaml"},
+           {"stereo_calib_yaml", "opencv-yaml-parser-hangs.yaml"},
            {"stereo_calib_yaml", "opencv-yaml-parser-hangs-2.yaml"},
            {"intrinsics_xml", "nul-bytes-in-declaration-segv.xml"}}) {
     const std::string path = asFile(regression(target, name), target == "stereo_calib_yaml" ? "rig2.yaml"
                                                               : target == "intrinsics_xml" ? "cam.intrinsics.xml"
                                                                                             : "cam.intrinsics.yaml");
-    if (target == "stereo_calib_yaml") EXPECT_THROW(stereo::readStereoCalibration(path), IoError) << name;
-    else EXPECT_THROW(loadIntrinsics(path), IoError) << target << "/" << name;
+    try {
+      if (target == "stereo_calib_yaml") stereo::readStereoCalibration(path);
+      else loadIntrinsics(path);
+      FAIL() << target << "/" << name << " was accepted";
+    } catch (const IoError& e) {
+      const std::string what = e.what();
+      EXPECT_TRUE(what.find("line ") != std::string::npos || what.find("control byte") != std::string::npos)
+          << target << "/" << name << ": " << what;
+    }
   }
   // The minimal form, and a well-formed file with a flow sequence over lines.
   const std::string minimal = asFile("%YAML:1.0\n   cols: 3\n  1.0-\n", "minimal.intrinsics.yaml");

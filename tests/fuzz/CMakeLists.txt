@@ -12,14 +12,11 @@ set(ORCHARD_FUZZ_TARGETS
   stereo_calib_yaml stereo_calib_txt
   frame_truth dataset session preset convex_objects bag_messages)
 
-# Not fuzzed in the CI smoke (their regressions still run): OpenCV 4.6's own
-# YAML parser (cv::FileStorage) does not return on some malformed files. Our
-# shape check (core/framework/file_storage.cpp) refuses each class found --
-# four so far -- but a 30 s smoke finds another hang in OpenCV's code nearly
-# every run, and no check of ours can stop a loop inside it. Until OrchardLab
-# parses calibration YAML itself, these run only in long campaigns
-# (campaign.sh); new hangs go to regressions/<target>/open-*.
-set(ORCHARD_FUZZ_NO_SMOKE intrinsics_yaml stereo_calib_yaml)
+# Every target runs in the CI smoke. (Until OrchardLab parsed calibration YAML
+# itself -- framework/calibration_yaml.cpp -- the two YAML targets could not:
+# OpenCV 4.6's parser looped forever on a new malformed file nearly every 30 s.
+# Those files stay in regressions/, and a target may be listed here again.)
+set(ORCHARD_FUZZ_NO_SMOKE)
 
 # Every fuzz binary: `cmake --build . --target orchard_fuzz_targets`.
 add_custom_target(orchard_fuzz_targets)
