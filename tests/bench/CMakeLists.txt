@@ -33,3 +33,8 @@ target_compile_definitions(orchard_bench_stereo PRIVATE ORCHARD_DATA_DIR="${PROJ
 # images beside PCL's LCCP on the same images, in the same run.
 add_executable(orchard_bench_convex bench_convex.cpp bench_main.cpp)
 target_link_libraries(orchard_bench_convex PRIVATE orchard_core benchmark::benchmark orchard_warnings)
+
+# Readers beside the user's own way (ifstream, cv::FileStorage) and the
+# synthetic apple frame's render time.
+add_executable(orchard_bench_io bench_io.cpp bench_main.cpp)
+target_link_libraries(orchard_bench_io PRIVATE orchard_core benchmark::benchmark orchard_warnings)

@@ -359,19 +359,13 @@ TEST(TextIo, WriteReadRoundTripIsExactForEachDelimiter) {
   expectSame(xyzOnly, loadCloud(tempPath("rt.csv")), 0.0f);
 }
 
-TEST(TextIo, MillionLinesLoadQuickly) {
+// A million lines round-trip exactly. (Their load time is a benchmark, not a
+// test: BM_LoadTextCloud1M in tests/bench/bench_io.cpp.)
+TEST(TextIo, MillionLinesRoundTrip) {
   const PointCloud c = makeCloud(1000000, false, true);
   const std::string path = tempPath("million.xyz");
   writeTextCloud(c, path);
-  const auto t0 = std::chrono::steady_clock::now();
-  const PointCloud back = loadCloud(path);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  RecordProperty("load_seconds", std::to_string(s));
-  std::printf("1M-point text cloud loaded in %.3f s\n", s);
-  expectSame(c, back, 0.0f);
-#ifdef NDEBUG
-  EXPECT_LT(s, 5.0);  // generous: about 0.3 s on the reference 2-core machine
-#endif
+  expectSame(c, loadCloud(path), 0.0f);
   fs::remove(path);
 }
 

@@ -296,13 +296,11 @@ TEST(SynthApples, ShadingVariesTheColourOfAFruit) {
   EXPECT_GT(sums[sums.size() * 95 / 100], 1.8 * sums[sums.size() * 5 / 100]);
 }
 
-TEST(SynthApples, HdCameraAndRenderTime) {
+// (Render time is a benchmark, not a test: BM_RenderAppleTree640 in
+// tests/bench/bench_io.cpp.)
+TEST(SynthApples, HdCameraSeesTheSameFruitInMorePixels) {
   AppleTreeOptions o = options(7);
-  const auto t0 = std::chrono::steady_clock::now();
   const SyntheticAppleFrame f = renderAppleTree(o);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(ms, 1000) << "a 640x480 frame should render well under a second";
-  RecordProperty("render_ms_640x480", std::to_string(ms));
   // The same scene seen by the 1280x720 camera.
   const SyntheticAppleFrame hd = renderAppleScene(buildAppleTree(o), AppleCamera::hd720(), o.seed);
   EXPECT_EQ(hd.frame.color.cols, 1280);
