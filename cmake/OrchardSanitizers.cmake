@@ -2,11 +2,17 @@
 #   ORCHARD_SANITIZE  every target in this build directory is compiled and linked
 #                     with AddressSanitizer + UndefinedBehaviorSanitizer; the first
 #                     undefined behaviour aborts (no recovery), so tests fail on it.
+#   ORCHARD_TSAN      every target is compiled and linked with ThreadSanitizer
+#                     (not together with ORCHARD_SANITIZE: the runtimes exclude
+#                     each other). Debian's Qt is not instrumented: see
+#                     tests/widgets/tsan.supp for what that means and how the
+#                     GUI's worker threads are still checked.
 #   ORCHARD_FUZZ      builds the libFuzzer targets of tests/fuzz (clang only);
 #                     orchard_core gets coverage instrumentation (fuzzer-no-link,
 #                     orchard_fuzz_instrument below) so the fuzzer is guided by
 #                     the readers' branches, not only by the fuzz drivers'.
 option(ORCHARD_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+option(ORCHARD_TSAN "Build everything with -fsanitize=thread" OFF)
 option(ORCHARD_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 
 if(ORCHARD_SANITIZE)
@@ -17,6 +23,16 @@ if(ORCHARD_SANITIZE)
   add_compile_options(${_orchard_san})
   add_link_options(${_orchard_san})
   message(STATUS "OrchardLab: ASan + UBSan on every target")
+endif()
+
+if(ORCHARD_TSAN)
+  if(ORCHARD_SANITIZE)
+    message(FATAL_ERROR "ORCHARD_TSAN and ORCHARD_SANITIZE exclude each other: use two build directories")
+  endif()
+  set(_orchard_tsan -fsanitize=thread -fno-omit-frame-pointer)
+  add_compile_options(${_orchard_tsan})
+  add_link_options(${_orchard_tsan})
+  message(STATUS "OrchardLab: ThreadSanitizer on every target")
 endif()
 
 if(ORCHARD_FUZZ)

@@ -4,6 +4,8 @@
 // are the stereo, apple and convex views, on their workbenches' demo frames.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "widgets/test_app.h"
 
 #include <QSignalSpy>
@@ -22,10 +24,11 @@ using orchard::gui::testing::ensureApp;
 
 namespace {
 
-const LegendEntry* entry(const ViewLegend& l, const QString& text) {
+// By value: the legends are temporaries (ASan caught a pointer into one).
+std::optional<LegendEntry> entry(const ViewLegend& l, const QString& text) {
   for (const auto& e : l.entries)
-    if (e.text == text) return &e;
-  return nullptr;
+    if (e.text == text) return e;
+  return std::nullopt;
 }
 
 // Pixels of exactly `colour` in the view's bottom-left quarter, where the
@@ -51,15 +54,15 @@ TEST(ViewLegends, TheStereoViewNamesItsImageAndTheVisibleStages) {
   ViewLegend l = left->legend();
   EXPECT_TRUE(l.title.startsWith("Left image")) << l.title.toStdString();
   EXPECT_TRUE(wb.imageView(1)->legend().title.startsWith("Right image"));
-  const LegendEntry* mask = entry(l, "trunk mask");
-  ASSERT_NE(mask, nullptr);
+  const std::optional<LegendEntry> mask = entry(l, "trunk mask");
+  ASSERT_TRUE(mask);
   EXPECT_EQ(mask->colour, StereoImageView::layerColour(StereoImageView::Mask));
   EXPECT_GE(swatchPixels(left, mask->colour), 25) << "the mask's swatch is on screen";
-  EXPECT_EQ(entry(l, "sky test discards"), nullptr) << "a hidden layer is not listed";
+  EXPECT_FALSE(entry(l, "sky test discards")) << "a hidden layer is not listed";
   left->setLayerVisible(StereoImageView::Sky, true);
-  EXPECT_NE(entry(left->legend(), "sky test discards"), nullptr);
+  EXPECT_TRUE(entry(left->legend(), "sky test discards"));
   left->setLayerVisible(StereoImageView::Mask, false);
-  EXPECT_EQ(entry(left->legend(), "trunk mask"), nullptr);
+  EXPECT_FALSE(entry(left->legend(), "trunk mask"));
   left->setShowSegmented(true);
   EXPECT_TRUE(left->legend().title.startsWith("I_s")) << left->legend().title.toStdString();
   // The scale: screen pixels per image pixel at the view's size.
@@ -80,15 +83,15 @@ TEST(ViewLegends, TheAppleViewNamesTheColourImageAndItsLayers) {
   view->fitImage();
   ViewLegend l = view->legend();
   EXPECT_TRUE(l.title.startsWith("Colour image")) << l.title.toStdString();
-  EXPECT_NE(entry(l, "detected apple (sphere)"), nullptr);
-  EXPECT_NE(entry(l, "ground truth"), nullptr);
-  EXPECT_NE(entry(l, "P_r: kept by the colour filter"), nullptr);
-  EXPECT_EQ(entry(l, "P_d: kept by the distance filter"), nullptr) << "off by default";
+  EXPECT_TRUE(entry(l, "detected apple (sphere)"));
+  EXPECT_TRUE(entry(l, "ground truth"));
+  EXPECT_TRUE(entry(l, "P_r: kept by the colour filter"));
+  EXPECT_FALSE(entry(l, "P_d: kept by the distance filter")) << "off by default";
   view->setLayerVisible(AppleImageView::DistanceKept, true);
-  const LegendEntry* pd = entry(view->legend(), "P_d: kept by the distance filter");
-  ASSERT_NE(pd, nullptr);
+  const std::optional<LegendEntry> pd = entry(view->legend(), "P_d: kept by the distance filter");
+  ASSERT_TRUE(pd);
   view->setLayerVisible(AppleImageView::ColourKept, false);
-  EXPECT_EQ(entry(view->legend(), "P_r: kept by the colour filter"), nullptr);
+  EXPECT_FALSE(entry(view->legend(), "P_r: kept by the colour filter"));
   EXPECT_GE(swatchPixels(view, view->legend().entries.front().colour), 25);
   ASSERT_EQ(l.scales.size(), 1u);
   const double before = view->legend().scales[0].pixelsPerUnit;
@@ -107,17 +110,17 @@ TEST(ViewLegends, TheConvexViewNamesTheDepthImageTheRejectionsAndTheGrowingStep)
   ViewLegend l = view->legend();
   EXPECT_TRUE(l.title.startsWith("Depth image")) << l.title.toStdString();
   const bool rejectedShown = view->layerVisible(ConvexImageView::Rejected);
-  EXPECT_EQ(entry(l, "triangle rejected: grazing (depth jump)") != nullptr, rejectedShown);
+  EXPECT_EQ(entry(l, "triangle rejected: grazing (depth jump)").has_value(), rejectedShown);
   view->setLayerVisible(ConvexImageView::Rejected, true);
-  const LegendEntry* grazing = entry(view->legend(), "triangle rejected: grazing (depth jump)");
-  ASSERT_NE(grazing, nullptr);
+  const std::optional<LegendEntry> grazing = entry(view->legend(), "triangle rejected: grazing (depth jump)");
+  ASSERT_TRUE(grazing);
   EXPECT_EQ(grazing->colour, QColor(255, 0, 0));
   EXPECT_GE(swatchPixels(view, grazing->colour), 25);
-  EXPECT_NE(entry(view->legend(), "fruit outline (labels)"), nullptr) << "the synthetic scene has exact labels";
+  EXPECT_TRUE(entry(view->legend(), "fruit outline (labels)")) << "the synthetic scene has exact labels";
   // Stepping the growing says which event is shown, and what refused means.
   view->setStep(0);
   EXPECT_TRUE(view->legend().title.contains("region growing, event 1 of")) << view->legend().title.toStdString();
-  EXPECT_NE(entry(view->legend(), "refused so far (hull distance over ε)"), nullptr);
+  EXPECT_TRUE(entry(view->legend(), "refused so far (hull distance over ε)"));
   view->setStep(-1);
   EXPECT_FALSE(view->legend().title.contains("event"));
 }

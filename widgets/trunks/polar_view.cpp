@@ -140,6 +140,8 @@ PolarView::PolarView(QWidget* parent) : QGraphicsView(parent), scene_(new QGraph
   connect(scene_, &QGraphicsScene::selectionChanged, this, &PolarView::onSelectionChanged);
 }
 
+PolarView::~PolarView() { scene_->disconnect(this); }
+
 int PolarView::levelCount() const { return snapshot_ ? static_cast<int>(snapshot_->polar.size()) : 0; }
 
 const PolarGeometry* PolarView::geometry() const {

@@ -43,6 +43,11 @@ class PolarView : public QGraphicsView {
   };
 
   explicit PolarView(QWidget* parent = nullptr);
+  // Disconnects the scene first: it is a child, deleted by ~QObject after
+  // PolarView's members are gone, and removing a selected item emits
+  // selectionChanged into onSelectionChanged (UBSan: a call on an object that
+  // is no longer a PolarView).
+  ~PolarView() override;
   static inline const QColor kTruthColour{0, 120, 255};  // ground-truth rings (hidden trunks darker)
   static inline const QColor kRangeLineColour{255, 60, 60};
   // What the overlay says: the image shown, the colours of the layers that
