@@ -4,9 +4,8 @@
 #                     undefined behaviour aborts (no recovery), so tests fail on it.
 #   ORCHARD_TSAN      every target is compiled and linked with ThreadSanitizer
 #                     (not together with ORCHARD_SANITIZE: the runtimes exclude
-#                     each other). Debian's Qt is not instrumented: see
-#                     tests/widgets/tsan.supp for what that means and how the
-#                     GUI's worker threads are still checked.
+#                     each other). .ci/tsan runs it; Debian's Qt, OpenCV and
+#                     TBB are not instrumented (see .ci/tsan and the README).
 #   ORCHARD_FUZZ      builds the libFuzzer targets of tests/fuzz (clang only);
 #                     orchard_core gets coverage instrumentation (fuzzer-no-link,
 #                     orchard_fuzz_instrument below) so the fuzzer is guided by

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/simd_clones.h"
 #include "trunks/fast_math.h"
 
 namespace orchard::trunks {
@@ -16,7 +17,7 @@ const ParamBindings<GroundExtractParams>& GroundExtractParams::bindings() {
 }
 
 // Compiled for AVX2 and for baseline x86-64; the loader picks what the CPU has.
-__attribute__((target_clones("avx2", "default")))
+ORCHARD_AVX2_CLONES
 void toPolar(const float* x, const float* y, std::size_t n, float* range, float* bearing) {
   constexpr float kRadToDeg = 57.2957795f;
 #pragma omp simd

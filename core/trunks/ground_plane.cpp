@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "framework/errors.h"
+#include "framework/simd_clones.h"
 #include "framework/rng.h"
 
 namespace orchard::trunks {
@@ -96,7 +97,7 @@ struct PlaneMoments {
 
 // Every stride-th point only: the refit of a plane needs tens of thousands of
 // points, not all of XYZ_S (the sample is already uniformly random).
-__attribute__((target_clones("avx2", "default")))
+ORCHARD_AVX2_CLONES
 PlaneMoments inlierMoments(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3f& n, float d, float thr,
                            std::size_t stride) {
   PlaneMoments m;

@@ -1,4 +1,5 @@
 #include "stereo/matchers/cost_volume.h"
+#include "framework/parallel_for.h"
 
 #include <algorithm>
 #include <cmath>
@@ -206,7 +207,7 @@ cv::Mat winnerTakesAll(const CostVolumeJob& job, cv::Size imageSize, TargetWinne
   if (parts == 1)
     run(cv::Range(0, 1));
   else
-    cv::parallel_for_(cv::Range(0, parts), run, parts);
+    parallelFor(cv::Range(0, parts), run, parts);
   Winners& all = winners.front();
   for (std::size_t k = 1; k < winners.size(); ++k) {
     keepBetter(winners[k].cost, winners[k].disparity, all.cost, all.disparity);

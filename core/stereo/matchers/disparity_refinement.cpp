@@ -1,4 +1,5 @@
 #include "stereo/matchers/disparity_refinement.h"
+#include "framework/parallel_for.h"
 
 #include <cmath>
 #include <limits>
@@ -105,7 +106,7 @@ void bilateralMedian(cv::Mat& disparity, const cv::Mat& holes, const cv::Mat& gu
   // wait for the previous one to the same bin.
   constexpr int kLanes = 4;
   cv::Mat result = disparity;
-  cv::parallel_for_(cv::Range(holeBox.y, holeBox.y + holeBox.height), [&](const cv::Range& rows) {
+  parallelFor(cv::Range(holeBox.y, holeBox.y + holeBox.height), [&](const cv::Range& rows) {
     std::vector<float> histogram(static_cast<std::size_t>(std::max(bins, 1)) * kLanes);
     for (int y = rows.start; y < rows.end; ++y) {
       const uchar* isHole = holes.ptr<uchar>(y);

@@ -1,4 +1,5 @@
 #include "stereo/matchers/support_weights.h"
+#include "framework/parallel_for.h"
 
 #include <algorithm>
 #include <cmath>
@@ -122,7 +123,7 @@ cv::Mat supportWeightMatch(const MatchInput& in, const SupportWeights& weights, 
   for (const cv::Rect& box : workBoxes(region, job.radius)) {
     const Context c{in, weights, job, region.mask, box, range, out};
     const int strips = (box.height + job.stripRows - 1) / job.stripRows;
-    cv::parallel_for_(cv::Range(0, strips), [&](const cv::Range& rs) {
+    parallelFor(cv::Range(0, strips), [&](const cv::Range& rs) {
       for (int s = rs.start; s < rs.end; ++s)
         matchStrip(c, box.y + s * job.stripRows, std::min(box.y + box.height, box.y + (s + 1) * job.stripRows));
     });

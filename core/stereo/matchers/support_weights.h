@@ -12,7 +12,7 @@
 // (row spans of each work box), which is what makes a 35 x 35 window
 // affordable on a trunk. Offsets are the outer loop (each weight map is made
 // once per offset and row strip, then used for every disparity), strips of
-// rows run in parallel (cv::parallel_for_).
+// rows run in parallel (orchard::parallelFor).
 #include <opencv2/core.hpp>
 
 #include "stereo/matchers/matcher_internal.h"
