@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <regex>
 
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
+#include "framework/input_limits.h"
 
 namespace orchard {
 
@@ -117,9 +119,13 @@ int wholeNumber(const CalibNode* n, const std::string& name, int lo, int hi, con
 }  // namespace
 
 CalibNode readCalibrationFile(const std::string& path, const std::string& what) {
-  const std::string text = readFile(path);
   // A calibration is a few kB; 64 MB of text would hold a 2000 x 2000 matrix.
-  if (text.size() > (64u << 20)) throw IoError(path, "over 64 MB: not " + what);
+  // Checked before the file is read, so a huge file is never loaded.
+  requireRegularFile(path);
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > (64u << 20)) throw IoError(path, "over 64 MB: not " + what);
+  const std::string text = readFile(path);
   for (std::size_t i = 0; i < text.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c < 0x20 && c != '\n' && c != '\r' && c != '\t')

@@ -269,3 +269,17 @@ TEST(CalibrationYaml, TheFuzzSeedsAreValidCalibrations) {
     EXPECT_NO_THROW(stereo::readStereoCalibration(copy.string())) << e.path();
   }
 }
+
+// A file too large to be a calibration is refused by its size, before it is
+// read (a sparse 65 MB file: no disk is used).
+TEST(CalibrationYaml, AFileOver64MbIsRefusedBeforeItIsRead) {
+  const std::string path = writeText("huge.yaml", "a: 1\n");
+  fs::resize_file(path, 65u << 20);
+  try {
+    readCalibrationFile(path, "calibration");
+    FAIL() << "a 65 MB file was read";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("over 64 MB"), std::string::npos) << e.what();
+  }
+  fs::remove(path);
+}
