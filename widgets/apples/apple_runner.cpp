@@ -68,33 +68,23 @@ void AppleWorker::run(quint64 generation, orchard::ParamSet params, orchard::Can
 
 AppleRunner::AppleRunner(QObject* parent) : RunScheduler(QStringLiteral("apple-pipeline"), parent) {
   qRegisterMetaType<AppleSnapshotPtr>();
-  worker_ = new AppleWorker;
-  connect(worker_, &AppleWorker::done, this, &AppleRunner::onDone);
-  connect(worker_, &AppleWorker::failed, this, &AppleRunner::onWorkerFailed);
-  connect(worker_, &AppleWorker::cancelled, this, &AppleRunner::onWorkerCancelled);
-  adoptWorker(worker_);
+  worker_ = adoptWorker(new AppleWorker, [this](quint64 g, AppleSnapshotPtr s) { onDone(g, s); });
 }
 
 int AppleRunner::workerRunsCompleted() const { return worker_->completed.load(); }
 
 void AppleRunner::setRgbd(std::shared_ptr<const orchard::RgbdFrame> frame) {
   supersede();
-  AppleWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, frame = std::move(frame)]() mutable { w->setRgbd(std::move(frame)); }, Qt::QueuedConnection);
+  postToWorker([w = worker_, frame = std::move(frame)]() mutable { w->setRgbd(std::move(frame)); });
 }
 
 void AppleRunner::setCloud(std::shared_ptr<const orchard::PointCloud> cloud) {
   supersede();
-  AppleWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, cloud = std::move(cloud)]() mutable { w->setCloud(std::move(cloud)); }, Qt::QueuedConnection);
+  postToWorker([w = worker_, cloud = std::move(cloud)]() mutable { w->setCloud(std::move(cloud)); });
 }
 
 void AppleRunner::dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) {
-  AppleWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, generation, params, token] { w->run(generation, params, token); }, Qt::QueuedConnection);
+  postToWorker([w = worker_, generation, params, token] { w->run(generation, params, token); });
 }
 
 void AppleRunner::onDone(quint64 generation, AppleSnapshotPtr snapshot) {

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "common/background_jobs.h"
 #include "common/metrics_panel.h"
 #include "common/workbench.h"
 #include "eval/metrics_export.h"
@@ -106,6 +107,7 @@ class AnnotatedWorkbench : public PipelineWorkbench {
   QStringList datasetPaths_;  // frames the scorer holds, in its order
   quint64 datasetGeneration_ = 0;
   bool baselinePending_ = false;  // coalesces the changed() of one preset into one baseline
+  BackgroundJobs datasetJobs_;    // last, so a running dataset load is waited for first
 };
 
 }  // namespace orchard::gui

@@ -2,14 +2,11 @@
 // interface: the current frame's figures after each run and each annotation
 // edit, the whole dataset's from the DatasetScorer after each parameter
 // change, sweeps over the dataset, and jumping to a miss or false positive.
-#include <QCoreApplication>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
-#include <QPointer>
 #include <QScrollArea>
 #include <QTabWidget>
-#include <QThread>
 
 #include "annotation/frame_truth.h"
 #include "common/annotated_workbench.h"
@@ -83,9 +80,8 @@ void AnnotatedWorkbench::loadDataset(const QStringList& paths) {
     useDataset(generation, nullptr, {});
     return;
   }
-  QPointer<AnnotatedWorkbench> self(this);
   const orchard::PipelineInterface* pipeline = &pipeline_;
-  QThread* thread = QThread::create([self, pipeline, generation, paths] {
+  datasetJobs_.start([this, pipeline, generation, paths]() -> BackgroundJobs::Handback {
     std::vector<orchard::FrameFiles> files;
     for (const QString& p : paths) files.push_back({p.toStdString(), orchard::sidecarPathFor(p.toStdString()), true, {}});
     std::vector<std::string> skipped;
@@ -99,14 +95,11 @@ void AnnotatedWorkbench::loadDataset(const QStringList& paths) {
     for (const auto& s : skipped) error += (error.isEmpty() ? "" : "; ") + QString::fromStdString(s);
     QStringList loaded;
     for (std::size_t i = 0; frames && i < frames->size(); ++i) loaded << QString::fromStdString(frames->name(i));
-    QMetaObject::invokeMethod(QCoreApplication::instance(), [self, generation, frames, loaded, error] {
-      if (!self) return;
-      if (!error.isEmpty()) emit self->failed(tr("Dataset metrics leave out a frame: %1").arg(error));
-      self->useDataset(generation, frames, loaded);
-    });
+    return [this, generation, frames, loaded, error] {
+      if (!error.isEmpty()) emit failed(tr("Dataset metrics leave out a frame: %1").arg(error));
+      useDataset(generation, frames, loaded);
+    };
   });
-  connect(thread, &QThread::finished, thread, &QObject::deleteLater);
-  thread->start();
 }
 
 void AnnotatedWorkbench::useDataset(quint64 generation, std::shared_ptr<orchard::FrameSet> frames, QStringList paths) {

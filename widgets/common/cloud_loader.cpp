@@ -2,8 +2,6 @@
 
 #include <QDir>
 #include <QFileInfo>
-#include <QPointer>
-#include <QThread>
 
 #include "annotation/frame_truth.h"
 #include "framework/errors.h"
@@ -57,10 +55,7 @@ bool loadPipelineFrame(const QString& path, LoadedFrame& out) {
 
 CloudLoader::CloudLoader(QObject* parent) : QObject(parent) { qRegisterMetaType<LoadedFrame>(); }
 
-CloudLoader::~CloudLoader() {
-  cancel();
-  for (QThread* t : findChildren<QThread*>()) t->wait();
-}
+CloudLoader::~CloudLoader() { cancel(); }  // jobs_ then waits for the running loads
 
 QString CloudLoader::truthPathFor(const QString& cloudPath) {
   return QString::fromStdString(orchard::sidecarPathFor(cloudPath.toStdString()));
@@ -68,30 +63,25 @@ QString CloudLoader::truthPathFor(const QString& cloudPath) {
 
 void CloudLoader::load(const QString& path) {
   const quint64 generation = ++generation_;
-  ++running_;
-  auto result = std::make_shared<LoadedFrame>();
-  auto error = std::make_shared<QString>();
-  QThread* thread = QThread::create([path, result, error] {
+  jobs_.start([this, path, generation]() -> BackgroundJobs::Handback {
+    LoadedFrame result;
+    QString error;
     try {
-      result->path = path;
-      const bool own = loadPipelineFrame(path, *result);
-      if (!own && orchard::isImagePath(path.toStdString())) loadImageFrame(path, *result);
-      else if (!own) result->cloud = std::make_shared<const orchard::PointCloud>(orchard::loadCloud(path.toStdString()));
-      result->truthPath = truthPathFor(path);
+      result.path = path;
+      const bool own = loadPipelineFrame(path, result);
+      if (!own && orchard::isImagePath(path.toStdString())) loadImageFrame(path, result);
+      else if (!own) result.cloud = std::make_shared<const orchard::PointCloud>(orchard::loadCloud(path.toStdString()));
+      result.truthPath = truthPathFor(path);
     } catch (const std::exception& e) {  // IoError names the file; anything else too
-      *error = QString::fromStdString(e.what());
+      error = QString::fromStdString(e.what());
     }
+    // In this object's thread; `this` is alive there (jobs_ dies with it).
+    return [this, generation, result = std::move(result), error] {
+      if (generation != generation_) return;  // superseded or cancelled
+      if (!error.isEmpty()) emit failed(error);
+      else emit loaded(result);
+    };
   });
-  thread->setParent(this);
-  // finished() is emitted in the loading thread; the lambda runs in ours.
-  connect(thread, &QThread::finished, this, [this, thread, generation, result, error] {
-    --running_;
-    thread->deleteLater();
-    if (generation != generation_) return;  // superseded or cancelled
-    if (!error->isEmpty()) emit failed(*error);
-    else emit loaded(*result);
-  });
-  thread->start();
 }
 
 void CloudLoader::cancel() { ++generation_; }

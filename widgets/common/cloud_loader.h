@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "annotation/frame_truth.h"
+#include "common/background_jobs.h"
 #include "framework/cloud.h"
 #include "rgbd/rgbd_frame.h"
 
@@ -41,7 +42,7 @@ class CloudLoader : public QObject {
   ~CloudLoader() override;  // waits for running loads: they touch no GUI object
   void load(const QString& path);
   void cancel();
-  bool busy() const { return running_ > 0; }
+  bool busy() const { return jobs_.running() > 0; }
   // Ground truth beside a cloud: "scene.pcd" -> "scene.truth.json".
   static QString truthPathFor(const QString& cloudPath);
 
@@ -51,7 +52,7 @@ class CloudLoader : public QObject {
 
  private:
   quint64 generation_ = 0;
-  int running_ = 0;
+  BackgroundJobs jobs_;  // last, so the loads are waited for first
 };
 
 }  // namespace orchard::gui

@@ -113,21 +113,15 @@ DatasetScorer::DatasetScorer(const orchard::PipelineInterface& pipeline, QObject
   connect(&debounce_, &QTimer::timeout, this, &DatasetScorer::dispatch);
 
   worker_ = new DatasetScorerWorker(pipeline);
-  worker_->moveToThread(&thread_);
-  connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
-  connect(worker_, &DatasetScorerWorker::done, this, &DatasetScorer::onDone);
-  connect(worker_, &DatasetScorerWorker::failed, this, &DatasetScorer::onFailed);
-  connect(worker_, &DatasetScorerWorker::cancelled, this, &DatasetScorer::onCancelled);
-  connect(worker_, &DatasetScorerWorker::progress, this, &DatasetScorer::onProgress);
-  thread_.setObjectName(QStringLiteral("dataset-scorer"));
-  thread_.start();
+  relay(worker_, &DatasetScorerWorker::done, &replies_, [this](quint64 g, const DatasetScore& s) { onDone(g, s); });
+  relay(worker_, &DatasetScorerWorker::failed, &replies_, [this](quint64 g, const QString& m) { onFailed(g, m); });
+  relay(worker_, &DatasetScorerWorker::cancelled, &replies_, [this](quint64 g) { onCancelled(g); });
+  relay(worker_, &DatasetScorerWorker::progress, &replies_, [this](quint64 g, int d, int t) { onProgress(g, d, t); });
+  thread_.adopt(worker_);
 }
 
-DatasetScorer::~DatasetScorer() {
-  cancel();
-  thread_.quit();
-  thread_.wait();
-}
+// thread_'s destructor then ends the thread and waits for it.
+DatasetScorer::~DatasetScorer() { cancel(); }
 
 void DatasetScorer::supersede() {
   ++generation_;
@@ -138,10 +132,7 @@ void DatasetScorer::setInputs(std::shared_ptr<orchard::FrameSet> inputs) {
   supersede();
   frameCount_ = inputs ? static_cast<int>(inputs->size()) : 0;
   last_.reset();
-  DatasetScorerWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, inputs = std::move(inputs)]() mutable { w->setInputs(std::move(inputs)); },
-      Qt::QueuedConnection);
+  thread_.post([w = worker_, inputs = std::move(inputs)]() mutable { w->setInputs(std::move(inputs)); });
 }
 
 void DatasetScorer::updateTruth(int frameIndex, std::optional<orchard::FrameTruth> truth) {
@@ -149,25 +140,18 @@ void DatasetScorer::updateTruth(int frameIndex, std::optional<orchard::FrameTrut
     emit failed(tr("no frame %1 to update the ground truth of (%2 frames)").arg(frameIndex).arg(frameCount_));
     return;
   }
-  DatasetScorerWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_,
-      [w, frameIndex, truth = std::move(truth)]() mutable { w->setTruth(frameIndex, std::move(truth)); },
-      Qt::QueuedConnection);
+  thread_.post([w = worker_, frameIndex, truth = std::move(truth)]() mutable { w->setTruth(frameIndex, std::move(truth)); });
   if (debounce_.isActive()) return;  // the pending run reads the new truth
   // A running run scores against the old truth: its result becomes stale, but
   // it is not cancelled, so it still commits the detections re-scored next.
   ++generation_;
   const quint64 generation = generation_;
   ++inFlight_;
-  QMetaObject::invokeMethod(
-      worker_, [w, generation] { w->rescore(generation); }, Qt::QueuedConnection);
+  thread_.post([w = worker_, generation] { w->rescore(generation); });
 }
 
 void DatasetScorer::setMatchRadius(double radius) {
-  DatasetScorerWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, radius] { w->setMatchRadius(radius); }, Qt::QueuedConnection);
+  thread_.post([w = worker_, radius] { w->setMatchRadius(radius); });
 }
 
 void DatasetScorer::requestScore(const orchard::ParamSet& params) {
@@ -194,10 +178,7 @@ void DatasetScorer::dispatch() {
   ++runCount_;
   ++inFlight_;
   emit started(generation);
-  DatasetScorerWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, generation, params = pending_, token = token_] { w->run(generation, params, token); },
-      Qt::QueuedConnection);
+  thread_.post([w = worker_, generation, params = pending_, token = token_] { w->run(generation, params, token); });
 }
 
 void DatasetScorer::onDone(quint64 generation, const DatasetScore& score) {

@@ -12,7 +12,6 @@
 #include <QMetaType>
 #include <QObject>
 #include <QString>
-#include <QThread>
 #include <QTimer>
 #include <optional>
 #include <vector>
@@ -21,6 +20,8 @@
 #include <nlohmann/json.hpp>
 
 #include "annotation/frame_truth.h"
+#include "common/mailbox.h"
+#include "common/worker_thread.h"
 #include "framework/cancel.h"
 #include "framework/params.h"
 #include "framework/pipeline_interface.h"
@@ -93,8 +94,7 @@ class DatasetScorer : public QObject {
   void onCancelled(quint64 generation);
   void onProgress(quint64 generation, int done, int total);
 
-  QThread thread_;
-  DatasetScorerWorker* worker_ = nullptr;
+  DatasetScorerWorker* worker_ = nullptr;  // lives in thread_
   QTimer debounce_;
   orchard::ParamSet pending_;
   orchard::CancelToken token_;
@@ -103,9 +103,13 @@ class DatasetScorer : public QObject {
   int inFlight_ = 0;
   int runCount_ = 0, scoredCount_ = 0, discardedCount_ = 0;
   std::optional<DatasetScore> last_;
+  // Last, so destroyed first: the worker thread has ended before the
+  // mailbox it answers to goes.
+  Mailbox replies_;
+  WorkerThread thread_{QStringLiteral("dataset-scorer")};
 };
 
-// Lives in the scorer's thread; its slots are invoked queued, in order, so
+// Lives in the scorer's worker thread; its calls are posted there, in order, so
 // input and truth changes never overlap a run.
 class DatasetScorerWorker : public QObject {
   Q_OBJECT

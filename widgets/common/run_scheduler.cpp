@@ -2,24 +2,14 @@
 
 namespace orchard::gui {
 
-RunScheduler::RunScheduler(const QString& threadName, QObject* parent) : QObject(parent) {
+RunScheduler::RunScheduler(const QString& threadName, QObject* parent) : QObject(parent), workerThread_(threadName) {
   debounce_.setSingleShot(true);
   debounce_.setInterval(120);  // long enough to skip drag steps, short enough to feel live
   connect(&debounce_, &QTimer::timeout, this, &RunScheduler::dispatch);
-  thread_.setObjectName(threadName);
 }
 
-RunScheduler::~RunScheduler() {
-  cancel();  // a long stage notices at its next check() and unwinds
-  thread_.quit();
-  thread_.wait();
-}
-
-void RunScheduler::adoptWorker(QObject* worker) {
-  worker->moveToThread(&thread_);
-  connect(&thread_, &QThread::finished, worker, &QObject::deleteLater);
-  thread_.start();
-}
+// workerThread_'s destructor then ends the thread and waits for it.
+RunScheduler::~RunScheduler() { cancel(); }  // a long stage notices at its next check() and unwinds
 
 void RunScheduler::supersede() {
   ++generation_;

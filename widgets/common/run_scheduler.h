@@ -3,14 +3,17 @@
 // debounced (a slider drag asks on every move), a newer request cancelling
 // the running one (CancelToken), and results of older requests dropped
 // (generations), so a view only ever shows the newest run. A runner derives
-// from this, owns its worker (a QObject living in thread()), and turns the
-// worker's queued results into its own typed signal after accept().
+// from this, adopts its worker (a QObject living in the worker thread), posts
+// it calls and turns its done() answers into its own typed signal after
+// accept().
 #include <QObject>
 #include <QString>
-#include <QThread>
 #include <QTimer>
 #include <cstdint>
+#include <functional>
 
+#include "common/mailbox.h"
+#include "common/worker_thread.h"
 #include "framework/cancel.h"
 #include "framework/params.h"
 
@@ -44,19 +47,29 @@ class RunScheduler : public QObject {
   void failed(const QString& message);  // a stage threw (bad input, no ground plane...)
 
  protected:
-  // Moves the worker into the thread (deleted there when the thread ends).
-  void adoptWorker(QObject* worker);
+  // Moves worker into the worker thread (deleted there when it ends). Its
+  // done(generation, ...) answers go to onDone, its failed(generation,
+  // message) and cancelled(generation) ones to the bookkeeping below, all in
+  // this object's thread.
+  template <typename Worker, typename OnDone>
+  Worker* adoptWorker(Worker* worker, OnDone onDone) {
+    relay(worker, &Worker::done, &replies_, std::move(onDone));
+    relay(worker, &Worker::failed, &replies_, [this](quint64 g, const QString& m) { onWorkerFailed(g, m); });
+    relay(worker, &Worker::cancelled, &replies_, [this](quint64 g) { onWorkerCancelled(g); });
+    workerThread_.adopt(worker);
+    return worker;
+  }
+  // Runs call in the worker thread, after the calls posted before it.
+  void postToWorker(std::function<void()> call) { workerThread_.post(std::move(call)); }
   // A newer request (or a new input) exists: cancel the running one.
   void supersede();
-  // Hands a run to the worker (queued into its thread).
+  // Hands a run to the worker (postToWorker).
   virtual void dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) = 0;
   // Bookkeeping for the worker's answers, in the GUI thread. accept() is
   // true when the result is current and must be delivered.
   bool accept(quint64 generation);
   void onWorkerFailed(quint64 generation, const QString& message);
   void onWorkerCancelled(quint64 generation);
-
-  QThread thread_;
 
  private:
   void dispatch();
@@ -67,6 +80,10 @@ class RunScheduler : public QObject {
   std::uint64_t generation_ = 0;
   int inFlight_ = 0;
   int runCount_ = 0, finishedCount_ = 0, discardedCount_ = 0;
+  // Last, so destroyed first: the worker thread has ended (and can post no
+  // more answers) before the mailbox it answers to goes.
+  Mailbox replies_;
+  WorkerThread workerThread_;
 };
 
 }  // namespace orchard::gui

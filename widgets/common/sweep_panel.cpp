@@ -139,21 +139,15 @@ SweepPanel::SweepPanel(const orchard::PipelineInterface& pipeline, QWidget* pare
   });
 
   worker_ = new SweepWorker(pipeline_);
-  worker_->moveToThread(&thread_);
-  connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
-  connect(worker_, &SweepWorker::done, this, &SweepPanel::onDone);
-  connect(worker_, &SweepWorker::failed, this, &SweepPanel::onFailed);
-  connect(worker_, &SweepWorker::cancelled, this, &SweepPanel::onCancelled);
-  connect(worker_, &SweepWorker::progress, this, &SweepPanel::onProgress);
-  thread_.setObjectName(QStringLiteral("sweep"));
-  thread_.start();
+  relay(worker_, &SweepWorker::done, &replies_, [this](quint64 g, const auto& points) { onDone(g, points); });
+  relay(worker_, &SweepWorker::failed, &replies_, [this](quint64 g, const QString& m) { onFailed(g, m); });
+  relay(worker_, &SweepWorker::cancelled, &replies_, [this](quint64 g) { onCancelled(g); });
+  relay(worker_, &SweepWorker::progress, &replies_, [this](quint64 g, int d, int t) { onProgress(g, d, t); });
+  thread_.adopt(worker_);
 }
 
-SweepPanel::~SweepPanel() {
-  token_.cancel();  // sweepParameter notices between frames and at the stages' checks
-  thread_.quit();
-  thread_.wait();
-}
+// thread_'s destructor then ends the thread and waits for it.
+SweepPanel::~SweepPanel() { token_.cancel(); }  // sweepParameter notices between frames and at the stages' checks
 
 void SweepPanel::setInputs(const orchard::FrameSet& frames) {
   frames_ = frames.clone();
@@ -263,11 +257,7 @@ bool SweepPanel::start() {
   progress_->setValue(0);
   setStatus(tr("Sweeping %1 over %2 values…").arg(labelOf(k)).arg(values));
   emit sweepStarted();
-  SweepWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_,
-      [w, generation = generation_, job = std::move(job), token = token_] { w->run(generation, job, token); },
-      Qt::QueuedConnection);
+  thread_.post([w = worker_, generation = generation_, job = std::move(job), token = token_] { w->run(generation, job, token); });
   return true;
 }
 

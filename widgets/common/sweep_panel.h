@@ -6,12 +6,13 @@
 // apples: TPR against FPR) and as its rates against the value, with the best
 // value (the pipeline's bestSweepPoint) marked and one click away.
 #include <QStringList>
-#include <QThread>
 #include <QWidget>
 #include <vector>
 
 #include <memory>
 
+#include "common/mailbox.h"
+#include "common/worker_thread.h"
 #include "framework/cancel.h"
 #include "framework/params.h"
 #include "framework/pipeline_interface.h"
@@ -122,8 +123,11 @@ class SweepPanel : public QWidget {
   QProgressBar* progress_ = nullptr;
   QLabel *status_ = nullptr, *bestLabel_ = nullptr;
   QChartView *prView_ = nullptr, *metricView_ = nullptr;
-  QThread thread_;
-  SweepWorker* worker_ = nullptr;
+  // Last, so destroyed first: the worker thread has ended before the
+  // mailbox it answers to goes.
+  Mailbox replies_;
+  WorkerThread thread_{QStringLiteral("sweep")};
+  SweepWorker* worker_ = nullptr;  // lives in thread_
 };
 
 // Lives in the panel's thread; runs one sweep per call.

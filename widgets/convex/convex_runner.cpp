@@ -59,24 +59,16 @@ void ConvexWorker::run(quint64 generation, orchard::ParamSet params, orchard::Ca
 
 ConvexRunner::ConvexRunner(QObject* parent) : RunScheduler(QStringLiteral("convex-pipeline"), parent) {
   qRegisterMetaType<ConvexSnapshotPtr>();
-  worker_ = new ConvexWorker;
-  connect(worker_, &ConvexWorker::done, this, &ConvexRunner::onDone);
-  connect(worker_, &ConvexWorker::failed, this, &ConvexRunner::onWorkerFailed);
-  connect(worker_, &ConvexWorker::cancelled, this, &ConvexRunner::onWorkerCancelled);
-  adoptWorker(worker_);
+  worker_ = adoptWorker(new ConvexWorker, [this](quint64 g, ConvexSnapshotPtr s) { onDone(g, s); });
 }
 
 void ConvexRunner::setInput(std::shared_ptr<const cx::ConvexInput> input) {
   supersede();
-  ConvexWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, input = std::move(input)]() mutable { w->setInput(std::move(input)); }, Qt::QueuedConnection);
+  postToWorker([w = worker_, input = std::move(input)]() mutable { w->setInput(std::move(input)); });
 }
 
 void ConvexRunner::dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) {
-  ConvexWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, generation, params, token] { w->run(generation, params, token); }, Qt::QueuedConnection);
+  postToWorker([w = worker_, generation, params, token] { w->run(generation, params, token); });
 }
 
 void ConvexRunner::onDone(quint64 generation, ConvexSnapshotPtr snapshot) {

@@ -56,26 +56,18 @@ void StereoWorker::run(quint64 generation, orchard::ParamSet params, orchard::Ca
 
 StereoRunner::StereoRunner(QObject* parent) : RunScheduler(QStringLiteral("stereo-pipeline"), parent) {
   qRegisterMetaType<StereoSnapshotPtr>();
-  worker_ = new StereoWorker;
-  connect(worker_, &StereoWorker::done, this, &StereoRunner::onDone);
-  connect(worker_, &StereoWorker::failed, this, &StereoRunner::onWorkerFailed);
-  connect(worker_, &StereoWorker::cancelled, this, &StereoRunner::onWorkerCancelled);
-  adoptWorker(worker_);
+  worker_ = adoptWorker(new StereoWorker, [this](quint64 g, StereoSnapshotPtr s) { onDone(g, s); });
 }
 
 int StereoRunner::workerRunsCompleted() const { return worker_->completed.load(); }
 
 void StereoRunner::setInput(std::shared_ptr<const orchard::stereo::StereoInput> input) {
   supersede();
-  StereoWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, input = std::move(input)]() mutable { w->setInput(std::move(input)); }, Qt::QueuedConnection);
+  postToWorker([w = worker_, input = std::move(input)]() mutable { w->setInput(std::move(input)); });
 }
 
 void StereoRunner::dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) {
-  StereoWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, generation, params, token] { w->run(generation, params, token); }, Qt::QueuedConnection);
+  postToWorker([w = worker_, generation, params, token] { w->run(generation, params, token); });
 }
 
 void StereoRunner::onDone(quint64 generation, StereoSnapshotPtr snapshot) {

@@ -57,28 +57,18 @@ void TrunkWorker::run(quint64 generation, orchard::ParamSet params, orchard::Can
 TrunkRunner::TrunkRunner(QObject* parent) : RunScheduler(QStringLiteral("trunk-pipeline"), parent) {
   qRegisterMetaType<TrunkSnapshotPtr>();
   qRegisterMetaType<orchard::RunReport>();
-  worker_ = new TrunkWorker;
-  // Cross-thread connections are queued: results arrive in the GUI thread.
-  connect(worker_, &TrunkWorker::done, this, &TrunkRunner::onDone);
-  connect(worker_, &TrunkWorker::failed, this, &TrunkRunner::onWorkerFailed);
-  connect(worker_, &TrunkWorker::cancelled, this, &TrunkRunner::onWorkerCancelled);
-  adoptWorker(worker_);
+  worker_ = adoptWorker(new TrunkWorker, [this](quint64 g, TrunkSnapshotPtr s, orchard::RunReport r) { onDone(g, s, r); });
 }
 
 int TrunkRunner::workerRunsCompleted() const { return worker_->completed.load(); }
 
 void TrunkRunner::setFrame(std::shared_ptr<const orchard::PointCloud> cloud) {
   supersede();
-  TrunkWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, cloud = std::move(cloud)]() mutable { w->setCloud(std::move(cloud)); },
-      Qt::QueuedConnection);
+  postToWorker([w = worker_, cloud = std::move(cloud)]() mutable { w->setCloud(std::move(cloud)); });
 }
 
 void TrunkRunner::dispatchRun(quint64 generation, const orchard::ParamSet& params, const orchard::CancelToken& token) {
-  TrunkWorker* w = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [w, generation, params, token] { w->run(generation, params, token); }, Qt::QueuedConnection);
+  postToWorker([w = worker_, generation, params, token] { w->run(generation, params, token); });
 }
 
 void TrunkRunner::onDone(quint64 generation, TrunkSnapshotPtr snapshot, orchard::RunReport report) {

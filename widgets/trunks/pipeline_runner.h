@@ -76,7 +76,7 @@ class TrunkRunner : public RunScheduler {
   TrunkSnapshotPtr last_;
 };
 
-// Lives in the runner's thread; its slots are invoked queued, in order, so
+// Lives in the runner's worker thread; its calls are posted there, in order, so
 // setCloud and runs never overlap.
 class TrunkWorker : public QObject {
   Q_OBJECT

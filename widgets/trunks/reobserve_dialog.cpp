@@ -1,7 +1,6 @@
 #include "trunks/reobserve_dialog.h"
 
 #include <QComboBox>
-#include <QCoreApplication>
 #include <QDialogButtonBox>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -9,13 +8,11 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QPointer>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QSignalBlocker>
 #include <QSpinBox>
 #include <QStandardPaths>
-#include <QThread>
 #include <QVBoxLayout>
 
 #include <cmath>
@@ -180,10 +177,9 @@ void ReobserveDialog::deriveTreeMap() {
   if (busy_ || !scan_) return;
   setBusy(true);
   status_->setText(tr("Deriving the tree map…"));
-  QPointer<ReobserveDialog> self(this);
   auto scan = scan_;
   const std::string name = path_.isEmpty() ? std::string("the built-in scene") : QFileInfo(path_).fileName().toStdString();
-  QThread* thread = QThread::create([self, scan, name] {
+  jobs_.start([this, scan, name]() -> BackgroundJobs::Handback {
     QString error;
     std::optional<orchard::FrameTruth> map;
     try {
@@ -191,24 +187,21 @@ void ReobserveDialog::deriveTreeMap() {
     } catch (const std::exception& e) {
       error = QString::fromStdString(e.what());
     }
-    QMetaObject::invokeMethod(QCoreApplication::instance(), [self, map, error] {
-      if (!self) return;
-      self->setBusy(false);
+    return [this, map, error] {
+      setBusy(false);
       if (!error.isEmpty()) {
-        self->status_->setText(tr("No tree map: %1").arg(error));
-        emit self->failed(tr("Tree map: %1").arg(error));
+        status_->setText(tr("No tree map: %1").arg(error));
+        emit failed(tr("Tree map: %1").arg(error));
         return;
       }
-      self->treeMap_ = map;
-      self->map_->setScan(self->scan_, self->treeMap_);
-      self->syncMap();
-      self->status_->setText(tr("Derived %1 stems from the scan's breast-height slice; they are carried into the view.")
-                                 .arg(map->trunks.size()));
-      emit self->treeMapReady(static_cast<int>(map->trunks.size()));
-    });
+      treeMap_ = map;
+      map_->setScan(scan_, treeMap_);
+      syncMap();
+      status_->setText(tr("Derived %1 stems from the scan's breast-height slice; they are carried into the view.")
+                           .arg(map->trunks.size()));
+      emit treeMapReady(static_cast<int>(map->trunks.size()));
+    };
   });
-  connect(thread, &QThread::finished, thread, &QObject::deleteLater);
-  thread->start();
 }
 
 void ReobserveDialog::reobserve() {
@@ -222,10 +215,9 @@ void ReobserveDialog::reobserve() {
   const QString source = tr("re-observed from %1 (%2 at x %3, y %4, %5 m above ground, heading %6°, pitch %7°, seed %8)")
                              .arg(path_.isEmpty() ? tr("the built-in scene") : QFileInfo(path_).fileName(), sensorId())
                              .arg(x).arg(y).arg(h).arg(yaw).arg(pitch).arg(seed);
-  QPointer<ReobserveDialog> self(this);
   auto scan = scan_;
   auto map = treeMap_;
-  QThread* thread = QThread::create([self, scan, map, out, x, y, h, yaw, pitch, seed, cam, source] {
+  jobs_.start([this, scan, map, out, x, y, h, yaw, pitch, seed, cam, source]() -> BackgroundJobs::Handback {
     QString error;
     int trees = -1;
     try {
@@ -242,21 +234,18 @@ void ReobserveDialog::reobserve() {
     } catch (const std::exception& e) {
       error = QString::fromStdString(e.what());
     }
-    QMetaObject::invokeMethod(QCoreApplication::instance(), [self, out, error, trees] {
-      if (!self) return;
-      self->setBusy(false);
+    return [this, out, error, trees] {
+      setBusy(false);
       if (!error.isEmpty()) {
-        self->status_->setText(tr("Not re-observed: %1").arg(error));
-        emit self->failed(tr("View it as a sensor: %1").arg(error));
+        status_->setText(tr("Not re-observed: %1").arg(error));
+        emit failed(tr("View it as a sensor: %1").arg(error));
         return;
       }
-      self->status_->setText(trees >= 0 ? tr("Written %1 with %2 trees of the map in view.").arg(QFileInfo(out).fileName()).arg(trees)
-                                        : tr("Written %1.").arg(QFileInfo(out).fileName()));
-      emit self->created(out);
-    });
+      status_->setText(trees >= 0 ? tr("Written %1 with %2 trees of the map in view.").arg(QFileInfo(out).fileName()).arg(trees)
+                                  : tr("Written %1.").arg(QFileInfo(out).fileName()));
+      emit created(out);
+    };
   });
-  connect(thread, &QThread::finished, thread, &QObject::deleteLater);
-  thread->start();
 }
 
 }  // namespace orchard::gui

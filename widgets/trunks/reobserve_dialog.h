@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "annotation/frame_truth.h"
+#include "common/background_jobs.h"
 #include "framework/cloud.h"
 #include "synth/orchard_scene.h"
 
@@ -74,6 +75,7 @@ class ReobserveDialog : public QDialog {
   QPushButton* derive_;
   QLabel* status_;
   bool busy_ = false;
+  BackgroundJobs jobs_;  // last, so a running job is waited for first
 };
 
 }  // namespace orchard::gui
