@@ -4,7 +4,9 @@
 #include "framework/cloud.h"
 #include "framework/param_bindings.h"
 #include "io/cloud_io.h"
+#include "framework/errors.h"
 #include "synth/orchard_scene.h"
+#include "synth/sensor_presets.h"
 
 namespace orchard::trunks {
 namespace {
@@ -13,10 +15,20 @@ namespace {
 // members of one struct), turned into OrchardSceneOptions by sceneOptions().
 struct OrchardFlags {
   int layout = 0;  // index into orchardLayoutNames()
+  int sensor = 0;  // index into sensorPresets(): the ZED first
   std::uint64_t seed = 1;
   bool optical = false;
-  double yaw = 0, pitch = 10, height = 1.0, lateral = 0, slope = 2, noise = 0.004;
-  int grass = 6, obstacles = 3, width = 1280, heightPx = 720;
+  double yaw = 0, pitch = 10, height = 1.0, lateral = 0, slope = 2;
+  // 0 (noise: -1): the sensor's own, so --sensor alone sets the whole camera
+  // and an explicit flag still wins over it.
+  double noise = -1;
+  int grass = 6, obstacles = 3, width = 0, heightPx = 0;
+
+  static std::vector<std::string> sensorIds() {
+    std::vector<std::string> ids;
+    for (const SensorPreset& p : sensorPresets()) ids.push_back(p.id);
+    return ids;
+  }
 
   static const ParamBindings<OrchardFlags>& bindings() {
     const OrchardSceneOptions d;
@@ -24,6 +36,9 @@ struct OrchardFlags {
         ParamBindings<OrchardFlags>()
             .add(&OrchardFlags::layout, ParamSpec::choice("preset", "Layout", orchardLayoutNames(), 0,
                                                           "Table I layout: plum, walnut or almond, winter or spring"))
+            .add(&OrchardFlags::sensor,
+                 ParamSpec::choice("sensor", "Sensor", sensorIds(), 0,
+                                   "Virtual sensor: its image size, field of view, range and noise"))
             .add(&OrchardFlags::seed, ParamSpec::integer("seed", "Seed", 1, 0, 2147483647, "", "Same seed, same scene"))
             .add(&OrchardFlags::optical,
                  ParamSpec::boolean("optical", "Optical axes", false,
@@ -41,18 +56,26 @@ struct OrchardFlags {
                                                           "Patches of tall grass"))
             .add(&OrchardFlags::obstacles, ParamSpec::integer("obstacles", "Obstacles", d.obstacles, 0, 1000, "",
                                                               "Non-tree obstacles"))
-            .add(&OrchardFlags::width, ParamSpec::integer("width", "Image width", d.camera.width, 16, 8192, "px",
-                                                          "Image width"))
-            .add(&OrchardFlags::heightPx, ParamSpec::integer("height_px", "Image height", d.camera.height, 16, 8192,
-                                                             "px", "Image height"))
-            .add(&OrchardFlags::noise, ParamSpec::real("noise", "Depth noise", d.camera.noiseCoeff, 0, 1, 0.001, "m",
-                                                       "sigma = noise * range^2"));
+            .add(&OrchardFlags::width, ParamSpec::integer("width", "Image width", 0, 0, 8192, "px",
+                                                          "Image width (0: the sensor's; else at least 16)"))
+            .add(&OrchardFlags::heightPx, ParamSpec::integer("height_px", "Image height", 0, 0, 8192, "px",
+                                                             "Image height (0: the sensor's; else at least 16)"))
+            .add(&OrchardFlags::noise, ParamSpec::real("noise", "Depth noise", -1, -1, 1, 0.001, "m",
+                                                       "sigma = noise * range^2 (-1: the sensor's)"));
     return b;
   }
 };
 
+// A size under 16 px leaves too few rays to see a tree: refused, naming the key.
+int imageSize(const char* key, int value, int sensors) {
+  if (value == 0) return sensors;
+  if (value < 16) throw ParamError(std::string(key) + ": " + std::to_string(value) + " px is too small (0 for the sensor's, or 16 to 8192)");
+  return value;
+}
+
 OrchardSceneOptions sceneOptions(const OrchardFlags& f) {
   OrchardSceneOptions o;
+  o.camera = sensorPresets().at(static_cast<std::size_t>(f.sensor)).camera;
   o.layout = orchardLayout(orchardLayoutNames().at(static_cast<std::size_t>(f.layout)));
   o.seed = f.seed;
   o.camera.opticalFrame = f.optical;
@@ -63,9 +86,9 @@ OrchardSceneOptions sceneOptions(const OrchardFlags& f) {
   o.slopeDeg = f.slope;
   o.grassPatches = f.grass;
   o.obstacles = f.obstacles;
-  o.camera.width = f.width;
-  o.camera.height = f.heightPx;
-  o.camera.noiseCoeff = f.noise;
+  o.camera.width = imageSize("width", f.width, o.camera.width);
+  o.camera.height = imageSize("height_px", f.heightPx, o.camera.height);
+  if (f.noise >= 0) o.camera.noiseCoeff = f.noise;
   return o;
 }
 
@@ -74,7 +97,7 @@ OrchardSceneOptions sceneOptions(const OrchardFlags& f) {
 SceneWriter orchardSceneWriter() {
   SceneWriter w;
   w.name = "orchard";
-  w.help = "Render an orchard seen by a virtual ZED stereo camera";
+  w.help = "Render an orchard seen by a virtual sensor (--sensor; the ZED stereo camera of the RA-L 2018 paper by default)";
   w.outHelp = "Cloud to write (.pcd .ply .xyz .las); --gt names the ground-truth JSON";
   w.options = OrchardFlags::bindings().specs();
   w.write = [](const ParamSet& options, const SceneFiles& files) {
