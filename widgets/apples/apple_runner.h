@@ -10,7 +10,6 @@
 #include <QMetaType>
 #include <QObject>
 #include <QString>
-#include <QThread>
 #include <QTimer>
 #include <atomic>
 #include <cstdint>
@@ -79,7 +78,7 @@ class AppleRunner : public RunScheduler {
   AppleSnapshotPtr last_;
 };
 
-// Lives in the runner's thread; its slots run queued and in order, so input
+// Lives in the runner's worker thread; its calls are posted there, in order, so input
 // changes and runs never overlap.
 class AppleWorker : public QObject {
   Q_OBJECT
