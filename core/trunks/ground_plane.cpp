@@ -3,11 +3,13 @@
 #include "trunks/sampling.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "framework/errors.h"
 #include "framework/simd_clones.h"
 #include "framework/rng.h"
+#include "trunks/point_draw.h"
 
 namespace orchard::trunks {
 
@@ -133,22 +135,41 @@ PlaneMoments inlierMoments(const std::vector<Eigen::Vector3f>& pts, const Eigen:
   return m;
 }
 
+// The `count` points of the sample with the smallest draws, sorted by draw.
+std::vector<Eigen::Vector3f> drawPool(const std::vector<Eigen::Vector3f>& sample, std::size_t count,
+                                      std::uint32_t seedMix) {
+  std::vector<std::uint32_t> draw(sample.size());
+  for (std::size_t i = 0; i < sample.size(); ++i) draw[i] = pointDraw(sample[i], seedMix);
+  DrawCut cut = smallestDraws(draw, nullptr, count);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> chosen;  // (draw, index)
+  chosen.reserve(count);
+  for (std::size_t i = 0; i < sample.size(); ++i)
+    if (draw[i] < cut.last || (draw[i] == cut.last && cut.ties > 0 && cut.ties--))
+      chosen.emplace_back(draw[i], static_cast<std::uint32_t>(i));
+  // Equal draws are the same point (or a 2^-32 coincidence): either order.
+  std::sort(chosen.begin(), chosen.end(), [&](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Eigen::Vector3f> pool;
+  pool.reserve(chosen.size());
+  for (const auto& c : chosen) pool.push_back(sample[c.second]);
+  return pool;
+}
+
 }  // namespace
 
 GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const GroundPlaneParams& p,
                            const CancelToken& cancel) {
   const std::size_t n = sample.size();
   if (n < 3) throw Error("ground plane: the cloud has fewer than 3 valid points");
-  Rng rng = Rng::stream(p.seed, 2);
-  const auto pick = [&] { return sample[rng.below(static_cast<std::uint32_t>(n))]; };
-
-  // Scoring subset: a fixed random draw, so all hypotheses are ranked on the same points.
-  std::vector<Eigen::Vector3f> subset;
+  // Hypotheses and the scoring subset come from a pool: the sample's points
+  // with the smallest draws (point_draw.h), in draw order. The pool, and so
+  // the plane, is the same whatever order the cloud's points came in.
   const std::size_t m = std::min<std::size_t>(n, static_cast<std::size_t>(p.scorePoints));
-  subset.reserve(m);
-  if (m == n) subset = sample;
-  else
-    for (std::size_t i = 0; i < m; ++i) subset.push_back(pick());
+  const std::vector<Eigen::Vector3f> pool = drawPool(sample, std::max<std::size_t>(m, std::min<std::size_t>(n, 4096)),
+                                                     drawSeed(p.seed, 2));
+  Rng rng = Rng::stream(p.seed, 2);
+  const auto pick = [&] { return pool[rng.below(static_cast<std::uint32_t>(pool.size()))]; };
+  // Scoring subset: the same points for every hypothesis.
+  const std::vector<Eigen::Vector3f>& subset = m == n ? sample : pool;
 
   const Eigen::Vector3f up = upAxis(p.frame);
   const float cosTilt = static_cast<float>(std::cos(p.maxTiltDeg * M_PI / 180.0));
@@ -179,7 +200,9 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
 
   GroundPlane plane;
   plane.iterations = p.iterations;
-  const std::size_t refitStride = std::max<std::size_t>(1, n / 50000);
+  // Every inlier of the sample: a stride through it would depend on the
+  // cloud's order (see drawPool), and the pass is cheap.
+  const std::size_t refitStride = 1;
   // Two refit rounds: the second uses the inliers of the refitted plane, which
   // removes the bias of the 3-point hypothesis.
   for (int round = 0; round < (p.refit ? 2 : 0); ++round) {

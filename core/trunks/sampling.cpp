@@ -2,7 +2,10 @@
 
 #include <cmath>
 
-#include "framework/rng.h"
+#include <algorithm>
+#include <cstdint>
+
+#include "trunks/point_draw.h"
 
 namespace orchard::trunks {
 
@@ -27,45 +30,42 @@ inline bool finite(const Eigen::Vector3f& p) {
 }  // namespace
 
 std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const SamplingParams& p,
-                                          const CancelToken& cancel) {
+                                          const CancelToken& cancel, std::size_t* finiteCount) {
   const auto& pts = cloud.points;
+  const std::size_t n = pts.size();
+  // Pass 1: each point's draw (see point_draw.h) and whether it is finite.
+  const std::uint32_t seedMix = drawSeed(p.seed, 1);
+  std::vector<std::uint32_t> draw(n);
+  std::vector<std::uint8_t> ok(n);
   std::size_t valid = 0;
-  for (const auto& q : pts) valid += finite(q);
+  for (std::size_t i = 0; i < n; ++i) {
+    if ((i & 0x3FFFF) == 0) cancel.check();
+    ok[i] = finite(pts[i]);
+    draw[i] = pointDraw(pts[i], seedMix);
+    valid += ok[i];
+  }
+  if (finiteCount) *finiteCount = valid;
   std::vector<Eigen::Vector3f> out;
   const std::size_t want = std::min<std::size_t>(valid, static_cast<std::size_t>(p.sampleSize));
-  out.reserve(want);
   if (want == valid) {
-    for (const auto& q : pts)
-      if (finite(q)) out.push_back(q);
+    out.reserve(want);
+    for (std::size_t i = 0; i < n; ++i)
+      if (ok[i]) out.push_back(pts[i]);
     return out;
   }
-  // Knuth's selection sampling (Algorithm S): keep point i with probability
-  // (still needed) / (still available); exactly `want` points, uniformly. The
-  // keep decision is applied without a branch (write always, advance by the
-  // decision): at ~45 % kept, a branch would mispredict half the time.
-  Rng rng = Rng::stream(p.seed, 1);
+  DrawCut cut = smallestDraws(draw, ok.data(), want);
+  // Pass 2, in cloud order. The keep decision is applied without a branch
+  // (write always, advance by the decision): at ~45 % kept, a branch would
+  // mispredict half the time.
   out.resize(want + 1);
-  std::size_t kept = 0;
-  std::uint64_t needed = want, available = valid;
-  std::uint64_t bits = 0;
-  bool spare = false;
   Eigen::Vector3f* dst = out.data();
-  const Eigen::Vector3f* src = pts.data();
-  const std::size_t n = pts.size();
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < n && kept < want; ++i) {
-    if ((i & 0xFFFF) == 0) cancel.check();
-    const Eigen::Vector3f& q = src[i];
-    if (!finite(q)) continue;
-    // Compare in 32-bit fixed point (accurate to 2^-32, far below sampling
-    // noise); one 64-bit draw serves two points.
-    if (!spare) bits = rng.next();
-    const std::uint64_t u = spare ? (bits & 0xFFFFFFFFull) : (bits >> 32);
-    spare = !spare;
-    const std::uint64_t keep = u * available < (needed << 32);
-    dst[kept] = q;
+    if ((i & 0x3FFFF) == 0) cancel.check();
+    std::size_t keep = ok[i] & (draw[i] < cut.last);
+    if (ok[i] && draw[i] == cut.last && cut.ties > 0) keep = 1, --cut.ties;
+    dst[kept] = pts[i];
     kept += keep;
-    needed -= keep;
-    --available;
   }
   out.resize(kept);
   return out;

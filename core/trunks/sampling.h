@@ -18,9 +18,13 @@ struct SamplingParams {
 };
 
 // K_Sampling finite points chosen uniformly without replacement, in cloud order
-// (selection sampling: one pass, no index shuffle, cache friendly). All finite
-// points when the cloud has fewer.
+// (two passes, no index shuffle, cache friendly). All finite points when the
+// cloud has fewer. A point's draw is a hash of its coordinates and the seed,
+// and the K smallest draws are kept: the sample is the same set of points
+// whatever the cloud's order (organized, shuffled, NaNs stripped), so those
+// forms of one cloud get the same plane and the same density map. finiteCount, when given, receives the
+// number of finite points of the cloud (counted anyway).
 std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const SamplingParams& p,
-                                          const CancelToken& cancel = {});
+                                          const CancelToken& cancel = {}, std::size_t* finiteCount = nullptr);
 
 }  // namespace orchard::trunks

@@ -1,6 +1,7 @@
 // Stages 1-3: sampling, RANSAC ground plane, ground frame and extraction.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "framework/cloud.h"
@@ -61,6 +62,25 @@ TEST(Sampling, ExactSizeDeterministicAndSkipsMissingPoints) {
   EXPECT_EQ(randomSample(c, p).size(), c.countFinite());
 }
 
+// The sample is a set of points, not of positions in the cloud: the same
+// cloud reversed (or shuffled, or without its NaNs) gives the same points.
+TEST(Sampling, SameSetWhateverTheCloudsOrder) {
+  PointCloud c;
+  for (int i = 0; i < 20000; ++i)
+    c.points.emplace_back(i % 5 == 0 ? NAN : static_cast<float>(i) * 0.001f, static_cast<float>(i % 13), 1.f);
+  PointCloud reversed = c;
+  std::reverse(reversed.points.begin(), reversed.points.end());
+  SamplingParams p;
+  p.sampleSize = 5000;
+  auto a = randomSample(c, p), b = randomSample(reversed, p);
+  ASSERT_EQ(a.size(), 5000u);
+  ASSERT_EQ(b.size(), 5000u);
+  const auto less = [](const Eigen::Vector3f& u, const Eigen::Vector3f& v) { return u.x() < v.x(); };
+  std::sort(a.begin(), a.end(), less);
+  std::sort(b.begin(), b.end(), less);
+  EXPECT_EQ(a, b);
+}
+
 TEST(GroundPlane, RansacRecoversTiltedPlaneWithFortyPercentOutliers) {
   const PointCloud c = tiltedPlaneWithOutliers(20000, 0.4, 3);
   GroundPlaneParams p;
@@ -77,7 +97,7 @@ TEST(GroundPlane, RansacRecoversTiltedPlaneWithFortyPercentOutliers) {
 TEST(GroundPlane, RefitGivesAnAccuratePlaneFromFewHypotheses) {
   const PointCloud c = tiltedPlaneWithOutliers(20000, 0.4, 5);
   GroundPlaneParams p;
-  p.iterations = 5;  // few hypotheses: the raw winner is rough
+  p.iterations = 20;  // few hypotheses (each all-inlier with p = 0.6^3): the raw winner is rough
   p.threshold = 0.1;
   const Eigen::Vector3f truth = Eigen::Vector3f(0.15f, -0.2f, 1.f).normalized();
   p.refit = true;

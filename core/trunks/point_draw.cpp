@@ -1,0 +1,30 @@
+#include "trunks/point_draw.h"
+
+#include <algorithm>
+
+namespace orchard::trunks {
+
+DrawCut smallestDraws(const std::vector<std::uint32_t>& draw, const std::uint8_t* eligible, std::size_t want) {
+  const std::size_t n = draw.size();
+  std::vector<std::uint32_t> histogram(65536, 0);
+  for (std::size_t i = 0; i < n; ++i) histogram[draw[i] >> 16] += eligible ? eligible[i] : 1u;
+  std::size_t below = 0;
+  std::uint32_t bin = 0;
+  while (bin < 65535 && below + histogram[bin] < want) below += histogram[bin++];
+  std::vector<std::uint32_t> edge;  // the draws of that bin: about n / 65,536
+  for (std::size_t i = 0; i < n; ++i)
+    if (draw[i] >> 16 == bin && (!eligible || eligible[i])) edge.push_back(draw[i]);
+  DrawCut cut;
+  if (want <= below || edge.empty()) {  // want == 0
+    cut.last = bin << 16;
+    return cut;
+  }
+  const std::size_t fromEdge = std::min(want - below, edge.size());
+  std::nth_element(edge.begin(), edge.begin() + static_cast<long>(fromEdge - 1), edge.end());
+  cut.last = edge[fromEdge - 1];
+  cut.ties = fromEdge - static_cast<std::size_t>(
+                            std::count_if(edge.begin(), edge.end(), [&](std::uint32_t d) { return d < cut.last; }));
+  return cut;
+}
+
+}  // namespace orchard::trunks
