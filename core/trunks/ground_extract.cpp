@@ -12,7 +12,14 @@ const ParamBindings<GroundExtractParams>& GroundExtractParams::bindings() {
   static const auto bindings = ParamBindings<GroundExtractParams>()
       .add(&GroundExtractParams::tP, ParamSpec::real("t_p", "T_p - plane distance", 0.25, 0.01, 2, 0.01, "m",
                           "Points of the full cloud closer than this to the ground plane form XYZ_P, "
-                          "the ground seen by the polar images (paper: 0.25 m)."));
+                          "the ground seen by the polar images (paper: 0.25 m)."))
+      .use(&GroundExtractParams::frame, GroundPlaneParams::bindings(), &GroundPlaneParams::frame)
+      .add(&GroundExtractParams::measureSampling,
+           ParamSpec::boolean("sampling_model", "Adapt to the cloud's sampling", true,
+                              "Measure how finely the cloud samples the scene (angular spacing of its points by "
+                              "range) and scale the hole tolerances and the point counts of stage 6 by it, so that "
+                              "a voxel-downsampled, unorganized or other sensor's cloud gives the trunks its camera "
+                              "image would. Off: the paper (counts are raw counts)."));
   return bindings;
 }
 
@@ -54,6 +61,47 @@ std::vector<std::pair<float, float>> columnOnGround(const PointCloud& cloud, std
   }
   std::sort(curve.begin(), curve.end());
   return curve;
+}
+
+// Where the rays f + t l + s u (t fixed: one side plane; s over the view's
+// vertical slopes) meet the ground, as columnOnGround gives them.
+std::vector<std::pair<float, float>> sidePlaneOnGround(const Eigen::Vector3f& f, const Eigen::Vector3f& l,
+                                                       const Eigen::Vector3f& u, float t, float sLow, float sHigh,
+                                                       const Eigen::Matrix3f& R, float sensorHeight) {
+  constexpr int kRays = 256;
+  std::vector<std::pair<float, float>> curve;
+  for (int k = 0; k < kRays; ++k) {
+    const float s = sLow + (sHigh - sLow) * static_cast<float>(k) / (kRays - 1);
+    const Eigen::Vector3f d = R * (f + t * l + s * u);
+    if (d.z() > -1e-4f * d.norm()) continue;
+    const float scale = sensorHeight / -d.z();
+    const float x = scale * d.x(), y = scale * d.y();
+    curve.emplace_back(std::sqrt(x * x + y * y), fastAtan2(y, x) * 57.2957795f);
+  }
+  std::sort(curve.begin(), curve.end());
+  return curve;
+}
+
+FieldOfView viewFromPoints(const PointCloud& cloud, InputFrame frame, const Eigen::Matrix3f& R, float sensorHeight) {
+  const Eigen::Vector3f f = headingAxis(frame), u = upAxis(frame), l = u.cross(f);
+  float tLow = INFINITY, tHigh = -INFINITY, sLow = INFINITY, sHigh = -INFINITY;
+  std::size_t ahead = 0, finite = 0;
+  for (const auto& q : cloud.points) {
+    if (!q.allFinite()) continue;
+    ++finite;
+    const float forward = q.dot(f);
+    if (!(forward > 1e-3f)) continue;
+    ++ahead;
+    const float t = q.dot(l) / forward, s = q.dot(u) / forward;
+    tLow = std::min(tLow, t), tHigh = std::max(tHigh, t);
+    sLow = std::min(sLow, s), sHigh = std::max(sHigh, s);
+  }
+  FieldOfView view;
+  // Points behind (beyond a stray 0.5 %): no single forward view.
+  if (finite == 0 || static_cast<double>(ahead) < 0.995 * static_cast<double>(finite)) return view;
+  view.left = sidePlaneOnGround(f, l, u, tHigh, sLow, sHigh, R, sensorHeight);
+  view.right = sidePlaneOnGround(f, l, u, tLow, sLow, sHigh, R, sensorHeight);
+  return view;
 }
 
 }  // namespace
@@ -129,6 +177,8 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
     if (meanBearing(a) < meanBearing(b)) std::swap(a, b);
     out.fov.left = std::move(a);
     out.fov.right = std::move(b);
+  } else {
+    out.fov = viewFromPoints(cloud, p.frame, R, t.z());
   }
   return out;
 }

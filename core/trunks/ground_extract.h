@@ -10,11 +10,14 @@
 #include "framework/cloud.h"
 #include "framework/param_bindings.h"
 #include "framework/params.h"
+#include "trunks/ground_plane.h"
 
 namespace orchard::trunks {
 
 struct GroundExtractParams {
   double tP = 0.25;  // T_p, m
+  bool measureSampling = true;  // see sampling_density.h; false = the paper (counts are counts)
+  InputFrame frame = InputFrame::Body;  // stage 2's: which axis is forward, for the view of an unorganized cloud
   static const ParamBindings<GroundExtractParams>& bindings();  // its parameters, each key once
   static const ParamSpecList& specs() { return bindings().specs(); }
 };
@@ -36,9 +39,15 @@ struct PolarPoints {
   }
 };
 
-// The sensor's field of view on the ground: for an organized cloud, where the
-// rays of the image's first and last columns meet the ground plane, as
-// (range, bearing) samples sorted by range. Empty for unorganized clouds.
+// The sensor's field of view on the ground: where the rays of the image's
+// first and last columns meet the ground plane, as (range, bearing) samples
+// sorted by range. For an organized cloud, the rays of those columns' own
+// points. For an unorganized one, a pinhole camera's side planes from the
+// points themselves: every point lies between them, so the extremes of the
+// points' horizontal slopes (left / forward) are the planes, and the extremes
+// of their vertical slopes bound the rays on them; the same view as the grid
+// gives, for a camera. Empty when the points are not all ahead of the sensor
+// (a spinning LiDAR, a merged map): then no view is assumed.
 struct FieldOfView {
   std::vector<std::pair<float, float>> left, right;  // left: larger bearings
   bool known() const { return left.size() >= 2 && right.size() >= 2; }

@@ -47,15 +47,21 @@ void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg) 
   thetaDeg = p.thetaCoarse * std::pow(p.thetaFine / p.thetaCoarse, t);
 }
 
-int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams& p) {
+int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams& p, const SamplingDensity* sampling) {
   int filled = 0;
-  if (p.holeAngle > 0 && h > 0) {
+  const bool adapt = sampling && sampling->known();
+  // The input's angular spacing at a row's range, radians (0: not known).
+  const auto spacingRad = [&](double range) {
+    return adapt ? kSpacingsFilled * sampling->inputSpacingDeg(range) * M_PI / 180 : 0.0;
+  };
+  if ((p.holeAngle > 0 || adapt) && h > 0) {
     // Row-major scan (cache friendly) keeping, per column, the last shape row.
-    const double k = p.holeAngle / h;
     std::vector<int> last(static_cast<std::size_t>(occ.cols), -1);
     for (int r = 0; r < occ.rows; ++r) {
       const double range = g.rangeNearEdge(r);
-      const int maxGap = static_cast<int>(k * range * range / g.mu + 1e-9);
+      // Rows of a camera at height h meet the ground about r^2 * dphi / h apart.
+      const double angle = std::max(p.holeAngle, spacingRad(range));
+      const int maxGap = static_cast<int>(angle / h * range * range / g.mu + 1e-9);
       const std::uint8_t* row = occ.ptr<std::uint8_t>(r);
       for (int c = 0; c < occ.cols; ++c) {
         if (!row[c]) continue;
@@ -68,9 +74,14 @@ int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams&
       }
     }
   }
-  const int lateral = static_cast<int>(std::floor(p.lateralFillDeg / g.thetaDeg + 1e-9));
-  if (lateral > 0) {
+  const auto lateralAt = [&](int r) {
+    const double deg = std::max(p.lateralFillDeg, spacingRad(g.rangeNearEdge(r)) * 180 / M_PI);
+    return static_cast<int>(std::floor(deg / g.thetaDeg + 1e-9));
+  };
+  if (p.lateralFillDeg > 0 || adapt) {
     for (int r = 0; r < occ.rows; ++r) {
+      const int lateral = lateralAt(r);
+      if (lateral <= 0) continue;
       std::uint8_t* row = occ.ptr<std::uint8_t>(r);
       int last = -1;
       for (int c = 0; c < occ.cols; ++c) {
@@ -128,7 +139,7 @@ int wallOffFieldOfView(cv::Mat& occ, const PolarGeometry& g, const FieldOfView* 
 
 std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double sensorHeight,
                                          const PolarParams& p, const CancelToken& cancel,
-                                         const FieldOfView* fov) {
+                                         const FieldOfView* fov, const SamplingDensity* sampling) {
   // The bearing span is that of the ground in view, aligned to theta_1 so that
   // every level's pixel boundaries fall on the coarse ones.
   float bmin = std::numeric_limits<float>::max(), bmax = -bmin;
@@ -176,7 +187,7 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
     }
     cv::Mat mask = im.counts > 0;  // 0/255
     im.occupied = mask / 255;
-    im.filledPixels = fillHoles(im.occupied, g, sensorHeight, p);
+    im.filledPixels = fillHoles(im.occupied, g, sensorHeight, p, sampling);
     if (p.fovWall) im.filledPixels += wallOffFieldOfView(im.occupied, g, fov);
   }
   return images;

@@ -6,6 +6,7 @@
 #include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "trunks/ground_extract.h"
+#include "trunks/sampling_density.h"
 #include "trunks/trunk_types.h"
 
 namespace orchard::trunks {
@@ -33,7 +34,8 @@ void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg);
 // fov: the sensor's field of view on the ground when known (organized clouds).
 std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double sensorHeight,
                                          const PolarParams& p, const CancelToken& cancel = {},
-                                         const FieldOfView* fov = nullptr);
+                                         const FieldOfView* fov = nullptr,
+                                         const SamplingDensity* sampling = nullptr);
 
 // Hole tolerance, our addition to the paper (its images come from a denser,
 // nearer-looking rig). A camera at height h samples the ground at radial steps
@@ -44,7 +46,13 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
 // bottom: a shadow is open towards far range, so it is never enclosed and short.
 // Then empty runs across bearing of at most lateralFillDeg are filled (stereo
 // dropouts). Returns the number of pixels filled.
-int fillHoles(cv::Mat& occupied, const PolarGeometry& g, double sensorHeight, const PolarParams& p);
+// When the cloud's sampling is known, each tolerance is at least what that
+// sampling leaves between neighbouring ground points at the row's range (a
+// gap of up to kSpacingsFilled input spacings is sampling, not a shadow; on
+// the reference camera that is the parameters' own value, so they decide).
+int fillHoles(cv::Mat& occupied, const PolarGeometry& g, double sensorHeight, const PolarParams& p,
+              const SamplingDensity* sampling = nullptr);
+inline constexpr double kSpacingsFilled = 2.0;
 
 // The polar image spans the bearings of all ground seen, but at a given range
 // the sensor sees a narrower fan; the pixels outside it are empty for want of

@@ -134,12 +134,14 @@ TrunkDetection bottomCandidate(int bottom, int col, const PolarImage& finest, co
 
 // Points of XYZ_S in one height band, gathered once per run.
 struct ZonePoints {
-  std::vector<float> range, bearing, height;
+  std::vector<float> range, bearing, height, weight;
   float low = 0, high = 0;  // the band
+  const SamplingDensity* sampling = nullptr;
 };
 
-ZonePoints bandPoints(const ExtractedGround& ground, double lo, double hi) {
+ZonePoints bandPoints(const ExtractedGround& ground, const SamplingDensity& sampling, double lo, double hi) {
   ZonePoints z;
+  z.sampling = &sampling;
   z.low = static_cast<float>(lo);
   z.high = static_cast<float>(hi);
   for (std::size_t i = 0; i < ground.sampleHeight.size(); ++i) {
@@ -148,6 +150,7 @@ ZonePoints bandPoints(const ExtractedGround& ground, double lo, double hi) {
       z.range.push_back(ground.samplePolar.range[i]);
       z.bearing.push_back(ground.samplePolar.bearing[i]);
       z.height.push_back(h);
+      z.weight.push_back(sampling.weight(ground.samplePolar.range[i]));
     }
   }
   return z;
@@ -155,24 +158,46 @@ ZonePoints bandPoints(const ExtractedGround& ground, double lo, double hi) {
 
 // Trunk-like clusters of a band's points in a search region: points binned in
 // 0.25 deg x 0.2 m cells, cells with 2+ points joined 8-connectedly; each
-// cluster of 20+ points gives a trunk estimate (see trunksInShadow).
-std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const ZonePoints& zone, double bLo, double bHi,
-                                             double rLo, double rHi, const PolarGeometry& g) {
-  constexpr double kBinDeg = 0.25, kBinM = 0.2;
+// cluster of 20+ points gives a trunk estimate (see trunksInShadow). Points
+// count for their weights; where the cloud samples more coarsely than
+// 0.25 deg / 2.2 (the reference camera's sample) the bins widen with it, so a
+// trunk's points stay connected.
+std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const ZonePoints& zone, double seedLo,
+                                             double seedHi, double rLo, double rHi, const PolarGeometry& g) {
+  constexpr double kBinM = 0.2;
+  const double spacing = zone.sampling && zone.sampling->known()
+                             ? zone.sampling->sampleSpacingDeg(std::max(rLo, 0.5))  // nearest: the coarsest
+                             : 0.0;
+  const double kBinDeg = std::max(0.25, 2.2 * spacing);
+  // Clusters start in the shadow's bearing band but are completed beyond it,
+  // by up to 20 cm (at most 2 deg): a band cut from the coins' columns may
+  // clip a trunk's side, and a clipped trunk is narrower and off centre; the
+  // coins' columns vary with the polar image's details (its field-of-view
+  // wall, its holes), the whole trunk does not. Not further: beyond, grass
+  // and the next trunk would join it.
+  const double margin = std::min(2.0, std::atan2(0.2, std::max(rLo, 0.5)) * 180 / M_PI);
+  const double bLo = seedLo - margin, bHi = seedHi + margin;
   const int nb = std::max(1, static_cast<int>(std::ceil((bHi - bLo) / kBinDeg)));
   const int nr = std::max(1, static_cast<int>(std::ceil((rHi - rLo) / kBinM)));
   std::vector<std::vector<int>> cells(static_cast<std::size_t>(nb * nr));
+  std::vector<float> cellWeight(cells.size(), 0.f);
   for (std::size_t i = 0; i < zone.range.size(); ++i) {
     const double r = zone.range[i], b = zone.bearing[i];
     if (r <= rLo || r >= rHi || b <= bLo || b >= bHi) continue;
     const int ib = std::min(nb - 1, static_cast<int>((b - bLo) / kBinDeg));
     const int ir = std::min(nr - 1, static_cast<int>((r - rLo) / kBinM));
     cells[static_cast<std::size_t>(ir * nb + ib)].push_back(static_cast<int>(i));
+    cellWeight[static_cast<std::size_t>(ir * nb + ib)] += zone.weight[i];
   }
+  // "2+ points", in the reference camera's points (a little under 2, so that
+  // two points of weight 1 pass however the weights were rounded).
+  const auto dense = [&](std::size_t c) { return cellWeight[c] >= 1.99f; };
   std::vector<int> label(cells.size(), -1);
   std::vector<TrunkDetection> out;
   for (std::size_t start = 0; start < cells.size(); ++start) {
-    if (label[start] >= 0 || cells[start].size() < 2) continue;
+    if (label[start] >= 0 || !dense(start)) continue;
+    const double startBearing = bLo + (static_cast<double>(start % static_cast<std::size_t>(nb)) + 0.5) * kBinDeg;
+    if (startBearing < seedLo || startBearing > seedHi) continue;
     std::vector<std::size_t> stack{start}, members;
     label[start] = static_cast<int>(out.size());
     while (!stack.empty()) {
@@ -185,24 +210,27 @@ std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const Z
           const int r = cr + dr, b = cb + db;
           if (r < 0 || r >= nr || b < 0 || b >= nb) continue;
           const std::size_t n = static_cast<std::size_t>(r * nb + b);
-          if (label[n] >= 0 || cells[n].size() < 2) continue;
+          if (label[n] >= 0 || !dense(n)) continue;
           label[n] = label[start];
           stack.push_back(n);
         }
     }
     std::vector<float> rs, bs;
-    int upper = 0;  // points in the top 5 cm of the band
+    float total = 0, upper = 0;  // weights, and those of the top 5 cm of the band
     const float upperFrom = zone.high - 0.05f;
     for (std::size_t c : members)
       for (int i : cells[c]) {
         rs.push_back(zone.range[i]);
         bs.push_back(zone.bearing[i]);
-        upper += zone.height[i] > upperFrom;
+        total += zone.weight[i];
+        upper += zone.height[i] > upperFrom ? zone.weight[i] : 0.f;
       }
     // A trunk rises through the whole band up to the canopy; a bin, a crate or
     // a stump ends inside it (its top points are few: 3 % of a uniform spread
     // over a 0.3 m band would be 17 %).
-    if (rs.size() < 20 || upper < static_cast<int>(rs.size()) * 3 / 100 + 1) {
+    // In the cluster's average points: the same test as on raw counts.
+    const double upperPoints = upper / (total / static_cast<double>(rs.size()));
+    if (total < 19.99f || upperPoints < static_cast<double>(rs.size() * 3 / 100) + 1 - 1e-3) {
       out.push_back(seed);
       out.back().coins = -1;  // placeholder keeps labels aligned; dropped below
       continue;
@@ -315,7 +343,7 @@ void scoreAndMerge(Selection& out, const PolarGeometry& g, const SelectionParams
 }  // namespace
 
 Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& finest,
-                      const ExtractedGround& ground, const SelectionParams& p,
+                      const ExtractedGround& ground, const SamplingDensity& sampling, const SelectionParams& p,
                       const CancelToken& cancel) {
   const PolarGeometry& g = finest.geometry;
   Selection out;
@@ -333,12 +361,12 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
     const int row = g.rows - 1 - static_cast<int>(range * invMu);
     const int col = static_cast<int>((top - ground.samplePolar.bearing[i]) * invTheta);
     if (row < 0 || col < 0 || col >= g.cols) continue;
-    out.density.at<float>(row, col) += 1.f;
+    out.density.at<float>(row, col) += sampling.weight(range);
   }
 
   // The trunk zone: above tall grass, below the canopy.
   const ZonePoints zone =
-      p.position == TrunkPosition::TrunkCentre ? bandPoints(ground, p.trunkZoneLow, p.trunkZoneHigh) : ZonePoints{};
+      p.position == TrunkPosition::TrunkCentre ? bandPoints(ground, sampling, p.trunkZoneLow, p.trunkZoneHigh) : ZonePoints{};
   for (const Group& grp : groupFinals(finals, g, p.mergeDistance)) {
     cancel.check();
     for (auto& d : candidatesFromGroup(grp, finals, finest, zone, p)) out.detections.push_back(d);

@@ -19,6 +19,7 @@
 #include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "trunks/ground_extract.h"
+#include "trunks/sampling_density.h"
 #include "trunks/trunk_types.h"
 
 namespace orchard::trunks {
@@ -48,8 +49,12 @@ struct Selection {
   std::vector<TrunkDetection> detections;  // accepted and rejected, nearest first
 };
 
+// sampling: when known, every point of XYZ_S counts for its weight (the
+// points the reference camera would have put there) in M_D and in the trunk
+// clusters, and the clusters' bearing bins are at least a few of its spacings
+// wide; unknown, a point counts 1 (the paper).
 Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& finest,
-                      const ExtractedGround& ground, const SelectionParams& p,
+                      const ExtractedGround& ground, const SamplingDensity& sampling, const SelectionParams& p,
                       const CancelToken& cancel = {});
 
 }  // namespace orchard::trunks

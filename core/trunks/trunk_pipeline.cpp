@@ -18,7 +18,7 @@ std::vector<StageDef<TrunkFrame>> stages() {
   std::vector<StageDef<TrunkFrame>> s;
   s.push_back({"sampling", "1: Random sampling", SamplingParams::specs(), [](StageContext& c, TrunkFrame& f) {
                  if (!f.cloud || f.cloud->empty()) throw Error("trunk pipeline: the frame has no points");
-                 f.sample = randomSample(*f.cloud, SamplingParams::bindings().read(c.params), c.cancel);
+                 f.sample = randomSample(*f.cloud, SamplingParams::bindings().read(c.params), c.cancel, &f.finitePoints);
                  c.report.count("input points", static_cast<double>(f.cloud->size()));
                  c.report.count("sampled points", static_cast<double>(f.sample.size()));
                }});
@@ -31,12 +31,20 @@ std::vector<StageDef<TrunkFrame>> stages() {
                }});
   s.push_back({"extract", "3: Extract plane and rotate", GroundExtractParams::specs(),
                [](StageContext& c, TrunkFrame& f) {
-                 f.ground = extractGround(*f.cloud, f.sample, f.groundFromInput,
-                                          GroundExtractParams::bindings().read(c.params), c.cancel);
+                 const GroundExtractParams p = GroundExtractParams::bindings().read(c.params);
+                 f.ground = extractGround(*f.cloud, f.sample, f.groundFromInput, p, c.cancel);
                  c.report.count("ground points", static_cast<double>(f.ground.indices.size()));
+                 f.sampling = p.measureSampling
+                                  ? measureSamplingDensity(f.ground, f.plane.d, p.tP,
+                                                           static_cast<double>(f.sample.size()) /
+                                                               std::max<std::size_t>(1, f.finitePoints))
+                                  : SamplingDensity{};
+                 if (f.sampling.known())
+                   c.report.count("input spacing at 5 m deg", f.sampling.inputSpacingDeg(5));
                }});
   s.push_back({"polar", "4: Polar images", PolarParams::specs(), [](StageContext& c, TrunkFrame& f) {
-                 f.polar = buildPolarImages(f.ground.polar, f.plane.d, PolarParams::bindings().read(c.params), c.cancel, &f.ground.fov);
+                 f.polar = buildPolarImages(f.ground.polar, f.plane.d, PolarParams::bindings().read(c.params), c.cancel,
+                                            &f.ground.fov, &f.sampling);
                  c.report.count("filled pixels", f.polar.back().filledPixels);
                }});
   s.push_back({"concavity", "5: Concavity detection", ConcavityParams::specs(), [](StageContext& c, TrunkFrame& f) {
@@ -47,7 +55,7 @@ std::vector<StageDef<TrunkFrame>> stages() {
                  c.report.count("stuck in I_N", static_cast<double>(f.concavity.back().finals.size()));
                }});
   s.push_back({"selection", "6: Select tree", SelectionParams::specs(), [](StageContext& c, TrunkFrame& f) {
-                 f.selection = selectTrees(f.concavity.back().finals, f.polar.back(), f.ground,
+                 f.selection = selectTrees(f.concavity.back().finals, f.polar.back(), f.ground, f.sampling,
                                            SelectionParams::bindings().read(c.params), c.cancel);
                  int trees = 0;
                  for (const auto& d : f.selection.detections) trees += d.accepted;

@@ -15,6 +15,7 @@
 
 #include "framework/pipeline.h"
 #include "trunks/ground_extract.h"
+#include "trunks/sampling_density.h"
 #include "trunks/tree_selection.h"
 #include "trunks/trunk_types.h"
 
@@ -30,9 +31,11 @@ struct TrunkFrame {
   StageCache cache;
 
   std::vector<Eigen::Vector3f> sample;  // 1: XYZ_S
+  std::size_t finitePoints = 0;          // 1: finite points of the input
   GroundPlane plane;                     // 2
   Eigen::Isometry3f groundFromInput = Eigen::Isometry3f::Identity();  // 2
   ExtractedGround ground;                // 3: XYZ_P and XYZ_S in polar ground coordinates
+  SamplingDensity sampling;              // 3: the cloud's angular spacing by range (unknown when off)
   std::vector<PolarImage> polar;         // 4: I_1 .. I_N
   std::vector<ConcavityLevel> concavity; // 5: coins per image
   Selection selection;                   // 6: M_D and detections

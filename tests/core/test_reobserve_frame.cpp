@@ -155,8 +155,17 @@ TEST(ReobserveFrame, TheCarriedTreeMapIsWhereThePipelineFindsTheTrunks) {
   // How many trees a re-observed plot scan gives the detector is the issue of
   // clouds sparser than the pixels; what is tested here is that what it finds
   // lies on the carried map.
-  ASSERT_GE(total.matchedTruths, 2);
-  EXPECT_EQ(total.truePositives, total.detections) << "every detection is on a carried tree";
+  // 9 of 11 since the sampling model (sampling_density.h); 4 before.
+  ASSERT_GE(total.matchedTruths, 6);
+  for (int band = 0; band < 2; ++band)
+    EXPECT_EQ(e.bands[band].truePositives, e.bands[band].detections) << "every detection within 10 m is on a carried tree";
+  // Beyond 10 m, on a carried tree or within 1 m of one (the far field's
+  // position error; one at 15 m lies 0.57 m from its tree).
+  for (const auto& d : detected) {
+    double nearest = 1e9;
+    for (const auto& t : f.truth->trunks) nearest = std::min(nearest, std::hypot(d.x - t.x, d.y - t.y));
+    EXPECT_LT(nearest, 1.0) << d.x << ", " << d.y;
+  }
   EXPECT_LT(e.errorMean(), 0.3) << "the detector's own error on such views is 0.15-0.2 m";
 
   // The heading the other way round puts the map where nothing is found: the

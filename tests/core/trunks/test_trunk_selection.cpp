@@ -60,7 +60,7 @@ Selection runStages(const ExtractedGround& g, const SelectionParams& sp) {
   const auto images = buildPolarImages(g.polar, 1.0, pp);
   ConcavityParams cp;
   const auto levels = detectConcavities(images, cp);
-  return selectTrees(levels.back().finals, images.back(), g, sp);
+  return selectTrees(levels.back().finals, images.back(), g, SamplingDensity{}, sp);
 }
 
 }  // namespace
