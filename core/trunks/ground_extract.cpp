@@ -82,20 +82,58 @@ std::vector<std::pair<float, float>> sidePlaneOnGround(const Eigen::Vector3f& f,
   return curve;
 }
 
-FieldOfView viewFromPoints(const PointCloud& cloud, InputFrame frame, const Eigen::Matrix3f& R, float sensorHeight) {
-  const Eigen::Vector3f f = headingAxis(frame), u = upAxis(frame), l = u.cross(f);
+// The extremes of the horizontal (left / forward) and vertical (up /
+// forward) slopes of the points ahead of the sensor, and how many are ahead
+// and finite. Branch-free and cloned for AVX2, so that it vectorises: a NaN
+// point fails every comparison.
+struct SlopeExtremes {
   float tLow = INFINITY, tHigh = -INFINITY, sLow = INFINITY, sHigh = -INFINITY;
   std::size_t ahead = 0, finite = 0;
-  for (const auto& q : cloud.points) {
-    if (!q.allFinite()) continue;
-    ++finite;
-    const float forward = q.dot(f);
-    if (!(forward > 1e-3f)) continue;
-    ++ahead;
-    const float t = q.dot(l) / forward, s = q.dot(u) / forward;
-    tLow = std::min(tLow, t), tHigh = std::max(tHigh, t);
-    sLow = std::min(sLow, s), sHigh = std::max(sHigh, s);
+};
+
+ORCHARD_AVX2_CLONES
+SlopeExtremes slopeExtremes(const float* xyz, std::size_t n, const Eigen::Vector3f& f, const Eigen::Vector3f& l,
+                            const Eigen::Vector3f& u) {
+  const float fx = f.x(), fy = f.y(), fz = f.z(), lx = l.x(), ly = l.y(), lz = l.z(), ux = u.x(), uy = u.y(),
+              uz = u.z();
+  SlopeExtremes e;
+  for (std::size_t b = 0; b < n; b += 65536) {  // int counters per block, flushed
+    const std::size_t end = std::min(n, b + 65536);
+    float tLow = INFINITY, tHigh = -INFINITY, sLow = INFINITY, sHigh = -INFINITY;
+    int ahead = 0, finite = 0;
+#pragma omp simd reduction(min : tLow, sLow) reduction(max : tHigh, sHigh) reduction(+ : ahead, finite)
+    for (std::size_t i = b; i < end; ++i) {
+      const float x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+      const float sum = x + y + z;
+      finite += sum - sum == 0.0f ? 1 : 0;
+      const float forward = fx * x + fy * y + fz * z;
+      const bool valid = forward > 1e-3f;
+      ahead += valid ? 1 : 0;
+      const float inv = 1.0f / (valid ? forward : 1.0f);
+      const float t = (lx * x + ly * y + lz * z) * inv, s = (ux * x + uy * y + uz * z) * inv;
+      tLow = std::min(tLow, valid ? t : INFINITY);
+      tHigh = std::max(tHigh, valid ? t : -INFINITY);
+      sLow = std::min(sLow, valid ? s : INFINITY);
+      sHigh = std::max(sHigh, valid ? s : -INFINITY);
+    }
+    e.tLow = std::min(e.tLow, tLow), e.tHigh = std::max(e.tHigh, tHigh);
+    e.sLow = std::min(e.sLow, sLow), e.sHigh = std::max(e.sHigh, sHigh);
+    e.ahead += static_cast<std::size_t>(ahead);
+    e.finite += static_cast<std::size_t>(finite);
   }
+  return e;
+}
+
+// From XYZ_S, not the whole cloud: half the points, and a set that does not
+// depend on the cloud's order; the view's outermost columns hold hundreds of
+// points each, so the sample's extremes are the cloud's to a fraction of a
+// pixel.
+FieldOfView viewFromPoints(const std::vector<Eigen::Vector3f>& points, InputFrame frame, const Eigen::Matrix3f& R,
+                           float sensorHeight) {
+  const Eigen::Vector3f f = headingAxis(frame), u = upAxis(frame), l = u.cross(f);
+  const SlopeExtremes e = slopeExtremes(points.empty() ? nullptr : points[0].data(), points.size(), f, l, u);
+  const float tLow = e.tLow, tHigh = e.tHigh, sLow = e.sLow, sHigh = e.sHigh;
+  const std::size_t ahead = e.ahead, finite = e.finite;
   FieldOfView view;
   // Points behind (beyond a stray 0.5 %): no single forward view.
   if (finite == 0 || static_cast<double>(ahead) < 0.995 * static_cast<double>(finite)) return view;
@@ -178,7 +216,7 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
     out.fov.left = std::move(a);
     out.fov.right = std::move(b);
   } else {
-    out.fov = viewFromPoints(cloud, p.frame, R, t.z());
+    out.fov = viewFromPoints(sample, p.frame, R, t.z());
   }
   return out;
 }

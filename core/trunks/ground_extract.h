@@ -43,8 +43,8 @@ struct PolarPoints {
 // first and last columns meet the ground plane, as (range, bearing) samples
 // sorted by range. For an organized cloud, the rays of those columns' own
 // points. For an unorganized one, a pinhole camera's side planes from the
-// points themselves: every point lies between them, so the extremes of the
-// points' horizontal slopes (left / forward) are the planes, and the extremes
+// points themselves (XYZ_S): every point lies between them, so the extremes of
+// the points' horizontal slopes (left / forward) are the planes, and the extremes
 // of their vertical slopes bound the rays on them; the same view as the grid
 // gives, for a camera. Empty when the points are not all ahead of the sensor
 // (a spinning LiDAR, a merged map): then no view is assumed.

@@ -135,37 +135,61 @@ PlaneMoments inlierMoments(const std::vector<Eigen::Vector3f>& pts, const Eigen:
   return m;
 }
 
-// The `count` points of the sample with the smallest draws, sorted by draw.
-std::vector<Eigen::Vector3f> drawPool(const std::vector<Eigen::Vector3f>& sample, std::size_t count,
-                                      std::uint32_t seedMix) {
+// The sample's draws (point_draw.h): those of randomSample when given.
+std::vector<std::uint32_t> sampleDraws(const std::vector<Eigen::Vector3f>& sample, std::uint32_t seedMix,
+                                       const std::vector<std::uint32_t>* given) {
+  if (given && given->size() == sample.size()) return *given;
   std::vector<std::uint32_t> draw(sample.size());
   for (std::size_t i = 0; i < sample.size(); ++i) draw[i] = pointDraw(sample[i], seedMix);
-  DrawCut cut = smallestDraws(draw, nullptr, count);
+  return draw;
+}
+
+// Two subsets of the sample by draw, in one pass: the hypotheses' pool (about
+// poolSize points, sorted by draw: its order is what the random picks index)
+// and the refit's (about refitSize, in the sample's order: its sums do not
+// depend on order). A sample's draws are spread evenly below the largest of
+// them, so a threshold on the draw takes a known fraction; the counts vary by
+// their square root, which nothing here needs exact.
+void drawSubsets(const std::vector<Eigen::Vector3f>& sample, const std::vector<std::uint32_t>& draw,
+                 std::size_t poolSize, std::size_t refitSize, std::vector<Eigen::Vector3f>& pool,
+                 std::vector<Eigen::Vector3f>& refit) {
+  const std::size_t n = sample.size();
+  const double span = double(*std::max_element(draw.begin(), draw.end())) + 1;
+  const auto below = [&](std::size_t count) {
+    return static_cast<std::uint64_t>(std::min(1.0, static_cast<double>(count) / n) * span);
+  };
+  const std::uint64_t poolBelow = below(poolSize), refitBelow = below(refitSize);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> chosen;  // (draw, index)
-  chosen.reserve(count);
-  for (std::size_t i = 0; i < sample.size(); ++i)
-    if (draw[i] < cut.last || (draw[i] == cut.last && cut.ties > 0 && cut.ties--))
-      chosen.emplace_back(draw[i], static_cast<std::uint32_t>(i));
+  chosen.reserve(poolSize + poolSize / 4);
+  refit.clear();
+  refit.reserve(refitSize + refitSize / 4);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (draw[i] < refitBelow) refit.push_back(sample[i]);
+    if (draw[i] < poolBelow) chosen.emplace_back(draw[i], static_cast<std::uint32_t>(i));
+  }
   // Equal draws are the same point (or a 2^-32 coincidence): either order.
   std::sort(chosen.begin(), chosen.end(), [&](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<Eigen::Vector3f> pool;
-  pool.reserve(chosen.size());
+  pool.clear();
   for (const auto& c : chosen) pool.push_back(sample[c.second]);
-  return pool;
+  if (pool.size() < 3) pool = sample;
+  if (refit.size() < 3) refit = sample;
 }
 
 }  // namespace
 
 GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const GroundPlaneParams& p,
-                           const CancelToken& cancel) {
+                           const CancelToken& cancel, const std::vector<std::uint32_t>* draws) {
   const std::size_t n = sample.size();
   if (n < 3) throw Error("ground plane: the cloud has fewer than 3 valid points");
   // Hypotheses and the scoring subset come from a pool: the sample's points
   // with the smallest draws (point_draw.h), in draw order. The pool, and so
   // the plane, is the same whatever order the cloud's points came in.
   const std::size_t m = std::min<std::size_t>(n, static_cast<std::size_t>(p.scorePoints));
-  const std::vector<Eigen::Vector3f> pool = drawPool(sample, std::max<std::size_t>(m, std::min<std::size_t>(n, 4096)),
-                                                     drawSeed(p.seed, 2));
+  const std::vector<std::uint32_t> draw = sampleDraws(sample, drawSeed(p.seed, 2), draws);
+  std::vector<Eigen::Vector3f> pool, refitSet;
+  // The refit needs tens of thousands of points, not all of XYZ_S: about
+  // 50,000, chosen by draw (a stride would depend on the cloud's order).
+  drawSubsets(sample, draw, std::max<std::size_t>(m, 4096), 50000, pool, refitSet);
   Rng rng = Rng::stream(p.seed, 2);
   const auto pick = [&] { return pool[rng.below(static_cast<std::uint32_t>(pool.size()))]; };
   // Scoring subset: the same points for every hypothesis.
@@ -200,14 +224,11 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
 
   GroundPlane plane;
   plane.iterations = p.iterations;
-  // Every inlier of the sample: a stride through it would depend on the
-  // cloud's order (see drawPool), and the pass is cheap.
-  const std::size_t refitStride = 1;
   // Two refit rounds: the second uses the inliers of the refitted plane, which
   // removes the bias of the 3-point hypothesis.
   for (int round = 0; round < (p.refit ? 2 : 0); ++round) {
     cancel.check();
-    const PlaneMoments m = inlierMoments(sample, bestN, bestD, thr, refitStride);
+    const PlaneMoments m = inlierMoments(refitSet, bestN, bestD, thr, 1);
     Eigen::Vector3f nn;
     float dd;
     if (!m.fit(nn, dd)) break;
@@ -215,10 +236,10 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
     bestD = dd;
   }
   orient(bestN, bestD, up);
-  const PlaneMoments support = inlierMoments(sample, bestN, bestD, thr, refitStride);
+  const PlaneMoments support = inlierMoments(refitSet, bestN, bestD, thr, 1);
   plane.normal = bestN;
   plane.d = bestD;
-  plane.sampleInliers = static_cast<int>(support.count * static_cast<double>(refitStride));  // estimate
+  plane.sampleInliers = static_cast<int>(support.count * static_cast<double>(n) / refitSet.size());  // estimate
   plane.rms = support.count ? static_cast<float>(std::sqrt(support.sumSquaredResidual / support.count)) : 0.f;
   return plane;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Stage 2: ground plane by RANSAC on XYZ_S with a least-squares refit on its
 // inliers, and the ground frame it defines.
+#include <cstdint>
 #include <vector>
 
 #include "framework/cancel.h"
@@ -27,9 +28,10 @@ struct GroundPlaneParams {
 };
 
 // Throws orchard::Error when no plane with enough support exists (e.g. the
-// cloud has no ground in view).
+// cloud has no ground in view). draws: the sample's draws from randomSample
+// (point_draw.h); without them they are computed here.
 GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const GroundPlaneParams& p,
-                           const CancelToken& cancel = {});
+                           const CancelToken& cancel = {}, const std::vector<std::uint32_t>* draws = nullptr);
 
 // Least-squares plane through points (smallest principal axis of the covariance).
 bool fitPlaneLeastSquares(const std::vector<Eigen::Vector3f>& pts, Eigen::Vector3f& normal, float& d);

@@ -27,12 +27,15 @@ inline std::uint32_t drawSeed(long long seed, std::uint32_t stream) {
   return mixBits(static_cast<std::uint32_t>(seed) * 0x9e3779b9u + stream * 0x7f4a7c15u + 1u);
 }
 
+// Each coordinate's bits times its own odd constant, then one finaliser: the
+// three products differ for any two distinct points (a multiplication by an
+// odd number is a bijection), and the finaliser spreads them.
 inline std::uint32_t pointDraw(const Eigen::Vector3f& q, std::uint32_t seedMix) {
   std::uint32_t x, y, z;
   std::memcpy(&x, &q[0], 4);
   std::memcpy(&y, &q[1], 4);
   std::memcpy(&z, &q[2], 4);
-  return mixBits(z ^ mixBits(y ^ mixBits(x ^ seedMix)));
+  return mixBits((x * 0x9e3779b1u) ^ (y * 0x85ebca77u) ^ (z * 0xc2b2ae3du) ^ seedMix);
 }
 
 // Where the `want` smallest draws end: keep a point whose draw is below

@@ -30,7 +30,8 @@ inline bool finite(const Eigen::Vector3f& p) {
 }  // namespace
 
 std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const SamplingParams& p,
-                                          const CancelToken& cancel, std::size_t* finiteCount) {
+                                          const CancelToken& cancel, std::size_t* finiteCount,
+                                          std::vector<std::uint32_t>* draws) {
   const auto& pts = cloud.points;
   const std::size_t n = pts.size();
   // Pass 1: each point's draw (see point_draw.h) and whether it is finite.
@@ -47,10 +48,14 @@ std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const Samplin
   if (finiteCount) *finiteCount = valid;
   std::vector<Eigen::Vector3f> out;
   const std::size_t want = std::min<std::size_t>(valid, static_cast<std::size_t>(p.sampleSize));
+  if (draws) draws->clear();
   if (want == valid) {
     out.reserve(want);
     for (std::size_t i = 0; i < n; ++i)
-      if (ok[i]) out.push_back(pts[i]);
+      if (ok[i]) {
+        out.push_back(pts[i]);
+        if (draws) draws->push_back(draw[i]);
+      }
     return out;
   }
   DrawCut cut = smallestDraws(draw, ok.data(), want);
@@ -58,16 +63,23 @@ std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const Samplin
   // (write always, advance by the decision): at ~45 % kept, a branch would
   // mispredict half the time.
   out.resize(want + 1);
+  std::vector<std::uint32_t> keptDraws(draws ? want + 1 : 0);
   Eigen::Vector3f* dst = out.data();
+  std::uint32_t* dstDraw = draws ? keptDraws.data() : nullptr;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n && kept < want; ++i) {
     if ((i & 0x3FFFF) == 0) cancel.check();
     std::size_t keep = ok[i] & (draw[i] < cut.last);
     if (ok[i] && draw[i] == cut.last && cut.ties > 0) keep = 1, --cut.ties;
     dst[kept] = pts[i];
+    if (dstDraw) dstDraw[kept] = draw[i];
     kept += keep;
   }
   out.resize(kept);
+  if (draws) {
+    keptDraws.resize(kept);
+    *draws = std::move(keptDraws);
+  }
   return out;
 }
 

@@ -22,9 +22,12 @@ struct SamplingParams {
 // cloud has fewer. A point's draw is a hash of its coordinates and the seed,
 // and the K smallest draws are kept: the sample is the same set of points
 // whatever the cloud's order (organized, shuffled, NaNs stripped), so those
-// forms of one cloud get the same plane and the same density map. finiteCount, when given, receives the
-// number of finite points of the cloud (counted anyway).
+// forms of one cloud get the same plane and the same density map.
+// finiteCount, when given, receives the number of finite points of the cloud
+// (counted anyway); draws, each sample point's draw (for later choices among
+// the sample: RANSAC's pool, the sampling model's subset).
 std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const SamplingParams& p,
-                                          const CancelToken& cancel = {}, std::size_t* finiteCount = nullptr);
+                                          const CancelToken& cancel = {}, std::size_t* finiteCount = nullptr,
+                                          std::vector<std::uint32_t>* draws = nullptr);
 
 }  // namespace orchard::trunks

@@ -9,7 +9,7 @@
 namespace orchard::trunks {
 namespace {
 
-constexpr std::size_t kMaxSubset = 20000;
+constexpr std::size_t kMaxSubset = 8000;
 constexpr std::size_t kMinPerBin = 50;  // nearest-neighbour distances for a bin's median
 constexpr float kBinM = 1.0f;
 constexpr float kMaxRange = 100.0f;  // m: beyond, no trunk is looked for
@@ -140,7 +140,7 @@ float SamplingDensity::weight(double r) const {
 }
 
 SamplingDensity measureSamplingDensity(const ExtractedGround& ground, double sensorHeight, double minHeight,
-                                       double sampleFraction) {
+                                       double sampleFraction, const std::vector<std::uint32_t>* draws) {
   SamplingDensity out;
   out.sampleFraction = sampleFraction;
   const auto& range = ground.samplePolar.range;
@@ -159,14 +159,22 @@ SamplingDensity measureSamplingDensity(const ExtractedGround& ground, double sen
   // At most a quarter, so that even a lattice (a small organized cloud, a
   // voxel grid) is thinned into the random pattern the estimator assumes.
   const double keepFraction = std::min(0.25, static_cast<double>(kMaxSubset) / above);
-  const std::uint32_t keepBelow = static_cast<std::uint32_t>(std::min(4294967295.0, keepFraction * 4294967296.0));
+  const bool drawn = draws && draws->size() == height.size();
+  // The sample's draws are spread evenly below the largest of them.
+  const double drawSpan = drawn ? double(*std::max_element(draws->begin(), draws->end())) + 1 : 4294967296.0;
+  const std::uint32_t keepBelow = static_cast<std::uint32_t>(std::min(4294967295.0, keepFraction * drawSpan));
   const float maxR = kMaxRange;
   std::vector<std::vector<float>> binB(static_cast<std::size_t>(maxR / kBinM) + 1), binE(binB.size());
   std::size_t subset = 0;
   for (std::size_t i = 0; i < height.size(); ++i) {
     if (!counted(i)) continue;
-    const Eigen::Vector3f q(std::round(range[i] * 1000.f), std::round(bearing[i] * 1000.f), std::round(height[i] * 1000.f));
-    if (pointDraw(q, 0x5bd1e995u) >= keepBelow) continue;
+    if (drawn) {
+      if ((*draws)[i] >= keepBelow) continue;
+    } else {
+      const Eigen::Vector3f q(std::round(range[i] * 1000.f), std::round(bearing[i] * 1000.f),
+                              std::round(height[i] * 1000.f));
+      if (pointDraw(q, 0x5bd1e995u) >= keepBelow) continue;
+    }
     const std::size_t k = static_cast<std::size_t>(range[i] / kBinM);
     binB[k].push_back(bearing[i]);
     binE[k].push_back(fastAtan2(static_cast<float>(height[i] - sensorHeight), range[i]) * 57.2957795f);
@@ -186,7 +194,7 @@ SamplingDensity measureSamplingDensity(const ExtractedGround& ground, double sen
   std::vector<std::vector<float>> bins(binB.size());
   if (!allB.empty()) {
     const AngularGrid grid(allB, allE);
-    for (std::size_t i = 0; i < allB.size(); ++i) bins[binOf[i]].push_back(grid.nearest(i, 12));
+    for (std::size_t i = 0; i < allB.size(); ++i) bins[binOf[i]].push_back(grid.nearest(i, 6));
   }
   std::vector<float> weight;  // of each bin in the fit: its points, at most 1000
   for (std::size_t k = 0; k < bins.size(); ++k) {

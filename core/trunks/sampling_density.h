@@ -14,7 +14,7 @@
 //     keep their meaning whatever sampled the scene.
 //
 // The estimator: a random subset of the above-ground points of XYZ_S (at
-// most 20,000 and at most a quarter, chosen by a hash of their positions, so
+// most 8,000 and at most a quarter, chosen by their draws (point_draw.h), so
 // that whatever grid the sensor or a filter left is thinned into a random
 // pattern, and the same points are chosen whatever the cloud's order); for
 // each, the nearest neighbour in (bearing, elevation) seen from the sensor.
@@ -66,7 +66,9 @@ constexpr double kReferenceSampleSpacingDeg = 0.112;
 // (0, 0, sensorHeight)); points at or below minHeight (the ground) are left
 // out: the ground is seen at a grazing angle, so its angular density is not
 // that of the trunks. Deterministic (a hash-chosen subset, no random numbers).
+// draws: the sample's draws (point_draw.h), which choose the subset; without
+// them, a hash of each point's ground-frame position to 1 mm does.
 SamplingDensity measureSamplingDensity(const ExtractedGround& ground, double sensorHeight, double minHeight,
-                                       double sampleFraction);
+                                       double sampleFraction, const std::vector<std::uint32_t>* draws = nullptr);
 
 }  // namespace orchard::trunks

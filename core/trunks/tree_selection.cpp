@@ -353,6 +353,10 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
   const float maxR = static_cast<float>(g.rows * g.mu);
   const bool aboveOnly = p.density == DensityPoints::AboveGround;
   const float minHeight = static_cast<float>(p.tP);
+  // A point's weight by its row of M_D (0.05 m of range: the weight's own
+  // variation over a row is below 1 %), not per point.
+  std::vector<float> rowWeight(static_cast<std::size_t>(g.rows));
+  for (int r = 0; r < g.rows; ++r) rowWeight[static_cast<std::size_t>(r)] = sampling.weight(g.rangeCentre(r));
   for (std::size_t i = 0; i < ground.samplePolar.size(); ++i) {
     if ((i & 0x3FFFF) == 0) cancel.check();
     if (aboveOnly && !(ground.sampleHeight[i] > minHeight)) continue;
@@ -361,7 +365,7 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
     const int row = g.rows - 1 - static_cast<int>(range * invMu);
     const int col = static_cast<int>((top - ground.samplePolar.bearing[i]) * invTheta);
     if (row < 0 || col < 0 || col >= g.cols) continue;
-    out.density.at<float>(row, col) += sampling.weight(range);
+    out.density.at<float>(row, col) += rowWeight[static_cast<std::size_t>(row)];
   }
 
   // The trunk zone: above tall grass, below the canopy.

@@ -18,13 +18,13 @@ std::vector<StageDef<TrunkFrame>> stages() {
   std::vector<StageDef<TrunkFrame>> s;
   s.push_back({"sampling", "1: Random sampling", SamplingParams::specs(), [](StageContext& c, TrunkFrame& f) {
                  if (!f.cloud || f.cloud->empty()) throw Error("trunk pipeline: the frame has no points");
-                 f.sample = randomSample(*f.cloud, SamplingParams::bindings().read(c.params), c.cancel, &f.finitePoints);
+                 f.sample = randomSample(*f.cloud, SamplingParams::bindings().read(c.params), c.cancel, &f.finitePoints, &f.sampleDraw);
                  c.report.count("input points", static_cast<double>(f.cloud->size()));
                  c.report.count("sampled points", static_cast<double>(f.sample.size()));
                }});
   s.push_back({"ground", "2: RANSAC", GroundPlaneParams::specs(), [](StageContext& c, TrunkFrame& f) {
                  const GroundPlaneParams p = GroundPlaneParams::bindings().read(c.params);
-                 f.plane = fitGroundPlane(f.sample, p, c.cancel);
+                 f.plane = fitGroundPlane(f.sample, p, c.cancel, &f.sampleDraw);
                  f.groundFromInput = groundFromInput(f.plane, p.frame);
                  c.report.count("plane inliers", f.plane.sampleInliers);
                  c.report.count("sensor height m", f.plane.d);
@@ -37,7 +37,8 @@ std::vector<StageDef<TrunkFrame>> stages() {
                  f.sampling = p.measureSampling
                                   ? measureSamplingDensity(f.ground, f.plane.d, p.tP,
                                                            static_cast<double>(f.sample.size()) /
-                                                               std::max<std::size_t>(1, f.finitePoints))
+                                                               std::max<std::size_t>(1, f.finitePoints),
+                                                           &f.sampleDraw)
                                   : SamplingDensity{};
                  if (f.sampling.known())
                    c.report.count("input spacing at 5 m deg", f.sampling.inputSpacingDeg(5));

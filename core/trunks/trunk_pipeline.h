@@ -32,6 +32,7 @@ struct TrunkFrame {
 
   std::vector<Eigen::Vector3f> sample;  // 1: XYZ_S
   std::size_t finitePoints = 0;          // 1: finite points of the input
+  std::vector<std::uint32_t> sampleDraw; // 1: each sample point's draw (point_draw.h)
   GroundPlane plane;                     // 2
   Eigen::Isometry3f groundFromInput = Eigen::Isometry3f::Identity();  // 2
   ExtractedGround ground;                // 3: XYZ_P and XYZ_S in polar ground coordinates
