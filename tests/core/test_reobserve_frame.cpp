@@ -4,6 +4,8 @@
 // reports in.
 #include <gtest/gtest.h>
 
+#include "core/cloud_forms.h"
+
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -62,32 +64,6 @@ PointCloud plotScan(const OrchardSceneOptions& base, double keep = 0.25) {
   return world;
 }
 
-PointCloud shuffledFinite(const PointCloud& c, std::uint64_t seed) {
-  PointCloud out;
-  for (const auto& p : c.points)
-    if (p.allFinite()) out.points.push_back(p);
-  std::mt19937_64 rng(seed);
-  std::shuffle(out.points.begin(), out.points.end(), rng);
-  out.setUnorganized();
-  return out;
-}
-
-PointCloud voxelAveraged(const PointCloud& c, double cell) {
-  std::map<std::tuple<long, long, long>, std::pair<Eigen::Vector3d, int>> cells;
-  for (const auto& p : c.points) {
-    if (!p.allFinite()) continue;
-    auto& [sum, n] = cells[{std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)),
-                            std::lround(std::floor(p.z() / cell))}];
-    if (n == 0) sum.setZero();
-    sum += p.cast<double>();
-    ++n;
-  }
-  PointCloud out;
-  for (const auto& [key, v] : cells) out.points.push_back((v.first / v.second).cast<float>());
-  out.setUnorganized();
-  return out;
-}
-
 }  // namespace
 
 TEST(ViewpointCheck, OneSensorsViewPassesInEveryFormAndAPlotScanDoesNot) {
@@ -99,7 +75,7 @@ TEST(ViewpointCheck, OneSensorsViewPassesInEveryFormAndAPlotScanDoesNot) {
     o.camera.height = 360;
     const SyntheticFrame f = renderOrchard(o);
     for (const auto& [form, cloud] : std::vector<std::pair<std::string, PointCloud>>{
-             {"organized", f.cloud}, {"shuffled", shuffledFinite(f.cloud, 4)}, {"voxel 2 cm", voxelAveraged(f.cloud, 0.02)}}) {
+             {"organized", f.cloud}, {"shuffled", test::shuffledPoints(f.cloud, 4, false)}, {"voxel 2 cm", test::voxelAveraged(f.cloud, 0.02)}}) {
       const ViewpointCheck c = checkViewpoint(cloud);
       std::cout << layout << " " << form << ": behind " << c.behindFraction << ", nearest " << c.nearestRange << " m\n";
       EXPECT_TRUE(c.singleView) << layout << " " << form << ": " << c.reason;

@@ -11,56 +11,15 @@
 #include <cmath>
 #include <cstdint>
 #include <iostream>
-#include <map>
 #include <random>
-#include <tuple>
 
+#include "core/cloud_forms.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_pipeline.h"
 
 using namespace orchard;
 
 namespace {
-
-PointCloud shuffled(const PointCloud& in, std::uint32_t seed) {
-  PointCloud out = in;
-  std::mt19937 rng(seed);
-  std::vector<std::size_t> order(in.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::shuffle(order.begin(), order.end(), rng);
-  for (std::size_t i = 0; i < order.size(); ++i) out.points[i] = in.points[order[i]];
-  out.rgb.clear();
-  out.setUnorganized();
-  return out;
-}
-
-PointCloud finiteOnly(const PointCloud& in) {
-  PointCloud out;
-  for (const auto& p : in.points)
-    if (p.allFinite()) out.points.push_back(p);
-  out.setUnorganized();
-  return out;
-}
-
-// pcl::VoxelGrid's output: the centroid of the points in each occupied cube,
-// in the order of the cubes' indices.
-PointCloud voxelDownsampled(const PointCloud& in, float leaf) {
-  std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> cells;
-  for (const auto& p : in.points) {
-    if (!p.allFinite()) continue;
-    auto [it, added] = cells.try_emplace({static_cast<int>(std::floor(p.x() / leaf)),
-                                          static_cast<int>(std::floor(p.y() / leaf)),
-                                          static_cast<int>(std::floor(p.z() / leaf))},
-                                         Eigen::Vector3d::Zero(), 0);
-    auto& c = it->second;
-    c.first += p.cast<double>();
-    ++c.second;
-  }
-  PointCloud out;
-  for (const auto& [key, c] : cells) out.points.push_back((c.first / c.second).cast<float>());
-  out.setUnorganized();
-  return out;
-}
 
 std::vector<trunks::TrunkDetection> accepted(const PointCloud& cloud, const ParamSet& params) {
   trunks::TrunkFrame frame;
@@ -122,8 +81,8 @@ TEST(TrunkCloudForms, OrganizedShuffledNanFreeAndVoxelisedFormsGiveTheSameTrunks
     const auto organized = accepted(f.cloud, params);
     // Shuffled and NaN-free: the same points, so the same sample, plane, view
     // and trunks (point_draw.h; the view from the points, ground_extract.h).
-    const std::pair<const char*, PointCloud> sameForms[] = {{"shuffled", shuffled(f.cloud, 11)},
-                                                            {"NaN-free", finiteOnly(f.cloud)}};
+    const std::pair<const char*, PointCloud> sameForms[] = {{"shuffled", test::shuffledPoints(f.cloud, 11, true)},
+                                                            {"NaN-free", test::finitePoints(f.cloud)}};
     for (const auto& [name, cloud] : sameForms) {
       ASSERT_FALSE(cloud.isOrganized());
       const Agreement a = agree(organized, accepted(cloud, params));
@@ -134,7 +93,7 @@ TEST(TrunkCloudForms, OrganizedShuffledNanFreeAndVoxelisedFormsGiveTheSameTrunks
       EXPECT_EQ(a.extra, 0) << "seed " << seed << ", " << name;
     }
     // Voxelised: other points, so other random draws; counted over all seeds.
-    const PointCloud voxels = voxelDownsampled(f.cloud, 0.02f);
+    const PointCloud voxels = test::voxelAveraged(f.cloud, 0.02);
     const Agreement v = agree(organized, accepted(voxels, params));
     std::cout << "seed " << seed << " voxel 2 cm (" << voxels.size() << " of " << f.cloud.countFinite()
               << " points): " << v.found << " of " << v.reference << ", worst offset " << v.worst << " m, " << v.extra
@@ -216,7 +175,7 @@ TEST(TrunkSamplingDensity, WeightedCountsOfAVoxelisedCloudMatchTheCamerasOwn) {
   };
   const auto reference = bandTotals(runToSampling(camera));
   for (float leaf : {0.01f, 0.02f, 0.03f}) {
-    const auto f = runToSampling(voxelDownsampled(camera, leaf));
+    const auto f = runToSampling(test::voxelAveraged(camera, leaf));
     ASSERT_TRUE(f.sampling.known());
     const auto totals = bandTotals(f);
     std::cout << "voxel " << leaf << " m: camera " << f.sampling.cameraDeg << " deg, leaf " << f.sampling.leafDegM
