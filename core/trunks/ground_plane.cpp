@@ -135,13 +135,15 @@ PlaneMoments inlierMoments(const std::vector<Eigen::Vector3f>& pts, const Eigen:
   return m;
 }
 
-// The sample's draws (point_draw.h): those of randomSample when given.
-std::vector<std::uint32_t> sampleDraws(const std::vector<Eigen::Vector3f>& sample, std::uint32_t seedMix,
-                                       const std::vector<std::uint32_t>* given) {
+// The sample's draws (point_draw.h): those of randomSample when given (not
+// copied), else computed into `own`.
+const std::vector<std::uint32_t>& sampleDraws(const std::vector<Eigen::Vector3f>& sample, std::uint32_t seedMix,
+                                              const std::vector<std::uint32_t>* given,
+                                              std::vector<std::uint32_t>& own) {
   if (given && given->size() == sample.size()) return *given;
-  std::vector<std::uint32_t> draw(sample.size());
-  for (std::size_t i = 0; i < sample.size(); ++i) draw[i] = pointDraw(sample[i], seedMix);
-  return draw;
+  own.resize(sample.size());
+  for (std::size_t i = 0; i < sample.size(); ++i) own[i] = pointDraw(sample[i], seedMix);
+  return own;
 }
 
 // Two subsets of the sample by draw, in one pass: the hypotheses' pool (about
@@ -185,7 +187,8 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
   // with the smallest draws (point_draw.h), in draw order. The pool, and so
   // the plane, is the same whatever order the cloud's points came in.
   const std::size_t m = std::min<std::size_t>(n, static_cast<std::size_t>(p.scorePoints));
-  const std::vector<std::uint32_t> draw = sampleDraws(sample, drawSeed(p.seed, 2), draws);
+  std::vector<std::uint32_t> ownDraws;
+  const std::vector<std::uint32_t>& draw = sampleDraws(sample, drawSeed(p.seed, 2), draws, ownDraws);
   std::vector<Eigen::Vector3f> pool, refitSet;
   // The refit needs tens of thousands of points, not all of XYZ_S: about
   // 50,000, chosen by draw (a stride would depend on the cloud's order).

@@ -10,7 +10,7 @@ namespace orchard::trunks {
 namespace {
 
 constexpr std::size_t kMaxSubset = 8000;
-constexpr std::size_t kMinPerBin = 50;  // nearest-neighbour distances for a bin's median
+constexpr std::size_t kMinPerBin = 50;  // nearest-neighbour distances for a bin's area per point
 constexpr float kBinM = 1.0f;
 constexpr float kMaxRange = 100.0f;  // m: beyond, no trunk is looked for
 
