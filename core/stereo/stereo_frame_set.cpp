@@ -7,7 +7,9 @@
 #include "annotation/frame_truth.h"
 #include "framework/image_file.h"
 #include "framework/errors.h"
-#include "stereo/disparity_io.h"
+#include "io/cloud_io.h"
+#include "io/disparity_io.h"
+#include "stereo/stereo_calibration.h"
 #include "stereo/stereo_eval.h"
 #include "stereo/stereo_interface.h"
 #include "stereo/stereo_pipeline.h"
@@ -76,6 +78,12 @@ class StereoFrameSet : public FrameSet {
     const StereoFrame& f = *frames_[i];
     if (key == "mask-out") return writePngAtomically(path, f.seg[0].mask);  // the first image's final mask, 255 = trunk
     if (key == "disparity-out") return writeDisparity(f.disparity[0], path);
+    if (key == "points-out") {
+      // Every pixel with a disparity, not only the trunk segment's (stage 9):
+      // the cloud a chain to the trunk pipeline needs.
+      if (!f.input->calibration) throw IoError(path, "not written: " + name(i) + " has no calibration to turn disparity into points");
+      return saveCloud(disparityToCloud(f.disparity[0], f.input->left, *f.input->calibration), path);
+    }
     FrameSet::writeOutput(i, key, path);
   }
 

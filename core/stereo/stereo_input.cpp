@@ -6,7 +6,7 @@
 
 #include "framework/errors.h"
 #include "framework/image_file.h"
-#include "stereo/disparity_io.h"
+#include "io/disparity_io.h"
 
 namespace orchard::stereo {
 namespace {

@@ -85,7 +85,10 @@ class StereoInterface : public PipelineInterface {
   }
   std::vector<OutputFile> outputs() const override {
     return {{"mask-out", "Write the first image's final trunk mask (PNG, 255 = trunk), one per frame"},
-            {"disparity-out", "Write the first image's disparity (.pfm in px, or .png 16-bit = px x 256, 0 = none)"}};
+            {"disparity-out", "Write the first image's disparity (.pfm in px, or .png 16-bit = px x 256, 0 = none)"},
+            {"points-out", "Write the points of the first image's whole disparity (organized cloud, body frame: "
+                           "x forward, y left, z up; needs a calibration; with --full, the scene the trunk "
+                           "pipeline takes)"}};
   }
   std::vector<std::string> optionParams() const override { return {"matcher", "full", "num_disparities"}; }
 

@@ -49,6 +49,8 @@ enum StreamId : std::uint64_t {
   kTraceStream = 5,
   kEffectsStream = 6,
   kColorStream = 7,
+  kStereoVoxelStream = 8,  // the stereo pair's leaf and grass voxels (renderStereoOrchard)
+  kStereoNoiseStream = 9,  // its images' sensor noise
   kRowStreamBase = 1000,      // + row index offset: the phase of each row
   kTreeStreamBase = 1000000,  // + (row, slot): the geometry of each tree
 };

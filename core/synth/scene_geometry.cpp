@@ -321,6 +321,28 @@ void Scene::buildGrid(double cell, double xmin, double ymin, double xmax, double
     forCells(prims[i], [&](std::size_t c) { cellItems_[fill[c]++] = i; });
 }
 
+bool Scene::voxelStop(const Ray& ray, std::uint32_t prim, double density, double t0, double t1, double& t) const {
+  // Samples every half voxel, so a ray crossing a voxel almost always tests
+  // it; a voxel is solid with probability 1 - exp(-density voxel), which keeps
+  // the medium's mean free path.
+  const double step = 0.5 * volumeVoxel, solid = -std::expm1(-density * volumeVoxel);
+  const std::uint64_t salt = volumeSeed ^ (static_cast<std::uint64_t>(prim) * 0x9E3779B97F4A7C15ull);
+  for (double s = t0 + 0.5 * step; s < t1; s += step) {
+    const Eigen::Vector3d q = ray.origin + s * ray.dir;
+    const auto cx = static_cast<std::int64_t>(std::floor(q.x() / volumeVoxel));
+    const auto cy = static_cast<std::int64_t>(std::floor(q.y() / volumeVoxel));
+    const auto cz = static_cast<std::int64_t>(std::floor(q.z() / volumeVoxel));
+    const std::uint64_t cell = static_cast<std::uint64_t>(cx) * 0xC2B2AE3D27D4EB4Full ^
+                               static_cast<std::uint64_t>(cy) * 0x165667B19E3779F9ull ^
+                               static_cast<std::uint64_t>(cz) * 0x27D4EB2F165667C5ull;
+    if (Rng::stream(salt, cell).uniform() < solid) {
+      t = s;
+      return true;
+    }
+  }
+  return false;
+}
+
 Hit Scene::trace(const Ray& ray, double tMax, std::uint64_t raySeed, TraceScratch& scratch) const {
   Hit best;
   double tg;
@@ -377,7 +399,9 @@ Hit Scene::trace(const Ray& ray, double tMax, std::uint64_t raySeed, TraceScratc
       double t0, t1;
       if (!p.intersect(ray, t0, t1) || t0 >= best.t) continue;
       double th = t0;
-      if (p.density > 0) {
+      if (p.density > 0 && volumeVoxel > 0) {
+        if (!voxelStop(ray, pi, p.density, t0, std::min(t1, best.t), th)) continue;
+      } else if (p.density > 0) {
         // Free path of an exponential medium; it stops inside only if shorter
         // than the crossed length, i.e. with probability 1 - exp(-density L).
         const double u = Rng::stream(raySeed, pi).uniform();

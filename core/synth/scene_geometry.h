@@ -89,6 +89,12 @@ class Scene {
  public:
   Terrain terrain;
   std::vector<Primitive> prims;
+  // > 0: a stochastic volume is made of fixed voxels of this size (m), each
+  // solid or empty by a draw from its cell and volumeSeed, so that every ray
+  // through a voxel agrees: two cameras see the same leaves (a stereo pair).
+  // 0: each ray draws its own free path from raySeed (cheaper; one camera).
+  double volumeVoxel = 0;
+  std::uint64_t volumeSeed = 0;
 
   // Buckets the primitives into square cells over [xmin,xmax] x [ymin,ymax];
   // primitives entirely outside are never hit (the caller bounds the ray reach).
@@ -98,6 +104,8 @@ class Scene {
   Hit trace(const Ray& ray, double tMax, std::uint64_t raySeed, TraceScratch& scratch) const;
 
  private:
+  // A ray's stop in a voxel volume within [t0, t1), if any.
+  bool voxelStop(const Ray& ray, std::uint32_t prim, double density, double t0, double t1, double& t) const;
   double gx0_ = 0, gy0_ = 0, gcell_ = 1;
   int gnx_ = 0, gny_ = 0;
   std::vector<std::uint32_t>

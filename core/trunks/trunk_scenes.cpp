@@ -1,5 +1,7 @@
 #include "trunks/trunk_scenes.h"
 
+#include <utility>
+
 #include "annotation/frame_truth.h"
 #include "framework/cloud.h"
 #include "framework/param_bindings.h"
@@ -7,6 +9,7 @@
 #include "framework/errors.h"
 #include "synth/orchard_scene.h"
 #include "synth/sensor_presets.h"
+#include "synth/stereo_orchard.h"
 
 namespace orchard::trunks {
 namespace {
@@ -16,6 +19,7 @@ namespace {
 struct OrchardFlags {
   int layout = 0;  // index into orchardLayoutNames()
   int sensor = 0;  // index into sensorPresets(): the ZED first
+  int stereoRig = 0;  // index into stereoRigNames(), for --stereo
   std::uint64_t seed = 1;
   bool optical = false;
   double yaw = 0, pitch = 10, height = 1.0, lateral = 0, slope = 2;
@@ -30,6 +34,8 @@ struct OrchardFlags {
     return ids;
   }
 
+  static std::vector<std::string> stereoRigNames() { return {"zed", "home-built"}; }
+
   static const ParamBindings<OrchardFlags>& bindings() {
     const OrchardSceneOptions d;
     static const auto b =
@@ -39,6 +45,10 @@ struct OrchardFlags {
             .add(&OrchardFlags::sensor,
                  ParamSpec::choice("sensor", "Sensor", sensorIds(), 0,
                                    "Virtual sensor: its image size, field of view, range and noise"))
+            .add(&OrchardFlags::stereoRig,
+                 ParamSpec::choice("stereo_rig", "Stereo rig", stereoRigNames(), 0,
+                                   "With --stereo: the ZED's rectified 12 cm pair, or a home-built 20 cm rig "
+                                   "misaligned by tenths of a degree (its calibration rectifies it)"))
             .add(&OrchardFlags::seed, ParamSpec::integer("seed", "Seed", 1, 0, 2147483647, "", "Same seed, same scene"))
             .add(&OrchardFlags::optical,
                  ParamSpec::boolean("optical", "Optical axes", false,
@@ -100,15 +110,28 @@ SceneWriter orchardSceneWriter() {
   w.help = "Render an orchard seen by a virtual sensor (--sensor; the ZED stereo camera of the RA-L 2018 paper by default)";
   w.outHelp = "Cloud to write (.pcd .ply .xyz .las); --gt names the ground-truth JSON";
   w.options = OrchardFlags::bindings().specs();
+  w.files = {{"stereo", "Folder for the stereo pair the sensor's images would be (left/right PNG, calib.yml, exact "
+                        "disparity and depth PFM, trunk masks, left.truth.json); see --stereo-rig"}};
   w.write = [](const ParamSet& options, const SceneFiles& files) {
     const std::string &out = files.out, &truth = files.truth;
-    const SyntheticFrame frame = renderOrchard(sceneOptions(OrchardFlags::bindings().read(options)));
+    const OrchardFlags flags = OrchardFlags::bindings().read(options);
+    const auto stereo = files.extra.find("stereo");
+    std::string pair;
+    SyntheticFrame frame;
+    if (stereo != files.extra.end() && !stereo->second.empty()) {
+      StereoOrchardFrame s =
+          renderStereoOrchard(sceneOptions(flags), flags.stereoRig == 0 ? StereoRig::zed() : StereoRig::homeBuilt());
+      pair = "; stereo pair " + writeStereoOrchard(s, stereo->second);
+      frame = std::move(s.scene);
+    } else {
+      frame = renderOrchard(sceneOptions(flags));
+    }
     saveCloud(frame.cloud, out);
     if (!truth.empty()) saveFrameTruth(frame.truth, truth);
     int visible = 0;
     for (const auto& t : frame.truth.trunks) visible += t.visible;
     return out + ": " + std::to_string(frame.cloud.countFinite()) + " points; " + std::to_string(visible) +
-           " visible trunks of " + std::to_string(frame.truth.trunks.size());
+           " visible trunks of " + std::to_string(frame.truth.trunks.size()) + pair;
   };
   return w;
 }

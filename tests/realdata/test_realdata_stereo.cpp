@@ -13,7 +13,7 @@
 #include "realdata.h"
 #include "registry/pipelines.h"
 #include "stereo/matchers/stereo_matcher.h"
-#include "stereo/disparity_io.h"
+#include "io/disparity_io.h"
 #include "stereo/stereo_eval.h"
 #include "stereo/stereo_score_columns.h"
 

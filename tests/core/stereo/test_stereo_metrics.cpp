@@ -15,7 +15,7 @@
 
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
-#include "stereo/disparity_io.h"
+#include "io/disparity_io.h"
 #include "stereo/disparity_metrics.h"
 #include "stereo/image_quality.h"
 

@@ -12,7 +12,7 @@
 #include "cli_run.h"
 #include "framework/errors.h"
 #include "registry/pipelines.h"
-#include "stereo/disparity_io.h"
+#include "io/disparity_io.h"
 #include "stereo/stereo_eval.h"
 #include "stereo/stereo_interface.h"
 #include "stereo/stereo_pipeline.h"

@@ -1,4 +1,4 @@
-#include "stereo/disparity_io.h"
+#include "io/disparity_io.h"
 
 #include <algorithm>
 #include <cctype>
@@ -15,7 +15,7 @@
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
 
-namespace orchard::stereo {
+namespace orchard {
 
 namespace {
 
@@ -224,4 +224,4 @@ void writeDisparity(const cv::Mat& disparity, const std::string& path) {
   writeFileAtomically(path, ext == ".pfm" ? encodePfm(d) : encodeKittiPng(d, path));
 }
 
-}  // namespace orchard::stereo
+}  // namespace orchard

@@ -10,7 +10,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-namespace orchard::stereo {
+namespace orchard {
 
 // scale8: the divisor of an 8-bit map (the caller knows the dataset).
 cv::Mat readDisparity(const std::string& path, double scale8 = 1.0);
@@ -19,4 +19,4 @@ cv::Mat readPfm(const std::string& path);
 // 256 rounded, 0 = none, as KITTI writes it). Atomic: temporary + rename.
 void writeDisparity(const cv::Mat& disparity, const std::string& path);
 
-}  // namespace orchard::stereo
+}  // namespace orchard
