@@ -4,6 +4,7 @@
 #include "convex/convex_interface.h"
 #include "framework/errors.h"
 #include "stereo/stereo_interface.h"
+#include "stereo_trunks/stereo_trunks_interface.h"
 #include "trunks/trunk_interface.h"
 
 namespace orchard {
@@ -18,6 +19,8 @@ std::vector<std::unique_ptr<PipelineInterface>>& registry() {
     // the apple pipeline takes any colour image, so inferring the pipeline
     // from the files must ask the stereo one first.
     v.push_back(stereo::makeStereoPipelineInterface());
+    // After stereo: it reads the same pairs and is asked for by name.
+    v.push_back(stereo_trunks::makeStereoTrunksPipelineInterface());
     v.push_back(apples::makeApplePipelineInterface());
     // Last: it reads any image or organized cloud, so the others, whose
     // inputs are narrower, are asked first.

@@ -45,8 +45,8 @@ double sweepValue(const StereoEvaluation& e, bool& higherBetter) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-// Frames given as LEFT RIGHT on the command line: a file that is no first
-// image by the naming rules, following one, is its partner.
+}  // namespace
+
 std::vector<FrameFiles> pairUp(const std::vector<FrameFiles>& frames) {
   std::vector<FrameFiles> out;
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -59,6 +59,31 @@ std::vector<FrameFiles> pairUp(const std::vector<FrameFiles>& frames) {
   }
   return out;
 }
+
+std::vector<CompanionFile> stereoCompanions() {
+  return {{"right", "The right image of each pair (default: by the naming rule, or the file after LEFT)", false},
+          {"calib", "Stereo calibration (OpenCV YAML/XML, KITTI calib text, Middlebury calib.txt); one for all "
+                    "pairs or one per pair (default: beside the images)",
+           true}};
+}
+
+std::shared_ptr<const StereoInput> loadStereoFrame(const FrameFiles& f, std::vector<std::string>* filesRead) {
+  std::string right, calib;
+  for (const auto& [key, value] : f.companions) {
+    if (key == "right") right = value;
+    else if (key == "calib") calib = value;
+    else if (!value.empty()) throw Error(f.frame + ": a stereo frame takes no --" + key + " file");
+  }
+  auto in = std::make_shared<StereoInput>(loadStereoInput(f.frame, right, calib, f.findTruth, filesRead));
+  std::error_code ec;
+  if (!f.truth.empty() && std::filesystem::exists(f.truth, ec)) {
+    applyAnnotation(in->truth, loadFrameTruth(f.truth));
+    if (filesRead) filesRead->push_back(f.truth);
+  }
+  return in;
+}
+
+namespace {
 
 class StereoInterface : public PipelineInterface {
  public:
@@ -77,12 +102,7 @@ class StereoInterface : public PipelineInterface {
   // X_ref.png, im2.png, ...left...: the apple pipeline would take them as
   // colour images without depth.
   bool claimsFrame(const std::string& path) const override { return acceptsFrame(path); }
-  std::vector<CompanionFile> companions() const override {
-    return {{"right", "The right image of each pair (default: by the naming rule, or the file after LEFT)", false},
-            {"calib", "Stereo calibration (OpenCV YAML/XML, KITTI calib text, Middlebury calib.txt); one for all "
-                      "pairs or one per pair (default: beside the images)",
-             true}};
-  }
+  std::vector<CompanionFile> companions() const override { return stereoCompanions(); }
   std::vector<OutputFile> outputs() const override {
     return {{"mask-out", "Write the first image's final trunk mask (PNG, 255 = trunk), one per frame"},
             {"disparity-out", "Write the first image's disparity (.pfm in px, or .png 16-bit = px x 256, 0 = none)"},
@@ -95,21 +115,8 @@ class StereoInterface : public PipelineInterface {
   std::unique_ptr<FrameSet> load(const std::vector<FrameFiles>& frames, std::vector<std::string>* filesRead,
                                  std::vector<std::string>* skipped) const override {
     std::vector<std::shared_ptr<const StereoInput>> inputs;
-    for (auto& in : loadEachFrame(pairUp(frames), skipped, [&](const FrameFiles& f) {
-           std::string right, calib;
-           for (const auto& [key, value] : f.companions) {
-             if (key == "right") right = value;
-             else if (key == "calib") calib = value;
-             else if (!value.empty()) throw Error(f.frame + ": the stereo pipeline takes no --" + key + " file");
-           }
-           auto in = std::make_shared<StereoInput>(loadStereoInput(f.frame, right, calib, f.findTruth, filesRead));
-           std::error_code ec;
-           if (!f.truth.empty() && std::filesystem::exists(f.truth, ec)) {
-             applyAnnotation(in->truth, loadFrameTruth(f.truth));
-             if (filesRead) filesRead->push_back(f.truth);
-           }
-           return std::shared_ptr<const StereoInput>(std::move(in));
-         }))
+    for (auto& in : loadEachFrame(pairUp(frames), skipped,
+                                  [&](const FrameFiles& f) { return loadStereoFrame(f, filesRead); }))
       inputs.push_back(std::move(in));
     return stereoFrameSet(std::move(inputs));
   }

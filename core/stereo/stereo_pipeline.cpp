@@ -89,6 +89,36 @@ void runDisparity(StageContext& c, StereoFrame& f) {
   c.report.count("right disparities", valid(f.disparity[1]));
 }
 
+}  // namespace
+
+const ParamSpecList& wholeImageDisparitySpecs() {
+  static const ParamSpecList specs = [] {
+    ParamSpecList out;
+    for (const ParamSpec& p : DisparityParams::specs())
+      if (p.key != "full") out.push_back(p);
+    return out;
+  }();
+  return specs;
+}
+
+void matchWholeImage(StageContext& c, StereoFrame& f) {
+  if (!f.input) throw Error("stereo matching: no stereo pair");
+  DisparityParams p;
+  p.matcher = indexOfMatcher(c.params.choice("matcher"));
+  p.numDisparities = static_cast<int>(c.params.integer("num_disparities"));
+  p.full = true;
+  const MatcherInfo& m = matchers().at(static_cast<std::size_t>(p.matcher));
+  f.matcher = m.id;
+  f.numDisparities = disparityRange(f, p);
+  c.cancel.check();
+  f.disparity[0] = matchLeft(m, MatchInput{f.input->left, f.input->right, {}, {}, 0, f.numDisparities}, c.params.all());
+  f.disparity[1] = cv::Mat();
+  c.report.count("disparities searched", f.numDisparities);
+  c.report.count("left disparities", cv::countNonZero(f.disparity[0] == f.disparity[0]));  // NaN != NaN
+}
+
+namespace {
+
 template <class P, void (*Step)(Segmentation&, const P&)>
 StageDef<StereoFrame> maskStage(const char* id, const char* label) {
   return {id, label, P::specs(), [](StageContext& c, StereoFrame& f) {

@@ -39,6 +39,13 @@ struct StereoFrame {
   }
 };
 
+// For a chain that needs the scene, not the trunk (stereo-trunks): the left
+// image's disparity over the whole image by the chosen matcher, as stage 8
+// with full = true computes it; no segmentation needed, no right-reference
+// map. Its parameters are stage 8's without "full".
+const ParamSpecList& wholeImageDisparitySpecs();
+void matchWholeImage(StageContext& c, StereoFrame& f);
+
 using StereoPipeline = Pipeline<StereoFrame>;
 const StereoPipeline& stereoPipeline();
 
