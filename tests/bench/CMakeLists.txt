@@ -38,3 +38,8 @@ target_link_libraries(orchard_bench_convex PRIVATE orchard_core benchmark::bench
 # synthetic apple frame's render time.
 add_executable(orchard_bench_io bench_io.cpp bench_main.cpp)
 target_link_libraries(orchard_bench_io PRIVATE orchard_core benchmark::benchmark orchard_warnings)
+
+# The stereo-trunks chain on a rendered 1280x720 pair: per matcher, its
+# stages, and a T_O change through the chain's cache.
+add_executable(orchard_bench_stereo_trunks bench_stereo_trunks.cpp bench_main.cpp)
+target_link_libraries(orchard_bench_stereo_trunks PRIVATE orchard_core benchmark::benchmark orchard_warnings)
