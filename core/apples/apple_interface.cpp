@@ -16,6 +16,7 @@
 #include "apples/apple_scenes.h"
 #include "apples/apple_truth_json.h"
 #include "framework/errors.h"
+#include "framework/frame_slots.h"
 #include "synth/apple_camera.h"
 
 namespace orchard::apples {
@@ -42,7 +43,9 @@ MetricList appleMetrics(const AppleEvaluation& e) {
 class AppleFrameSet : public FrameSet {
  public:
   AppleFrameSet(std::vector<AppleBatchInput> inputs, const AppleEvalOptions& options)
-      : inputs_(std::move(inputs)), frames_(inputs_.size()), ran_(inputs_.size(), false), options_(options) {}
+      : inputs_(std::move(inputs)),
+        slots_(inputs_.size(), [this](std::size_t i, AppleFrame& f) { inputs_[i].frame.applyTo(f); }),
+        options_(options) {}
 
   std::size_t size() const override { return inputs_.size(); }
   std::string name(std::size_t i) const override { return inputs_.at(i).name; }
@@ -57,29 +60,23 @@ class AppleFrameSet : public FrameSet {
   }
 
   nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
-    AppleFrame& f = frame(i);
-    ran_[i] = false;
-    const RepeatedRun timed = applePipeline().runTimed(params, f, repeat, cancel);
-    nlohmann::json results = appleResultsJson(f, timed.report);
-    addRepeatJson(timed, results);
-    ran_[i] = true;
-    return results;
+    return slots_.run(i, applePipeline(), params, repeat, cancel, appleResultsJson);
   }
 
   std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const override {
-    if (!ran_.at(i) || !inputs_[i].truth) return std::nullopt;
+    if (!slots_.ran(i) || !inputs_[i].truth) return std::nullopt;
     AppleEvalOptions o = options_;
     o.matchRadius = matchRadius;
     o.exhaustiveTruth = options_.exhaustiveTruth && inputs_[i].truthExhaustive;
-    return Evaluation(evaluateApples(detectedApples(*frames_[i]), *inputs_[i].truth, o));
+    return Evaluation(evaluateApples(detectedApples(slots_.ranFrame(i)), *inputs_[i].truth, o));
   }
 
   void dumpImages(std::size_t i, const std::string& dir) const override {
-    if (!ran_.at(i)) return;
+    if (!slots_.ran(i)) return;
     std::filesystem::create_directories(dir);
     const AppleBatchInput& in = inputs_[i];
     const auto e = evaluate(i, AppleEvalOptions{}.matchRadius);
-    const cv::Mat img = drawAppleOverlay(*frames_[i], in.truth ? &*in.truth : nullptr, e ? &typed(*e) : nullptr);
+    const cv::Mat img = drawAppleOverlay(slots_.ranFrame(i), in.truth ? &*in.truth : nullptr, e ? &typed(*e) : nullptr);
     const std::string path = dir + "/" + std::filesystem::path(in.name).stem().string() + "_apples.png";
     if (img.empty()) {
       std::cerr << in.name << ": no colour image to draw (unorganized cloud); " << path << " not written\n";
@@ -90,22 +87,11 @@ class AppleFrameSet : public FrameSet {
 
   std::unique_ptr<FrameSet> clone() const override { return std::make_unique<AppleFrameSet>(inputs_, options_); }
 
-  void release(std::size_t i) override {
-    frames_.at(i).reset();
-    ran_[i] = false;
-  }
+  void release(std::size_t i) override { slots_.release(i); }
 
  private:
-  AppleFrame& frame(std::size_t i) {
-    if (!frames_.at(i)) {
-      frames_[i] = std::make_unique<AppleFrame>();
-      inputs_[i].frame.applyTo(*frames_[i]);
-    }
-    return *frames_[i];
-  }
   std::vector<AppleBatchInput> inputs_;
-  std::vector<std::unique_ptr<AppleFrame>> frames_;
-  std::vector<bool> ran_;
+  FrameSlots<AppleFrame> slots_;
   AppleEvalOptions options_;
 };
 

@@ -8,6 +8,7 @@
 #include "convex/convex_pipeline.h"
 #include "framework/image_file.h"
 #include "framework/errors.h"
+#include "framework/frame_slots.h"
 
 namespace orchard::convex {
 namespace {
@@ -24,10 +25,8 @@ cv::Mat labels16(const cv::Mat& labels) {
 
 class ConvexFrameSet : public FrameSet {
  public:
-  explicit ConvexFrameSet(std::vector<ConvexFrameInput> in) : in_(std::move(in)) {
-    frames_.resize(in_.size());
-    ran_.assign(in_.size(), false);
-  }
+  explicit ConvexFrameSet(std::vector<ConvexFrameInput> in)
+      : in_(std::move(in)), slots_(in_.size(), [this](std::size_t i, ConvexFrame& f) { f.setInput(in_[i].input); }) {}
   std::size_t size() const override { return in_.size(); }
   std::string name(std::size_t i) const override { return in_.at(i).input->name; }
   bool hasTruth(std::size_t i) const override {
@@ -39,18 +38,12 @@ class ConvexFrameSet : public FrameSet {
   }
 
   nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
-    ConvexFrame& f = frame(i);
-    ran_[i] = false;
-    const RepeatedRun timed = convexPipeline().runTimed(params, f, repeat, cancel);
-    nlohmann::json results = convexResultsJson(f, timed.report);
-    addRepeatJson(timed, results);
-    ran_[i] = true;
-    return results;
+    return slots_.run(i, convexPipeline(), params, repeat, cancel, convexResultsJson);
   }
 
   std::optional<Evaluation> evaluate(std::size_t i, double) const override {
-    if (!ran_.at(i) || !hasTruth(i)) return std::nullopt;
-    const ConvexFrame& f = *frames_[i];
+    if (!slots_.ran(i) || !hasTruth(i)) return std::nullopt;
+    const ConvexFrame& f = slots_.ranFrame(i);
     ConvexEvaluation e;
     e.frames = 1;
     e.computed = CategoryTable::ofFrame(f.categories);
@@ -60,9 +53,9 @@ class ConvexFrameSet : public FrameSet {
   }
 
   void dumpImages(std::size_t i, const std::string& dir) const override {
-    if (!ran_.at(i)) return;
+    if (!slots_.ran(i)) return;
     std::filesystem::create_directories(dir);
-    const ConvexFrame& f = *frames_[i];
+    const ConvexFrame& f = slots_.ranFrame(i);
     const std::string stem = (std::filesystem::path(dir) / std::filesystem::path(name(i)).stem()).string();
     writePngAtomically(stem + "_segments.png", segmentPicture(f.segmentLabels));
     writePngAtomically(stem + "_mesh.png", meshPicture(f));
@@ -70,28 +63,17 @@ class ConvexFrameSet : public FrameSet {
   }
 
   void writeOutput(std::size_t i, const std::string& key, const std::string& path) const override {
-    if (!ran_.at(i)) throw IoError(path, "not written: " + name(i) + " did not run");
-    if (key == "labels-out") return writePngAtomically(path, labels16(frames_[i]->segmentLabels));
+    if (!slots_.ran(i)) throw IoError(path, "not written: " + name(i) + " did not run");
+    if (key == "labels-out") return writePngAtomically(path, labels16(slots_.ranFrame(i).segmentLabels));
     FrameSet::writeOutput(i, key, path);
   }
 
-  void release(std::size_t i) override {
-    frames_.at(i).reset();
-    ran_[i] = false;
-  }
+  void release(std::size_t i) override { slots_.release(i); }
   std::unique_ptr<FrameSet> clone() const override { return std::make_unique<ConvexFrameSet>(in_); }
 
  private:
-  ConvexFrame& frame(std::size_t i) {
-    if (!frames_.at(i)) {
-      frames_[i] = std::make_unique<ConvexFrame>();
-      frames_[i]->setInput(in_[i].input);
-    }
-    return *frames_[i];
-  }
   std::vector<ConvexFrameInput> in_;
-  std::vector<std::unique_ptr<ConvexFrame>> frames_;
-  std::vector<bool> ran_;
+  FrameSlots<ConvexFrame> slots_;
 };
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "annotation/frame_truth.h"
 #include "framework/image_file.h"
 #include "framework/errors.h"
+#include "framework/frame_slots.h"
 #include "io/cloud_io.h"
 #include "io/disparity_io.h"
 #include "stereo/stereo_calibration.h"
@@ -29,10 +30,9 @@ cv::Mat disparityPicture(const cv::Mat& d, int range) {
 
 class StereoFrameSet : public FrameSet {
  public:
-  explicit StereoFrameSet(std::vector<std::shared_ptr<const StereoInput>> inputs) : inputs_(std::move(inputs)) {
+  explicit StereoFrameSet(std::vector<std::shared_ptr<const StereoInput>> inputs)
+      : inputs_(std::move(inputs)), slots_(inputs_.size(), [this](std::size_t i, StereoFrame& f) { f.setInput(inputs_[i]); }) {
     for (const auto& in : inputs_) truths_.push_back(in->truth);
-    frames_.resize(inputs_.size());
-    ran_.assign(inputs_.size(), false);
   }
 
   std::size_t size() const override { return inputs_.size(); }
@@ -44,26 +44,20 @@ class StereoFrameSet : public FrameSet {
   }
 
   nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
-    StereoFrame& f = frame(i);
-    ran_[i] = false;
-    const RepeatedRun timed = stereoPipeline().runTimed(params, f, repeat, cancel);
-    nlohmann::json results = stereoResultsJson(f, timed.report);
-    addRepeatJson(timed, results);
-    ran_[i] = true;
-    return results;
+    return slots_.run(i, stereoPipeline(), params, repeat, cancel, stereoResultsJson);
   }
 
   std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const override {
-    if (!ran_.at(i) || !truths_[i].any()) return std::nullopt;
+    if (!slots_.ran(i) || !truths_[i].any()) return std::nullopt;
     StereoEvalOptions o;
     o.delta = matchRadius;  // the pipeline's "match radius" is Eq. 12's delta, px
-    return Evaluation(evaluateStereo(*frames_[i], truths_[i], o));
+    return Evaluation(evaluateStereo(slots_.ranFrame(i), truths_[i], o));
   }
 
   void dumpImages(std::size_t i, const std::string& dir) const override {
-    if (!ran_.at(i)) return;
+    if (!slots_.ran(i)) return;
     std::filesystem::create_directories(dir);
-    const StereoFrame& f = *frames_[i];
+    const StereoFrame& f = slots_.ranFrame(i);
     const std::string stem = (std::filesystem::path(dir) / std::filesystem::path(name(i)).stem()).string();
     for (int side = 0; side < 2; ++side) {
       const std::string s = side == 0 ? "_left" : "_right";
@@ -74,8 +68,8 @@ class StereoFrameSet : public FrameSet {
   }
 
   void writeOutput(std::size_t i, const std::string& key, const std::string& path) const override {
-    if (!ran_.at(i)) throw IoError(path, "not written: " + name(i) + " did not run");
-    const StereoFrame& f = *frames_[i];
+    if (!slots_.ran(i)) throw IoError(path, "not written: " + name(i) + " did not run");
+    const StereoFrame& f = slots_.ranFrame(i);
     if (key == "mask-out") return writePngAtomically(path, f.seg[0].mask);  // the first image's final mask, 255 = trunk
     if (key == "disparity-out") return writeDisparity(f.disparity[0], path);
     if (key == "points-out") {
@@ -87,10 +81,7 @@ class StereoFrameSet : public FrameSet {
     FrameSet::writeOutput(i, key, path);
   }
 
-  void release(std::size_t i) override {
-    frames_.at(i).reset();
-    ran_[i] = false;
-  }
+  void release(std::size_t i) override { slots_.release(i); }
 
   std::unique_ptr<FrameSet> clone() const override {
     auto copy = std::make_unique<StereoFrameSet>(inputs_);
@@ -99,17 +90,9 @@ class StereoFrameSet : public FrameSet {
   }
 
  private:
-  StereoFrame& frame(std::size_t i) {
-    if (!frames_.at(i)) {
-      frames_[i] = std::make_unique<StereoFrame>();
-      frames_[i]->setInput(inputs_[i]);
-    }
-    return *frames_[i];
-  }
   std::vector<std::shared_ptr<const StereoInput>> inputs_;
+  FrameSlots<StereoFrame> slots_;
   std::vector<StereoTruthImages> truths_;
-  std::vector<std::unique_ptr<StereoFrame>> frames_;
-  std::vector<bool> ran_;
 };
 
 }  // namespace

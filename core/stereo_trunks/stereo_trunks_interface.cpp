@@ -12,6 +12,7 @@
 #include "annotation/frame_truth.h"
 #include "eval/metrics_export.h"
 #include "framework/errors.h"
+#include "framework/frame_slots.h"
 #include "stereo/disparity_metrics.h"
 #include "stereo/stereo_files.h"
 #include "stereo/stereo_interface.h"
@@ -60,7 +61,7 @@ class ChainFrameSet : public FrameSet {
     std::optional<FrameTruth> truth;  // its trunks
   };
   explicit ChainFrameSet(std::vector<Input> inputs)
-      : inputs_(std::move(inputs)), frames_(inputs_.size()), ran_(inputs_.size(), false) {}
+      : inputs_(std::move(inputs)), slots_(inputs_.size(), [this](std::size_t i, ChainFrame& f) { f.setInput(inputs_[i].stereo); }) {}
 
   std::size_t size() const override { return inputs_.size(); }
   std::string name(std::size_t i) const override { return inputs_.at(i).stereo->name; }
@@ -68,18 +69,12 @@ class ChainFrameSet : public FrameSet {
   void setTruth(std::size_t i, const std::optional<FrameTruth>& truth) override { inputs_.at(i).truth = truth; }
 
   nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
-    ChainFrame& f = frame(i);
-    ran_[i] = false;
-    const RepeatedRun timed = stereoTrunksPipeline().runTimed(params, f, repeat, cancel);
-    nlohmann::json results = chainResultsJson(f, timed.report);
-    addRepeatJson(timed, results);
-    ran_[i] = true;
-    return results;
+    return slots_.run(i, stereoTrunksPipeline(), params, repeat, cancel, chainResultsJson);
   }
 
   std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const override {
-    if (!ran_.at(i) || !inputs_[i].truth) return std::nullopt;
-    const ChainFrame& f = *frames_[i];
+    if (!slots_.ran(i) || !inputs_[i].truth) return std::nullopt;
+    const ChainFrame& f = slots_.ranFrame(i);
     TrunkEvalOptions o;
     o.matchRadius = matchRadius;
     ChainEvaluation e;
@@ -100,27 +95,16 @@ class ChainFrameSet : public FrameSet {
   void dumpImages(std::size_t, const std::string&) const override {}
 
   void writeOutput(std::size_t i, const std::string& key, const std::string& path) const override {
-    if (!ran_.at(i)) throw IoError(path, "not written: " + name(i) + " did not run");
+    if (!slots_.ran(i)) throw IoError(path, "not written: " + name(i) + " did not run");
     FrameSet::writeOutput(i, key, path);
   }
 
-  void release(std::size_t i) override {
-    frames_.at(i).reset();
-    ran_[i] = false;
-  }
+  void release(std::size_t i) override { slots_.release(i); }
   std::unique_ptr<FrameSet> clone() const override { return std::make_unique<ChainFrameSet>(inputs_); }
 
  private:
-  ChainFrame& frame(std::size_t i) {
-    if (!frames_.at(i)) {
-      frames_[i] = std::make_unique<ChainFrame>();
-      frames_[i]->setInput(inputs_[i].stereo);
-    }
-    return *frames_[i];
-  }
   std::vector<Input> inputs_;
-  std::vector<std::unique_ptr<ChainFrame>> frames_;
-  std::vector<bool> ran_;
+  FrameSlots<ChainFrame> slots_;
 };
 
 class StereoTrunksInterface : public PipelineInterface {

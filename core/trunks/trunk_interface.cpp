@@ -12,6 +12,7 @@
 #include "trunks/trunk_scenes.h"
 #include "trunks/trunk_truth_json.h"
 #include "framework/errors.h"
+#include "framework/frame_slots.h"
 #include "io/cloud_io.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_overlay.h"
@@ -51,7 +52,9 @@ MetricList trunkMetrics(const TrunkEvaluation& e) {
 class TrunkFrameSet : public FrameSet {
  public:
   TrunkFrameSet(std::vector<TrunkBatchInput> inputs, const TrunkEvalOptions& options)
-      : inputs_(std::move(inputs)), frames_(inputs_.size()), ran_(inputs_.size(), false), options_(options) {}
+      : inputs_(std::move(inputs)),
+        slots_(inputs_.size(), [this](std::size_t i, TrunkFrame& f) { f.setCloud(inputs_[i].cloud); }),
+        options_(options) {}
 
   std::size_t size() const override { return inputs_.size(); }
   std::string name(std::size_t i) const override { return inputs_.at(i).name; }
@@ -59,27 +62,22 @@ class TrunkFrameSet : public FrameSet {
   void setTruth(std::size_t i, const std::optional<FrameTruth>& truth) override { inputs_.at(i).truth = truth; }
 
   nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
-    TrunkFrame& f = frame(i);
-    ran_[i] = false;
-    const RepeatedRun timed = trunkPipeline().runTimed(params, f, repeat, cancel);
-    nlohmann::json results = trunkResultsJson(f, timed.report);
-    addRepeatJson(timed, results);
-    ran_[i] = true;
+    nlohmann::json results = slots_.run(i, trunkPipeline(), params, repeat, cancel, trunkResultsJson);
     lastParams_ = params;
     return results;
   }
 
   std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const override {
-    if (!ran_.at(i) || !inputs_[i].truth) return std::nullopt;
+    if (!slots_.ran(i) || !inputs_[i].truth) return std::nullopt;
     TrunkEvalOptions o = options_;
     o.matchRadius = matchRadius;
-    return Evaluation(evaluateTrunks(acceptedTrunks(*frames_[i]), *inputs_[i].truth, o));
+    return Evaluation(evaluateTrunks(acceptedTrunks(slots_.ranFrame(i)), *inputs_[i].truth, o));
   }
 
   void dumpImages(std::size_t i, const std::string& dir) const override {
-    if (!ran_.at(i)) return;
+    if (!slots_.ran(i)) return;
     std::filesystem::create_directories(dir);
-    const TrunkFrame& f = *frames_[i];
+    const TrunkFrame& f = slots_.ranFrame(i);
     const auto& truth = inputs_[i].truth;
     const std::string stem = dir + "/" + std::filesystem::path(inputs_[i].name).stem().string();
     for (std::size_t l = 0; l < f.polar.size(); ++l) {
@@ -95,22 +93,11 @@ class TrunkFrameSet : public FrameSet {
 
   std::unique_ptr<FrameSet> clone() const override { return std::make_unique<TrunkFrameSet>(inputs_, options_); }
 
-  void release(std::size_t i) override {
-    frames_.at(i).reset();
-    ran_[i] = false;
-  }
+  void release(std::size_t i) override { slots_.release(i); }
 
  private:
-  TrunkFrame& frame(std::size_t i) {
-    if (!frames_.at(i)) {
-      frames_[i] = std::make_unique<TrunkFrame>();
-      frames_[i]->setCloud(inputs_[i].cloud);
-    }
-    return *frames_[i];
-  }
   std::vector<TrunkBatchInput> inputs_;
-  std::vector<std::unique_ptr<TrunkFrame>> frames_;
-  std::vector<bool> ran_;
+  FrameSlots<TrunkFrame> slots_;
   TrunkEvalOptions options_;
   ParamSet lastParams_;
 };
