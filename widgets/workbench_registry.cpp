@@ -4,6 +4,7 @@
 #include "apples/apple_workbench.h"
 #include "convex/convex_workbench.h"
 #include "stereo/stereo_workbench.h"
+#include "stereo_trunks/chain_workbench.h"
 #include "trunks/trunk_workbench.h"
 #include "common/workbench.h"
 
@@ -13,6 +14,7 @@ std::vector<std::unique_ptr<PipelineWorkbench>> makeWorkbenches() {
   std::vector<std::unique_ptr<PipelineWorkbench>> out;
   out.push_back(std::make_unique<TrunkWorkbench>());
   out.push_back(std::make_unique<StereoWorkbench>());
+  out.push_back(std::make_unique<ChainWorkbench>());
   out.push_back(std::make_unique<AppleWorkbench>());
   out.push_back(std::make_unique<ConvexWorkbench>());
   return out;

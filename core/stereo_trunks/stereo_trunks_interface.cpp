@@ -75,21 +75,8 @@ class ChainFrameSet : public FrameSet {
   std::optional<Evaluation> evaluate(std::size_t i, double matchRadius) const override {
     if (!slots_.ran(i) || !inputs_[i].truth) return std::nullopt;
     const ChainFrame& f = slots_.ranFrame(i);
-    TrunkEvalOptions o;
-    o.matchRadius = matchRadius;
-    ChainEvaluation e;
-    e.trunks = Evaluation(evaluateTrunks(trunks::acceptedTrunks(f.trunk), *inputs_[i].truth, o));
-    e.matcher = f.stereo.matcher;
-    if (const cv::Mat& truth = f.input->truth.disparity[0]; !truth.empty()) {
-      const cv::Mat& d = f.stereo.disparity[0];
-      const stereo::BadPixels b1 = stereo::middleburyBadPixels(d, truth, 1.0), b2 = stereo::middleburyBadPixels(d, truth, 2.0);
-      const stereo::BadPixels k = stereo::kittiD1(d, truth);
-      e.disparity.pixels = b1.pixels;
-      e.disparity.bad1 = b1.percent / 100 * static_cast<double>(b1.pixels);
-      e.disparity.bad2 = b2.percent / 100 * static_cast<double>(b2.pixels);
-      e.disparity.d1 = k.percent / 100 * static_cast<double>(k.pixels);
-    }
-    return Evaluation(std::move(e));
+    return evaluateChain(trunks::acceptedTrunks(f.trunk), *inputs_[i].truth, matchRadius, f.stereo.disparity[0],
+                         f.input->truth.disparity[0], f.stereo.matcher);
   }
 
   void dumpImages(std::size_t, const std::string&) const override {}
@@ -122,6 +109,19 @@ class StereoTrunksInterface : public PipelineInterface {
   // The stereo pipeline, registered first, is the one inferred from a pair;
   // this one is asked for by name.
   bool acceptsFrame(const std::string& path) const override { return stereo::firstImageLayout(path).has_value(); }
+  // As the stereo pipeline's: a pair opened while the chain is shown stays there.
+  bool claimsFrame(const std::string& path) const override { return acceptsFrame(path); }
+  // Reads a pair as the stereo pipeline does.
+  std::any openFrame(const std::string& path) const override {
+    return std::shared_ptr<const stereo::StereoInput>(std::make_shared<stereo::StereoInput>(stereo::loadStereoInput(path)));
+  }
+  // Scores a results JSON's trunks (no disparity: the results hold none).
+  Evaluation scoreResults(const nlohmann::json& frame, const FrameTruth& truth, double matchRadius) const override {
+    std::vector<DetectedTrunk> accepted;
+    for (const auto& d : frame.at("detections"))
+      if (d.at("accepted").get<bool>()) accepted.push_back({d.at("x").get<double>(), d.at("y").get<double>()});
+    return evaluateChain(accepted, truth, matchRadius, {}, {}, frame.value("matcher", std::string()));
+  }
   std::vector<CompanionFile> companions() const override { return stereo::stereoCompanions(); }
   std::vector<std::string> optionParams() const override { return {"matcher", "num_disparities"}; }
 
@@ -224,6 +224,25 @@ class StereoTrunksInterface : public PipelineInterface {
 };
 
 }  // namespace
+
+Evaluation evaluateChain(const std::vector<DetectedTrunk>& accepted, const FrameTruth& truth, double matchRadius,
+                         const cv::Mat& disparity, const cv::Mat& trueDisparity, const std::string& matcher) {
+  TrunkEvalOptions o;
+  o.matchRadius = matchRadius;
+  ChainEvaluation e;
+  e.trunks = Evaluation(evaluateTrunks(accepted, truth, o));
+  e.matcher = matcher;
+  if (!trueDisparity.empty() && !disparity.empty()) {
+    const stereo::BadPixels b1 = stereo::middleburyBadPixels(disparity, trueDisparity, 1.0);
+    const stereo::BadPixels b2 = stereo::middleburyBadPixels(disparity, trueDisparity, 2.0);
+    const stereo::BadPixels k = stereo::kittiD1(disparity, trueDisparity);
+    e.disparity.pixels = b1.pixels;
+    e.disparity.bad1 = b1.percent / 100 * static_cast<double>(b1.pixels);
+    e.disparity.bad2 = b2.percent / 100 * static_cast<double>(b2.pixels);
+    e.disparity.d1 = k.percent / 100 * static_cast<double>(k.pixels);
+  }
+  return Evaluation(std::move(e));
+}
 
 std::unique_ptr<PipelineInterface> makeStereoTrunksPipelineInterface() {
   return std::make_unique<StereoTrunksInterface>();

@@ -84,9 +84,11 @@ std::string orchardFile(const std::string& name, std::uint64_t seed) {
 }
 
 // The one view of type T the user sees (every pipeline's workbench has its own).
+// The one on screen: every pipeline has its own views and parameter panel
+// (two panels have a "t_o" box), of which only the shown one is visible.
 template <class T>
-T* visible(QWidget& w) {
-  for (T* v : w.findChildren<T*>())
+T* visible(QWidget& w, const QString& name = {}) {
+  for (T* v : w.findChildren<T*>(name))
     if (v->isVisible()) return v;
   return nullptr;
 }
@@ -313,7 +315,7 @@ TEST(GuiSession, AResearchersSessionFromOpeningToDemoMode) {
   saveShot(onScreen(&w), "session-open.png");
 
   // T_O, typed into its box.
-  auto* tO = w.findChild<QAbstractSpinBox*>("t_o");
+  auto* tO = visible<QAbstractSpinBox>(w, "t_o");
   ASSERT_NE(tO, nullptr);
   const double before = wb.model()->params().real("t_o");
   tO->setFocus();

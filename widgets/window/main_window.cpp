@@ -355,8 +355,11 @@ void MainWindow::loadFrame(const QString& path) {
   // A frame only another pipeline reads (a colour image while the trunks are
   // shown) switches to that pipeline, which then loads it.
   const std::string file = path.toStdString();
-  // A file one pipeline claims (a stereo pair's first image) opens there.
-  for (int i = 0; i < static_cast<int>(workbenches_.size()); ++i) {
+  // A file one pipeline claims (a stereo pair's first image) opens there,
+  // unless the pipeline shown claims it too (the stereo-trunks chain).
+  const auto* shown = orchard::findPipeline(active().name().toStdString());
+  const bool shownClaims = shown && shown->claims(file);
+  for (int i = 0; i < static_cast<int>(workbenches_.size()) && !shownClaims; ++i) {
     const auto* p = orchard::findPipeline(workbenches_[static_cast<std::size_t>(i)]->name().toStdString());
     if (i != active_ && p && p->claims(file)) {
       activate(i);

@@ -116,5 +116,18 @@ TEST(StereoTrunks, TheCliRunsTheChainAndScoresIt) {
   EXPECT_NE(run.output.find("Disparity (bm"), std::string::npos) << run.output;
   const nlohmann::json results = nlohmann::json::parse(orchard::readFile((dir / "r.json").string()));
   EXPECT_NE(results.dump().find("\"matcher\":\"bm\""), std::string::npos);
+  // The results JSON scores again to the run's own Table II (its detections
+  // and truth; no disparity: a results file holds none).
+  const orchard::testing::CliRun again = orchard::testing::runCli(
+      ORCHARD_CLI, "eval --pipeline stereo-trunks --results " + (dir / "r.json").string() + " --gt " +
+                       (dir / "pair" / "left.truth.json").string());
+  ASSERT_EQ(again.status, 0) << again.output;
+  const auto table = [](const std::string& out) {
+    const std::size_t from = out.find("| Number of tree");
+    return out.substr(from, out.find("Position error:", from) - from);
+  };
+  ASSERT_NE(again.output.find("| Number of tree"), std::string::npos) << again.output;
+  EXPECT_EQ(table(again.output), table(run.output));
+  EXPECT_NE(again.output.find("no true disparity"), std::string::npos) << again.output;
 }
 #endif

@@ -61,18 +61,18 @@ void press(QMenu& menu, const QKeySequence& key) {
 
 }  // namespace
 
-TEST(AppleWorkbench, RegistryListsTheTrunkStereoAppleAndConvexPipelines) {
+TEST(AppleWorkbench, RegistryListsTheTrunkStereoChainAppleAndConvexPipelines) {
   ensureApp();
   const auto all = makeWorkbenches();
-  ASSERT_EQ(all.size(), 4u);
-  EXPECT_EQ(all[3]->name(), "convex");
-  EXPECT_EQ(all[0]->name(), "trunks");
-  EXPECT_EQ(all[2]->name(), "apples");
-  EXPECT_NE(all[2]->mainView(), nullptr);
-  EXPECT_NE(all[2]->detailView(), nullptr);
+  ASSERT_EQ(all.size(), 5u);
+  const std::vector<QString> order{"trunks", "stereo", "stereo-trunks", "apples", "convex"};
+  for (std::size_t i = 0; i < order.size(); ++i) EXPECT_EQ(all[i]->name(), order[i]);
+  const auto& apples = all[3];
+  EXPECT_NE(apples->mainView(), nullptr);
+  EXPECT_NE(apples->detailView(), nullptr);
   std::size_t specs = 0;
-  for (const auto& g : all[2]->paramGroups()) specs += g.specs.size();
-  EXPECT_EQ(specs, all[2]->model()->params().specs().size());
+  for (const auto& g : apples->paramGroups()) specs += g.specs.size();
+  EXPECT_EQ(specs, apples->model()->params().specs().size());
 }
 
 TEST(AppleWorkbench, RunsOnItsDemoTreeAndDrawsWhatTheCoreFound) {

@@ -106,11 +106,12 @@ cv::Point fruitInterior(const cx::ObjectLabels& labels, int* idOut) {
 TEST(ConvexWorkbench, IsRegisteredAfterTheOtherPipelines) {
   ensureApp();
   const auto all = makeWorkbenches();
-  ASSERT_EQ(all.size(), 4u);
-  EXPECT_EQ(all[3]->name(), "convex");
+  ASSERT_FALSE(all.empty());
+  const auto& convex = all.back();
+  EXPECT_EQ(convex->name(), "convex");
   std::size_t specs = 0;
-  for (const auto& g : all[3]->paramGroups()) specs += g.specs.size();
-  EXPECT_EQ(specs, all[3]->model()->params().specs().size());
+  for (const auto& g : convex->paramGroups()) specs += g.specs.size();
+  EXPECT_EQ(specs, convex->model()->params().specs().size());
 }
 
 TEST(ConvexWorkbench, TheOverlayHasEachSegmentsColourWhereTheSegmentIs) {

@@ -79,7 +79,7 @@ QRgb pixelAt(StereoImageView& v, double u, double w) {
 TEST(StereoWorkbench, IsRegisteredBetweenTheTrunksAndTheApples) {
   ensureApp();
   const auto all = makeWorkbenches();
-  ASSERT_EQ(all.size(), 4u);  // trunks, stereo, apples, convex
+  ASSERT_GE(all.size(), 4u);  // trunks, stereo, (the stereo-trunks chain,) apples, convex
   EXPECT_EQ(all[1]->name(), "stereo");
   std::size_t specs = 0;
   for (const auto& g : all[1]->paramGroups()) specs += g.specs.size();
