@@ -1,7 +1,6 @@
 #include "apples/apple_runner.h"
 
 #include "apples/apple_overlay.h"
-#include "framework/errors.h"
 
 namespace orchard::gui {
 
@@ -45,23 +44,11 @@ void AppleWorker::setCloud(std::shared_ptr<const orchard::PointCloud> cloud) {
 }
 
 void AppleWorker::run(quint64 generation, orchard::ParamSet params, orchard::CancelToken cancel) {
-  if (cancel.cancelled()) {  // superseded while queued: keep the cache of the last complete run
-    emit cancelled(generation);
-    return;
-  }
-  if (!inputError_.isEmpty()) {
-    emit failed(generation, inputError_);
-    return;
-  }
-  try {
-    orchard::RunReport report = orchard::apples::applePipeline().run(params, frame_, cancel);
+  runOnWorker(*this, generation, cancel, inputError_, [&] {
+    const orchard::RunReport report = orchard::apples::applePipeline().run(params, frame_, cancel);
     completed.fetch_add(1);
     emit done(generation, AppleSnapshot::of(frame_, params, report, generation));
-  } catch (const orchard::Cancelled&) {
-    emit cancelled(generation);
-  } catch (const std::exception& e) {
-    emit failed(generation, QString::fromStdString(e.what()));
-  }
+  });
 }
 
 // ---------------------------------------------------------------------------

@@ -15,6 +15,7 @@
 #include "common/mailbox.h"
 #include "common/worker_thread.h"
 #include "framework/cancel.h"
+#include "framework/errors.h"
 #include "framework/params.h"
 
 namespace orchard::gui {
@@ -85,5 +86,30 @@ class RunScheduler : public QObject {
   Mailbox replies_;
   WorkerThread workerThread_;
 };
+
+// The body of every worker's run, in the worker thread: a run superseded
+// while queued does not start (the stage cache keeps the last complete run's
+// outputs), a frame that cannot run fails with `inputError` (empty: it can),
+// and runAndEmit() -- the pipeline's run and the worker's done() -- ends in a
+// result, a cancel or an error, each through the worker's own signals.
+template <typename Worker, typename RunAndEmit>
+void runOnWorker(Worker& worker, quint64 generation, const orchard::CancelToken& cancel, const QString& inputError,
+                 RunAndEmit runAndEmit) {
+  if (cancel.cancelled()) {
+    emit worker.cancelled(generation);
+    return;
+  }
+  if (!inputError.isEmpty()) {
+    emit worker.failed(generation, inputError);
+    return;
+  }
+  try {
+    runAndEmit();
+  } catch (const orchard::Cancelled&) {
+    emit worker.cancelled(generation);
+  } catch (const std::exception& e) {
+    emit worker.failed(generation, QString::fromStdString(e.what()));
+  }
+}
 
 }  // namespace orchard::gui

@@ -1,7 +1,5 @@
 #include "convex/convex_runner.h"
 
-#include "framework/errors.h"
-
 namespace orchard::gui {
 
 namespace cx = orchard::convex;
@@ -39,22 +37,10 @@ int ConvexSnapshot::segmentAt(int u, int v) const { return at(segmentLabels, u, 
 int ConvexSnapshot::triangleAt(int u, int v) const { return at(triangleIndex, u, v); }
 
 void ConvexWorker::run(quint64 generation, orchard::ParamSet params, orchard::CancelToken cancel) {
-  if (cancel.cancelled()) {
-    emit cancelled(generation);
-    return;
-  }
-  if (!frame_.input) {
-    emit failed(generation, tr("no depth image is open"));
-    return;
-  }
-  try {
+  runOnWorker(*this, generation, cancel, frame_.input ? QString() : tr("no depth image is open"), [&] {
     const orchard::RunReport report = cx::convexPipeline().run(params, frame_, cancel);
     emit done(generation, ConvexSnapshot::of(frame_, params, report, generation));
-  } catch (const orchard::Cancelled&) {
-    emit cancelled(generation);
-  } catch (const std::exception& e) {
-    emit failed(generation, QString::fromStdString(e.what()));
-  }
+  });
 }
 
 ConvexRunner::ConvexRunner(QObject* parent) : RunScheduler(QStringLiteral("convex-pipeline"), parent) {

@@ -1,7 +1,5 @@
 #include "stereo/stereo_runner.h"
 
-#include "framework/errors.h"
-
 namespace orchard::gui {
 
 std::shared_ptr<const StereoSnapshot> StereoSnapshot::of(const orchard::stereo::StereoFrame& f,
@@ -35,23 +33,11 @@ std::shared_ptr<const StereoSnapshot> StereoSnapshot::of(const orchard::stereo::
 }
 
 void StereoWorker::run(quint64 generation, orchard::ParamSet params, orchard::CancelToken cancel) {
-  if (cancel.cancelled()) {
-    emit cancelled(generation);
-    return;
-  }
-  if (!frame_.input) {
-    emit failed(generation, tr("no stereo pair is open"));
-    return;
-  }
-  try {
+  runOnWorker(*this, generation, cancel, frame_.input ? QString() : tr("no stereo pair is open"), [&] {
     const orchard::RunReport report = orchard::stereo::stereoPipeline().run(params, frame_, cancel);
     completed.fetch_add(1);
     emit done(generation, StereoSnapshot::of(frame_, params, report, generation));
-  } catch (const orchard::Cancelled&) {
-    emit cancelled(generation);
-  } catch (const std::exception& e) {
-    emit failed(generation, QString::fromStdString(e.what()));
-  }
+  });
 }
 
 StereoRunner::StereoRunner(QObject* parent) : RunScheduler(QStringLiteral("stereo-pipeline"), parent) {

@@ -1,7 +1,5 @@
 #include "stereo_trunks/chain_runner.h"
 
-#include "framework/errors.h"
-
 namespace orchard::gui {
 
 std::shared_ptr<const ChainSnapshot> ChainSnapshot::of(const orchard::stereo_trunks::ChainFrame& f,
@@ -20,23 +18,11 @@ std::shared_ptr<const ChainSnapshot> ChainSnapshot::of(const orchard::stereo_tru
 }
 
 void ChainWorker::run(quint64 generation, orchard::ParamSet params, orchard::CancelToken cancel) {
-  if (cancel.cancelled()) {
-    emit cancelled(generation);
-    return;
-  }
-  if (!frame_.input) {
-    emit failed(generation, tr("no stereo pair is open"));
-    return;
-  }
-  try {
+  runOnWorker(*this, generation, cancel, frame_.input ? QString() : tr("no stereo pair is open"), [&] {
     const orchard::RunReport report = orchard::stereo_trunks::stereoTrunksPipeline().run(params, frame_, cancel);
     completed.fetch_add(1);
     emit done(generation, ChainSnapshot::of(frame_, params, report, generation));
-  } catch (const orchard::Cancelled&) {
-    emit cancelled(generation);
-  } catch (const std::exception& e) {
-    emit failed(generation, QString::fromStdString(e.what()));
-  }
+  });
 }
 
 ChainRunner::ChainRunner(QObject* parent) : RunScheduler(QStringLiteral("stereo-trunks"), parent) {

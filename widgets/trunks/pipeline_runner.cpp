@@ -1,7 +1,6 @@
 #include "trunks/pipeline_runner.h"
 
 #include "framework/cloud.h"
-#include "framework/errors.h"
 
 namespace orchard::gui {
 
@@ -35,21 +34,11 @@ void TrunkWorker::setCloud(std::shared_ptr<const orchard::PointCloud> cloud) {
 }
 
 void TrunkWorker::run(quint64 generation, orchard::ParamSet params, orchard::CancelToken cancel) {
-  // Superseded while queued: do not start, so the cache keeps the last
-  // complete run's outputs.
-  if (cancel.cancelled()) {
-    emit cancelled(generation);
-    return;
-  }
-  try {
+  runOnWorker(*this, generation, cancel, QString(), [&] {
     orchard::RunReport report = orchard::trunks::trunkPipeline().run(params, frame_, cancel);
     completed.fetch_add(1);
     emit done(generation, TrunkFrameSnapshot::of(frame_, params, generation), std::move(report));
-  } catch (const orchard::Cancelled&) {
-    emit cancelled(generation);
-  } catch (const std::exception& e) {
-    emit failed(generation, QString::fromStdString(e.what()));
-  }
+  });
 }
 
 // ---------------------------------------------------------------------------
