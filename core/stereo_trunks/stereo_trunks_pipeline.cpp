@@ -1,5 +1,6 @@
 #include "stereo_trunks/stereo_trunks_pipeline.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -16,9 +17,24 @@ std::string renumbered(const std::string& label, int number) {
   return std::to_string(number) + ": " + (colon == std::string::npos ? label : label.substr(colon + 2));
 }
 
+// The stereo pipeline's matcher parameters, but SGBM by default: the stereo
+// pipeline's GF matches trunk segments best (ISCC Table III), yet on a whole
+// orchard image its scattered far disparities make false trunks (5-10 m
+// precision 0.51 against SGBM's 0.98 on rendered orchards 5101-5120; chosen on
+// seeds 6001-6012, README "The stereo-trunks chain").
+ParamSpecList chainDisparitySpecs() {
+  ParamSpecList specs = stereo::wholeImageDisparitySpecs();
+  for (ParamSpec& p : specs)
+    if (p.key == "matcher") {
+      const auto sgbm = std::find(p.choices.begin(), p.choices.end(), "sgbm");
+      if (sgbm != p.choices.end()) p.defaultValue = static_cast<double>(sgbm - p.choices.begin());
+    }
+  return specs;
+}
+
 std::vector<StageDef<ChainFrame>> stages() {
   std::vector<StageDef<ChainFrame>> s;
-  s.push_back({"disparity", "1: Disparity (whole image)", stereo::wholeImageDisparitySpecs(),
+  s.push_back({"disparity", "1: Disparity (whole image)", chainDisparitySpecs(),
                [](StageContext& c, ChainFrame& f) {
                  if (!f.input) throw Error("stereo-trunks: no stereo pair");
                  stereo::matchWholeImage(c, f.stereo);

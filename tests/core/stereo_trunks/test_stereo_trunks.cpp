@@ -38,6 +38,20 @@ ParamSet withMatcher(const std::string& matcher) {
 
 }  // namespace
 
+// The chain matches with SGBM unless told otherwise; the stereo pipeline,
+// whose parameters it shares, keeps GF (its ISCC reading).
+TEST(StereoTrunks, MatchesWithSgbmByDefaultWhileTheStereoPipelineKeepsGf) {
+  EXPECT_EQ(stereo_trunks::stereoTrunksPipeline().defaultParams().choice("matcher"), "sgbm");
+  EXPECT_EQ(pipelineById("stereo").defaultParams().choice("matcher"), "gf");
+  // Every other matcher parameter is the stereo pipeline's, default for default.
+  const ParamSet chain = stereo_trunks::stereoTrunksPipeline().defaultParams();
+  const ParamSet stereo = pipelineById("stereo").defaultParams();
+  for (const ParamSpec& spec : stereo.specs())
+    if (spec.key != "matcher" && spec.key != "full" && chain.has(spec.key)) {
+      EXPECT_EQ(chain.value(spec.key), stereo.value(spec.key)) << spec.key;
+    }
+}
+
 TEST(StereoTrunks, OneCacheAcrossTheChain) {
   const std::string left = renderedPair("StereoTrunksCache", 11);
   stereo_trunks::ChainFrame f;
