@@ -16,9 +16,7 @@
 #include "stereo/stereo_pipeline.h"
 
 namespace orchard::stereo {
-namespace {
 
-// A disparity map as colours (JET, 0 = dark blue, none = black).
 cv::Mat disparityPicture(const cv::Mat& d, int range) {
   cv::Mat scaled;
   d.convertTo(scaled, CV_8U, 255.0 / std::max(1, range));
@@ -27,6 +25,8 @@ cv::Mat disparityPicture(const cv::Mat& d, int range) {
   colour.setTo(cv::Scalar::all(0), d != d);
   return colour;
 }
+
+namespace {
 
 class StereoFrameSet : public FrameSet {
  public:

@@ -2,6 +2,7 @@
 // The stereo pipeline (ISCC 2019) behind the generic pipeline interface
 // (registered in registry/pipelines.cpp).
 #include <memory>
+#include <opencv2/core/mat.hpp>
 #include <vector>
 
 #include "framework/pipeline_interface.h"
@@ -20,6 +21,10 @@ std::unique_ptr<FrameSet> stereoFrameSet(std::vector<std::shared_ptr<const Stere
 std::vector<FrameFiles> pairUp(const std::vector<FrameFiles>& frames);
 // The files a stereo frame takes beside its first image (--right, --calib).
 std::vector<CompanionFile> stereoCompanions();
+
+// A disparity map (px) as colours for `--dump-dir`: JET over 0 .. range,
+// 0 dark blue, no disparity black.
+cv::Mat disparityPicture(const cv::Mat& disparity, int range);
 // One frame as the stereo pipeline loads it: the pair (rectified when its
 // calibration says so), the truth images beside it and its sidecar's
 // annotation. IoError naming the file.

@@ -13,6 +13,7 @@
 #include "eval/metrics_export.h"
 #include "framework/errors.h"
 #include "framework/frame_slots.h"
+#include "framework/image_file.h"
 #include "stereo/disparity_metrics.h"
 #include "stereo/stereo_files.h"
 #include "stereo/stereo_interface.h"
@@ -20,6 +21,7 @@
 #include "synth/stereo_orchard.h"
 #include "trunks/trunk_batch.h"
 #include "trunks/trunk_interface.h"
+#include "trunks/trunk_overlay.h"
 
 namespace orchard::stereo_trunks {
 namespace {
@@ -69,6 +71,7 @@ class ChainFrameSet : public FrameSet {
   void setTruth(std::size_t i, const std::optional<FrameTruth>& truth) override { inputs_.at(i).truth = truth; }
 
   nlohmann::json run(std::size_t i, const ParamSet& params, int repeat, const CancelToken& cancel) override {
+    lastParams_ = params;
     return slots_.run(i, stereoTrunksPipeline(), params, repeat, cancel, chainResultsJson);
   }
 
@@ -79,7 +82,18 @@ class ChainFrameSet : public FrameSet {
                          f.input->truth.disparity[0], f.stereo.matcher);
   }
 
-  void dumpImages(std::size_t, const std::string&) const override {}
+  // The matcher's disparity, then the trunk pipeline's pictures of the
+  // cloud made from it.
+  void dumpImages(std::size_t i, const std::string& dir) const override {
+    if (!slots_.ran(i)) return;
+    std::filesystem::create_directories(dir);
+    const ChainFrame& f = slots_.ranFrame(i);
+    const std::string stem = (std::filesystem::path(dir) / std::filesystem::path(name(i)).stem()).string();
+    writePngAtomically(stem + "_disparity.png", stereo::disparityPicture(f.stereo.disparity[0], f.stereo.numDisparities));
+    const auto& truth = inputs_[i].truth;
+    trunks::writeTrunkPictures(f.trunk, stem, truth ? &*truth : nullptr,
+                               trunks::SelectionParams::bindings().read(lastParams_).kO);
+  }
 
   void writeOutput(std::size_t i, const std::string& key, const std::string& path) const override {
     if (!slots_.ran(i)) throw IoError(path, "not written: " + name(i) + " did not run");
@@ -92,6 +106,7 @@ class ChainFrameSet : public FrameSet {
  private:
   std::vector<Input> inputs_;
   FrameSlots<ChainFrame> slots_;
+  ParamSet lastParams_;  // of the last run, for the pictures' K_O
 };
 
 class StereoTrunksInterface : public PipelineInterface {

@@ -80,15 +80,7 @@ class TrunkFrameSet : public FrameSet {
     const TrunkFrame& f = slots_.ranFrame(i);
     const auto& truth = inputs_[i].truth;
     const std::string stem = dir + "/" + std::filesystem::path(inputs_[i].name).stem().string();
-    for (std::size_t l = 0; l < f.polar.size(); ++l) {
-      const int scale = l == 0 ? 8 : 2;
-      const std::string path = stem + "_polar" + std::to_string(l + 1) + ".png";
-      if (!cv::imwrite(path, drawPolarLevel(f, static_cast<int>(l), scale, truth ? &*truth : nullptr)))
-        throw IoError(path, "cannot write image");
-    }
-    const std::string path = stem + "_density.png";
-    if (!cv::imwrite(path, drawDensityMap(f, SelectionParams::bindings().read(lastParams_).kO, 2)))
-      throw IoError(path, "cannot write image");
+    writeTrunkPictures(f, stem, truth ? &*truth : nullptr, SelectionParams::bindings().read(lastParams_).kO);
   }
 
   std::unique_ptr<FrameSet> clone() const override { return std::make_unique<TrunkFrameSet>(inputs_, options_); }

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "framework/errors.h"
 
 namespace orchard::trunks {
 namespace {
@@ -92,6 +95,16 @@ cv::Mat drawDensityMap(const TrunkFrame& f, int kO, int scale) {
   drawRangeLines(img, f.polar.back().geometry, scale);
   drawCandidates(img, f, kO, scale);
   return img;
+}
+
+void writeTrunkPictures(const TrunkFrame& f, const std::string& stem, const FrameTruth* truth, int kO) {
+  for (std::size_t l = 0; l < f.polar.size(); ++l) {
+    const int scale = l == 0 ? 8 : 2;
+    const std::string path = stem + "_polar" + std::to_string(l + 1) + ".png";
+    if (!cv::imwrite(path, drawPolarLevel(f, static_cast<int>(l), scale, truth))) throw IoError(path, "cannot write image");
+  }
+  const std::string path = stem + "_density.png";
+  if (!cv::imwrite(path, drawDensityMap(f, kO, 2))) throw IoError(path, "cannot write image");
 }
 
 }  // namespace orchard::trunks

@@ -3,6 +3,7 @@
 // Fig. 5 and 7, for `trunks run --dump-dir` and documentation. (The GUI draws
 // the same layers itself, as vector items.)
 #include <opencv2/core/mat.hpp>
+#include <string>
 
 #include "annotation/frame_truth.h"
 #include "trunks/trunk_pipeline.h"
@@ -19,5 +20,10 @@ cv::Mat drawPolarLevel(const TrunkFrame& frame, int level, int scale = 1,
 
 // The density map M_D (log scale) with the candidate squares.
 cv::Mat drawDensityMap(const TrunkFrame& frame, int kO, int scale = 1);
+
+// `--dump-dir`'s pictures of a run: STEM_polarN.png for every level (I_N
+// enlarged 8x, the others 2x) and STEM_density.png. IoError naming the file
+// that cannot be written.
+void writeTrunkPictures(const TrunkFrame& frame, const std::string& stem, const FrameTruth* truth, int kO);
 
 }  // namespace orchard::trunks

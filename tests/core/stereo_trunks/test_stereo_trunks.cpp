@@ -124,8 +124,11 @@ TEST(StereoTrunks, TheCliRunsTheChainAndScoresIt) {
   ASSERT_EQ(synth.status, 0) << synth.output;
   const orchard::testing::CliRun run = orchard::testing::runCli(
       ORCHARD_CLI, "stereo-trunks run " + (dir / "pair" / "left.png").string() + " --matcher bm --out " +
-                       (dir / "r.json").string());
+                       (dir / "r.json").string() + " --dump-dir " + (dir / "dump").string());
   ASSERT_EQ(run.status, 0) << run.output;
+  // --dump-dir: the matcher's disparity, then the trunk pipeline's pictures.
+  for (const char* picture : {"left_disparity.png", "left_polar1.png", "left_polar2.png", "left_density.png"})
+    EXPECT_GT(fs::file_size(dir / "dump" / picture), 100u) << picture;
   EXPECT_NE(run.output.find("Tree detection performance"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("Disparity (bm"), std::string::npos) << run.output;
   const nlohmann::json results = nlohmann::json::parse(orchard::readFile((dir / "r.json").string()));
