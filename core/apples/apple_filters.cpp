@@ -38,14 +38,6 @@ const ParamBindings<ColorFilterParams>& ColorFilterParams::bindings() {
   return bindings;
 }
 
-bool ColorFilterParams::keep(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
-  const double s = static_cast<double>(r) + g + b;
-  if (s <= 0) return false;
-  // d_i > 0 with r = R/s, g = G/s is, multiplied by s > 0, c_i1 R + c_i2 G + o_i s > 0:
-  // no division per point.
-  return c11 * r + c12 * g + o1 * s > 0 && c21 * r + c22 * g + o2 * s > 0;
-}
-
 IndexList distanceFilter(const PointCloud& cloud, const DistanceFilterParams& p, const CancelToken& cancel) {
   IndexList out;
   const auto xMin = static_cast<float>(p.xMin), xMax = static_cast<float>(p.xMax);

@@ -29,7 +29,14 @@ struct ColorFilterParams {
   static const ParamBindings<ColorFilterParams>& bindings();  // its parameters, each key once
   static const ParamSpecList& specs() { return bindings().specs(); }
   // d1 > 0 and d2 > 0 for the colour; black (R+G+B = 0) is never kept.
-  bool keep(std::uint8_t r, std::uint8_t g, std::uint8_t b) const;
+  // Inline: stage 2 and stage 7 call it per pixel.
+  bool keep(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
+    const double s = static_cast<double>(r) + g + b;
+    if (s <= 0) return false;
+    // d_i > 0 with r = R/s, g = G/s is, multiplied by s > 0, c_i1 R + c_i2 G + o_i s > 0:
+    // no division per point.
+    return c11 * r + c12 * g + o1 * s > 0 && c21 * r + c22 * g + o2 * s > 0;
+  }
 };
 
 // P_d: indices of finite points inside the box.

@@ -34,6 +34,11 @@ cv::Mat drawAppleOverlay(const AppleFrame& f, const AppleTruthList* truth, const
   for (const auto& c : f.circles)
     if (c.inImage) cv::circle(img, {static_cast<int>(std::lround(c.u)), static_cast<int>(std::lround(c.v))},
                               static_cast<int>(std::lround(c.radius)), {0, 255, 255}, thick, cv::LINE_AA);
+  // Stage 7's outline circles (cyan) where they gave the diameter.
+  for (const auto& a : f.apples)
+    if (a.silhouette.valid && !a.silhouette.sphereKept)
+      cv::circle(img, {static_cast<int>(std::lround(a.silhouette.u)), static_cast<int>(std::lround(a.silhouette.v))},
+                 static_cast<int>(std::lround(a.silhouette.radius)), {255, 255, 0}, thick, cv::LINE_AA);
   if (truth) {
     std::vector<bool> matched(truth->size(), false);
     if (eval)

@@ -1,6 +1,7 @@
 #pragma once
 // A picture of one frame's apple results on its colour image, for --dump-dir
-// and reports: P_r points tinted, clusters' Hough circles (yellow), apples as
+// and reports: P_r points tinted, clusters' Hough circles (yellow), stage 7's outline
+// circles where they gave the diameter (cyan), apples as
 // circles of their projected diameter (green) with their index, ground-truth
 // boxes (blue: matched, red: missed, grey: reference balls) when given.
 #include <opencv2/core/mat.hpp>

@@ -5,6 +5,7 @@
 
 #include "apples/apple_clustering.h"
 #include "apples/apple_filters.h"
+#include "apples/apple_silhouette.h"
 #include "apples/apple_sphere.h"
 #include "apples/apple_split.h"
 #include "framework/errors.h"
@@ -87,6 +88,14 @@ std::vector<StageDef<AppleFrame>> stages() {
                                         intrinsicsOf(f), c.cancel);
                  c.report.count("apples", static_cast<double>(f.apples.size()));
                }});
+  s.push_back({"diameter", "7: Diameter from the silhouette", SilhouetteParams::specs(), [](StageContext& c, AppleFrame& f) {
+                 measureDiameters(f.apples, *f.cloud, f.rgbd.get(), intrinsicsOf(f),
+                                  ColorFilterParams::bindings().read(c.params), SilhouetteParams::bindings().read(c.params),
+                                  c.cancel);
+                 int measured = 0;
+                 for (const auto& a : f.apples) measured += a.silhouette.valid;
+                 c.report.count("silhouettes", measured);
+               }});
   return s;
 }
 
@@ -104,9 +113,15 @@ nlohmann::json appleResultsJson(const AppleFrame& f, const RunReport& report) {
   for (const auto& a : f.apples) {
     nlohmann::json members = nlohmann::json::array();
     for (int m : a.members) members.push_back(m);
+    nlohmann::json silhouette = nullptr;
+    if (a.silhouette.valid)
+      silhouette = {{"u", a.silhouette.u}, {"v", a.silhouette.v}, {"radius_px", a.silhouette.radius},
+                    {"inliers", a.silhouette.inliers}, {"outline", a.silhouette.outline},
+                    {"front_depth", a.silhouette.frontDepth}};
     apples.push_back({{"x", a.centre.x()}, {"y", a.centre.y()}, {"z", a.centre.z()}, {"diameter", a.diameter},
+                      {"sphere_diameter", a.sphereDiameter},
                       {"u", nullable(a.u)}, {"v", nullable(a.v)}, {"inliers", a.inliers},
-                      {"points", a.indices.size()}, {"clusters", members}});
+                      {"points", a.indices.size()}, {"clusters", members}, {"silhouette", silhouette}});
   }
   nlohmann::json circles = nlohmann::json::array();
   for (const auto& c : f.circles)

@@ -7,8 +7,11 @@
 //   4 hough      clusters with max distance >= D_max split by the circular Hough transform
 //   5 ransac     RANSAC sphere per cluster: 100 iterations, t = 1 mm
 //   6 merge      clusters with r_i + r_j > |c_i - c_j| merged   -> apples
+//   7 diameter   (ours) each apple's diameter from its colour outline at its
+//                depth; `diameter_from = sphere` keeps stage 5's (the paper)
 // Defaults are the paper's; where it gives no value or is vague the choice is
-// documented next to the stage (apple_filters.h, apple_split.h, apple_sphere.h).
+// documented next to the stage (apple_filters.h, apple_split.h, apple_sphere.h,
+// apple_silhouette.h).
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>

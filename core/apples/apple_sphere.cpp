@@ -236,7 +236,7 @@ std::vector<Apple> mergeApples(const PointCloud& cloud, const std::vector<AppleC
       }
     }
     a.centre = s.centre;
-    a.diameter = 2 * s.radius;
+    a.diameter = a.sphereDiameter = 2 * s.radius;
     a.inliers = s.inliers;
     a.u = a.v = nan;
     if (k && a.centre.z() > 0) {

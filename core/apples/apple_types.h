@@ -39,9 +39,21 @@ struct Sphere {
   bool valid = false;               // false: too few points or no model within the radius limits
 };
 
+// An apple's outline in the colour image (stage 7, apple_silhouette.h).
+struct SilhouetteCircle {
+  double u = 0, v = 0, radius = 0;  // pixels
+  int inliers = 0, outline = 0;     // outline points on the circle / in all
+  int sphereInliers = 0;            // outline points on the sphere's projected outline
+  double frontDepth = 0;            // m, z_f of the apple's points
+  bool valid = false;
+  bool sphereKept = false;          // the sphere agreed with the outline: its diameter stands
+};
+
 struct Apple {
   Eigen::Vector3d centre{0, 0, 0};  // m, camera frame
-  double diameter = 0;              // m
+  double diameter = 0;              // m: the silhouette's when stage 7 measured it, else the sphere's
+  double sphereDiameter = 0;        // m, of the sphere of stages 5-6
+  SilhouetteCircle silhouette;
   double u = 0, v = 0;              // pixel of the centre (NaN when the frame has no image geometry)
   std::vector<int> members;         // AppleCluster indices merged into this apple
   IndexList indices;                // their points

@@ -68,14 +68,15 @@ std::shared_ptr<const RgbdFrame> grapCrop() {
   return crop;
 }
 
-void runWhole(benchmark::State& state, const std::shared_ptr<const RgbdFrame>& rgbd) {
+void runWhole(benchmark::State& state, const std::shared_ptr<const RgbdFrame>& rgbd, bool sphereDiameter = false) {
   if (!rgbd) {
     state.SkipWithError("GRAP data folder missing");
     return;
   }
   AppleFrame frame;
   frame.setRgbd(rgbd);
-  const ParamSet params = applePipeline().defaultParams();
+  ParamSet params = applePipeline().defaultParams();
+  if (sphereDiameter) params.setText("diameter_from", "sphere");  // stage 7 skipped: the paper's diameters
   RunReport last;
   for (auto _ : state) {
     frame.cache.inputChanged();
@@ -140,6 +141,7 @@ void ourClustering(benchmark::State& state, const std::shared_ptr<const RgbdFram
 void BM_AppleWhole_Synthetic640(benchmark::State& s) { runWhole(s, syntheticVga()); }
 void BM_AppleWhole_GrapCrop640(benchmark::State& s) { runWhole(s, grapCrop()); }
 void BM_AppleWhole_GrapFull(benchmark::State& s) { runWhole(s, grapFrame()); }
+void BM_AppleWhole_GrapFull_SphereDiameter(benchmark::State& s) { runWhole(s, grapFrame(), true); }
 void BM_PlainPclEuclidean_Synthetic640(benchmark::State& s) { plainPcl(s, syntheticVga()); }
 void BM_PlainPclEuclidean_GrapCrop640(benchmark::State& s) { plainPcl(s, grapCrop()); }
 void BM_PlainPclEuclidean_GrapFull(benchmark::State& s) { plainPcl(s, grapFrame()); }
@@ -151,6 +153,7 @@ void BM_OurClustering_GrapFull(benchmark::State& s) { ourClustering(s, grapFrame
 BENCHMARK(BM_AppleWhole_Synthetic640)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_AppleWhole_GrapCrop640)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_AppleWhole_GrapFull)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_AppleWhole_GrapFull_SphereDiameter)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_PlainPclEuclidean_Synthetic640)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_PlainPclEuclidean_GrapCrop640)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_PlainPclEuclidean_GrapFull)->Unit(benchmark::kMillisecond)->MinTime(1.0);

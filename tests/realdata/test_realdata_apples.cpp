@@ -109,6 +109,43 @@ TEST(RealDataApples, GrapFramesDetectFourFifthsOfTheLabelledApples) {
   EXPECT_GE(r.total->groups[0].tpr(), 0.8);  // fully visible apples
 }
 
+// Issue 12's bar for the GRAP frames: TPR >= 0.85 and the diameter error
+// within |mean| <= 5 mm, s <= 10 mm over both frames' matched apples. Stage 5's
+// sphere alone (the paper's reading, `diameter_from = sphere`) scatters by
+// about 15 mm on this Azure Kinect depth: the fit sees only the cap that the
+// 3 mm chain keeps (apple_silhouette.h), so it is printed beside ours and
+// asserted to scatter more.
+TEST(RealDataApples, GrapDiametersFromTheSilhouette) {
+  ORCHARD_REQUIRE_DATA(dir, kGrap);
+  std::vector<AppleBatchInput> inputs;
+  for (const char* stem : kStems) {
+    AppleInputFiles in;
+    in.frame = dir + "/" + stem + "_C.png";
+    inputs.push_back(loadAppleInput(in));
+  }
+  ParamSet params = applePipeline().defaultParams();
+  const AppleBatchResult ours = runAppleBatch(inputs, params, 1, AppleEvalOptions{});
+  params.setText("diameter_from", "sphere");
+  const AppleBatchResult sphere = runAppleBatch(inputs, params, 1, AppleEvalOptions{});
+  ASSERT_TRUE(ours.total && sphere.total);
+  const AppleGroupStats& all = ours.total->all();
+  const AppleGroupStats& paper = sphere.total->all();
+  for (std::size_t g = 0; g < ours.total->groups.size(); ++g) {
+    const AppleGroupStats& a = ours.total->groups[g];
+    const AppleGroupStats& b = sphere.total->groups[g];
+    if (a.dd.empty()) continue;
+    std::printf("GRAP %-18s n %2zu: silhouette %+5.1f +- %4.1f mm, sphere %+5.1f +- %4.1f mm\n", a.name.c_str(),
+                a.dd.size(), 1000 * mean(a.dd), 1000 * correctedStd(a.dd), 1000 * mean(b.dd), 1000 * correctedStd(b.dd));
+  }
+  EXPECT_EQ(all.truths, 52);
+  EXPECT_GE(all.tpr(), 0.85);
+  EXPECT_EQ(all.truePositives, paper.truePositives);  // stage 7 moves no apple
+  EXPECT_LE(std::fabs(mean(all.dd)), 0.005);
+  EXPECT_LE(correctedStd(all.dd), 0.010);
+  EXPECT_LE(correctedStd(ours.total->groups[0].dd), 0.007);  // fully visible: 5.1 mm
+  EXPECT_GT(correctedStd(paper.dd), correctedStd(all.dd) + 0.003);
+}
+
 // The PCL grabber frame (colour PCD + depth TIFF + grabber XML) reads as an
 // RGB-D frame whose cloud matches the PCD's own points.
 TEST(RealDataApples, PclGrabberFrameIsAnRgbdFrame) {

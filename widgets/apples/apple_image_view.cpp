@@ -195,9 +195,14 @@ void AppleImageView::addDetections() {
       continue;
     }
     auto* e = scene_->addEllipse(QRectF(d->centre - QPointF(d->radius, d->radius), QSizeF(2 * d->radius, 2 * d->radius)));
-    e->setToolTip(tr("Apple %1: diameter %2 mm, z %3 mm, %4 points, %5 inliers")
+    // Which estimate the diameter is (stage 7), and the other one beside it.
+    const QString from = !a.silhouette.valid      ? tr("the sphere's")
+                         : a.silhouette.sphereKept ? tr("the sphere's, which fits the outline")
+                                                   : tr("from the outline; the sphere's: %1 mm").arg(a.sphereDiameter * 1000, 0, 'f', 1);
+    e->setToolTip(tr("Apple %1: diameter %2 mm (%3), z %4 mm, %5 points, %6 inliers")
                       .arg(i)
                       .arg(a.diameter * 1000, 0, 'f', 1)
+                      .arg(from)
                       .arg(a.centre.z() * 1000, 0, 'f', 0)
                       .arg(a.indices.size())
                       .arg(a.inliers));

@@ -52,7 +52,7 @@ TEST(ApplePipeline, FindsTheApplesOfASyntheticFrame) {
   f.setRgbd(renderScene(scene, o));
   const ParamSet params = applePipeline().defaultParams();
   const RunReport r = applePipeline().run(params, f);
-  ASSERT_EQ(r.stages.size(), 6u);
+  ASSERT_EQ(r.stages.size(), 7u);
   // Stage products are kept and nested: P_r within P_d, clusters within P_r.
   EXPECT_LT(f.distanceKept.size(), f.cloud->size());  // the far apple is dropped
   EXPECT_LT(f.colorKept.size(), f.distanceKept.size());
@@ -112,7 +112,7 @@ TEST(ApplePipeline, SeedCacheAndResultsJson) {
   ASSERT_EQ(j["apples"].size(), g.apples.size());
   for (const auto& a : j["apples"])
     for (const char* k : {"x", "y", "z", "diameter", "u", "v"}) EXPECT_TRUE(a.contains(k)) << k;
-  for (const char* s : {"distance", "colour", "clusters", "hough", "ransac", "merge", "total"})
+  for (const char* s : {"distance", "colour", "clusters", "hough", "ransac", "merge", "diameter", "total"})
     EXPECT_TRUE(j["timings_ms"].contains(s)) << s;
 }
 

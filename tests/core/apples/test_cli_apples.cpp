@@ -64,7 +64,7 @@ TEST(CliApples, RunFindsCompanionsTruthAndWritesResults) {
   ASSERT_EQ(f["apples"].size(), 3u);
   for (const auto& a : f["apples"])
     for (const char* k : {"x", "y", "z", "diameter", "u", "v"}) EXPECT_TRUE(a[k].is_number()) << k;
-  for (const char* s : {"distance", "colour", "clusters", "hough", "ransac", "merge", "total"})
+  for (const char* s : {"distance", "colour", "clusters", "hough", "ransac", "merge", "diameter", "total"})
     EXPECT_TRUE(f["timings_ms"].contains(s)) << s;
   EXPECT_EQ(f["repeat"], 2);
   EXPECT_EQ(j["seed"], 3);
