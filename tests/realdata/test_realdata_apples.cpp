@@ -43,6 +43,17 @@ double ballDiameterFromMask(const RgbdFrame& f, const cv::Mat& mask, const Apple
   return 2 * R;
 }
 
+// Both GRAP frames with their truth.
+std::vector<AppleBatchInput> grapInputs(const std::string& dir) {
+  std::vector<AppleBatchInput> inputs;
+  for (const char* stem : kStems) {
+    AppleInputFiles in;
+    in.frame = dir + "/" + stem + "_C.png";
+    inputs.push_back(loadAppleInput(in));
+  }
+  return inputs;
+}
+
 }  // namespace
 
 // The README leaves the focal length open: 1040 px ("calibrated") or the
@@ -80,14 +91,11 @@ TEST(RealDataApples, ReferenceBallsChooseTheFocalLength) {
 
 TEST(RealDataApples, GrapFramesDetectFourFifthsOfTheLabelledApples) {
   ORCHARD_REQUIRE_DATA(dir, kGrap);
-  std::vector<AppleBatchInput> inputs;
-  for (const char* stem : kStems) {
-    AppleInputFiles in;
-    in.frame = dir + "/" + stem + "_C.png";
-    inputs.push_back(loadAppleInput(in));
-    ASSERT_TRUE(inputs.back().truth);
-    EXPECT_FALSE(inputs.back().truthExhaustive);  // GRAP labels 26 of the tree's apples
-    EXPECT_EQ(inputs.back().truth->size(), 28u);  // 26 apples + 2 balls
+  const std::vector<AppleBatchInput> inputs = grapInputs(dir);
+  for (const auto& input : inputs) {
+    ASSERT_TRUE(input.truth);
+    EXPECT_FALSE(input.truthExhaustive);  // GRAP labels 26 of the tree's apples
+    EXPECT_EQ(input.truth->size(), 28u);  // 26 apples + 2 balls
   }
   const ParamSet params = applePipeline().defaultParams();
   const AppleBatchResult r = runAppleBatch(inputs, params, 1, AppleEvalOptions{});
@@ -117,12 +125,7 @@ TEST(RealDataApples, GrapFramesDetectFourFifthsOfTheLabelledApples) {
 // asserted to scatter more.
 TEST(RealDataApples, GrapDiametersFromTheSilhouette) {
   ORCHARD_REQUIRE_DATA(dir, kGrap);
-  std::vector<AppleBatchInput> inputs;
-  for (const char* stem : kStems) {
-    AppleInputFiles in;
-    in.frame = dir + "/" + stem + "_C.png";
-    inputs.push_back(loadAppleInput(in));
-  }
+  const std::vector<AppleBatchInput> inputs = grapInputs(dir);
   ParamSet params = applePipeline().defaultParams();
   const AppleBatchResult ours = runAppleBatch(inputs, params, 1, AppleEvalOptions{});
   params.setText("diameter_from", "sphere");
