@@ -151,7 +151,8 @@ void measureSilhouette(Apple& a, const PointCloud& cloud, const ColourSource& co
   std::nth_element(z.begin(), nth, z.end());
   const double zf = *nth;
   const double focal = 0.5 * (k.fx + k.fy), scale = focal / zf;
-  const double reach = 1.3 * 0.5 * p.fruitMax * scale;
+  // Never wider than the image (a point near the camera would make it huge).
+  const double reach = std::min(1.3 * 0.5 * p.fruitMax * scale, std::hypot(colour.width(), colour.height()));
 
   auto depthAt = [&](const cv::Point& g) {
     return grid ? static_cast<double>(cloud.points[static_cast<std::size_t>(g.y) * cloud.width + static_cast<std::size_t>(g.x)].z())
