@@ -44,9 +44,14 @@ struct UnionFind {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  // Joins root `ra` with b's set; returns the joined set's root. (The
+  // clusters do not depend on which root survives; the caller keeps its own
+  // point's root and saves a find per pair.)
+  std::uint32_t link(std::uint32_t ra, std::uint32_t b) {
+    b = find(b);
+    if (ra == b) return ra;
+    parent[std::max(ra, b)] = std::min(ra, b);
+    return std::min(ra, b);
   }
 };
 
@@ -92,6 +97,7 @@ std::vector<IndexList> euclideanClustersGrid(const PointCloud& cloud, const Inde
   std::vector<std::uint32_t> slot(static_cast<std::size_t>(w) * h, 0);
   for (std::size_t s = 0; s < indices.size(); ++s) slot[indices[s]] = static_cast<std::uint32_t>(s + 1);
   UnionFind uf(indices.size());
+  std::vector<std::uint32_t> near(static_cast<std::size_t>(w));  // one window row's near neighbours
   const float d = static_cast<float>(p.tolerance), d2 = d * d;
   const double fx = k.fx, fy = k.fy;
   for (std::size_t s = 0; s < indices.size(); ++s) {
@@ -100,43 +106,56 @@ std::vector<IndexList> euclideanClustersGrid(const PointCloud& cloud, const Inde
     const Eigen::Vector3f& q = cloud.points[i];
     const int u = static_cast<int>(i % static_cast<std::uint32_t>(w)), v = static_cast<int>(i / static_cast<std::uint32_t>(w));
     const double zNear = q.z() - p.tolerance;
-    const double a = q.x() / q.z(), b = q.y() / q.z();
     // Pixel offsets are whole numbers, so the floor of the bound suffices (+0.1 px
     // for intrinsics estimated from a cloud to 0.05 px, see estimateIntrinsics). Points
     // within d_th of the camera have no bound: search the whole image then.
+    // sqrt(1 + a^2) <= 1 + a^2 / 2: a window at least as wide as the exact
+    // bound's (a wider one tests more pairs and finds the same), for two
+    // divisions and no square root a point.
     int ru = w, rv = h;
     if (zNear > 0) {
-      ru = static_cast<int>(std::min<double>(w, std::floor(fx * p.tolerance * std::sqrt(1 + a * a) / zNear + 0.1)));
-      rv = static_cast<int>(std::min<double>(h, std::floor(fy * p.tolerance * std::sqrt(1 + b * b) / zNear + 0.1)));
+      const double iz = 1.0 / q.z(), a = q.x() * iz, b = q.y() * iz, reach = p.tolerance / zNear;
+      ru = static_cast<int>(std::min<double>(w, std::floor(fx * reach * (1 + 0.5 * a * a) + 0.1)));
+      rv = static_cast<int>(std::min<double>(h, std::floor(fy * reach * (1 + 0.5 * b * b) + 0.1)));
     }
     // Forward half-window only: a pair behind p is found from the other point,
     // whose own bound covers p.
+    // The window's neighbours are collected without a branch and united
+    // after: whether a neighbour is near is a coin toss on real depth (on
+    // the GRAP frames, 30 % of the points in a window), and a mispredicted
+    // branch per pixel was most of this stage's time. Same unions in the
+    // same order as testing each in turn.
     const int vEnd = std::min(h - 1, v + rv);
+    std::uint32_t root = uf.find(static_cast<std::uint32_t>(s));
     for (int vv = v; vv <= vEnd; ++vv) {
       const int uStart = vv == v ? u + 1 : std::max(0, u - ru);
       const int uEnd = std::min(w - 1, u + ru);
       const std::uint32_t* row = slot.data() + static_cast<std::size_t>(vv) * w;
+      const Eigen::Vector3f* pts = cloud.points.data() + static_cast<std::size_t>(vv) * w;
+      std::size_t n = 0;
       for (int uu = uStart; uu <= uEnd; ++uu) {
-        const std::uint32_t t = row[uu];
-        if (!t) continue;
-        if ((cloud.points[static_cast<std::size_t>(vv) * w + uu] - q).squaredNorm() < d2)
-          uf.unite(static_cast<std::uint32_t>(s), t - 1);
+        const float dx = pts[uu].x() - q.x(), dy = pts[uu].y() - q.y(), dz = pts[uu].z() - q.z();
+        near[n] = row[uu];
+        n += (row[uu] != 0) & (dx * dx + dy * dy + dz * dz < d2);  // NaN: false
       }
+      for (std::size_t j = 0; j < n; ++j) root = uf.link(root, near[j] - 1);
     }
   }
-  std::vector<std::uint32_t> groupOf(indices.size(), UINT32_MAX);
-  std::vector<IndexList> groups;
-  for (std::size_t s = 0; s < indices.size(); ++s) {
-    const std::uint32_t r = uf.find(static_cast<std::uint32_t>(s));
-    if (groupOf[r] == UINT32_MAX) {
-      groupOf[r] = static_cast<std::uint32_t>(groups.size());
-      groups.emplace_back();
-    }
-    groups[groupOf[r]].push_back(indices[s]);
-  }
+  // Sizes first: only the clusters kept get a list (most roots on real
+  // depth are rim fragments of a few points).
+  std::vector<std::uint32_t> root(indices.size()), size(indices.size(), 0);
+  for (std::size_t s = 0; s < indices.size(); ++s) ++size[root[s] = uf.find(static_cast<std::uint32_t>(s))];
+  std::vector<std::uint32_t> listOf(indices.size(), UINT32_MAX);
   std::vector<IndexList> out;
-  for (auto& g : groups)
-    if (static_cast<int>(g.size()) >= p.minSize && static_cast<int>(g.size()) <= p.maxSize) out.push_back(std::move(g));
+  for (std::size_t s = 0; s < indices.size(); ++s) {
+    const std::uint32_t r = root[s];
+    if (static_cast<int>(size[r]) < p.minSize || static_cast<int>(size[r]) > p.maxSize) continue;
+    if (listOf[r] == UINT32_MAX) {
+      listOf[r] = static_cast<std::uint32_t>(out.size());
+      out.emplace_back().reserve(size[r]);
+    }
+    out[listOf[r]].push_back(indices[s]);
+  }
   sortClusters(out);
   return out;
 }

@@ -46,17 +46,26 @@ double maxPointDistance(const PointCloud& cloud, const IndexList& indices) {
     Eigen::Vector3f p;
   };
   std::vector<Item> items(n);
+  std::size_t outer = 0;  // the point farthest from the centroid
   for (std::size_t k = 0; k < n; ++k) {
     const Eigen::Vector3f& p = cloud.points[indices[k]];
     items[k] = {static_cast<float>((p.cast<double>() - c).norm()), p};
+    if (items[k].r > items[outer].r) outer = k;
   }
-  std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.r > b.r; });
+  // A lower bound first: the point farthest from the outermost one. Only
+  // points with r_i + r_max above it can be in a longer pair: only that
+  // outer shell is sorted. 0.1 mm of slack covers the rounding of r in float.
+  const float rMax = items[outer].r;
+  float best = 0;
+  for (const Item& it : items) best = std::max(best, (it.p - items[outer].p).norm());
+  const auto shellEnd = std::partition(items.begin(), items.end(), [&](const Item& it) { return it.r > best - rMax - 1e-4f; });
+  std::sort(items.begin(), shellEnd, [](const Item& a, const Item& b) { return a.r > b.r; });
+  const auto m = static_cast<std::size_t>(shellEnd - items.begin());
   // |p_i - p_j| <= r_i + r_j: once that bound cannot beat the best pair, no
   // later (closer to the centroid) point can either.
-  float best = 0;
-  for (std::size_t i = 0; i + 1 < n; ++i) {
+  for (std::size_t i = 0; i + 1 < m; ++i) {
     if (items[i].r + items[0].r <= best) break;
-    for (std::size_t j = i + 1; j < n; ++j) {
+    for (std::size_t j = i + 1; j < m; ++j) {
       if (items[i].r + items[j].r <= best) break;
       best = std::max(best, (items[i].p - items[j].p).norm());
     }
