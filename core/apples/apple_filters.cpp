@@ -38,6 +38,15 @@ const ParamBindings<ColorFilterParams>& ColorFilterParams::bindings() {
   return bindings;
 }
 
+ColourRule::ColourRule(const ColorFilterParams& p) : p_(p) {
+  if (p.o1 != 0 || p.o2 != 0) return;
+  table_.resize(256 * 256);
+  for (int r = 0; r < 256; ++r)
+    for (int g = 0; g < 256; ++g)
+      table_[static_cast<std::size_t>(r) << 8 | static_cast<std::size_t>(g)] =
+          p.keep(static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g), 0) ? 1 : 0;
+}
+
 IndexList distanceFilter(const PointCloud& cloud, const DistanceFilterParams& p, const CancelToken& cancel) {
   IndexList out;
   const auto xMin = static_cast<float>(p.xMin), xMax = static_cast<float>(p.xMax);
@@ -60,17 +69,14 @@ IndexList colorFilter(const PointCloud& cloud, const IndexList& in, const ColorF
   if (!cloud.hasColor() || cloud.rgb.size() != cloud.size())
     throw Error((cloud.source.empty() ? std::string("cloud") : cloud.source) +
                 ": the apple pipeline needs a coloured cloud (no rgb per point)");
-  const float a1 = static_cast<float>(p.c11 + p.o1), b1 = static_cast<float>(p.c12 + p.o1), e1 = static_cast<float>(p.o1);
-  const float a2 = static_cast<float>(p.c21 + p.o2), b2 = static_cast<float>(p.c22 + p.o2), e2 = static_cast<float>(p.o2);
+  const ColourRule rule(p);
   IndexList out;
   out.reserve(in.size() / 4);
   for (std::size_t k = 0; k < in.size(); ++k) {
     if ((k & 0xFFFFF) == 0) cancel.check();
     const std::uint32_t c = cloud.rgb[in[k]];
-    const float r = static_cast<float>((c >> 16) & 0xFF), g = static_cast<float>((c >> 8) & 0xFF),
-                b = static_cast<float>(c & 0xFF);
-    // Same test as keep(), with o_i (R+G+B) folded into the coefficients.
-    if (r + g + b > 0 && a1 * r + b1 * g + e1 * b > 0 && a2 * r + b2 * g + e2 * b > 0) out.push_back(in[k]);
+    if (rule.keep(static_cast<std::uint8_t>(c >> 16), static_cast<std::uint8_t>(c >> 8), static_cast<std::uint8_t>(c)))
+      out.push_back(in[k]);
   }
   return out;
 }

@@ -5,6 +5,9 @@
 //   [d1; d2] = [[c11, c12]; [c21, c22]] [r; g] + [o1; o2],   keep d1 > 0 and d2 > 0
 // The paper's Eq. (3) has no constant term: o1 = o2 = 0 by default, kept as
 // parameters so a colour threshold can be shifted without rotating it.
+#include <cstdint>
+#include <vector>
+
 #include "apples/apple_types.h"
 #include "framework/cancel.h"
 #include "framework/cloud.h"
@@ -29,14 +32,34 @@ struct ColorFilterParams {
   static const ParamBindings<ColorFilterParams>& bindings();  // its parameters, each key once
   static const ParamSpecList& specs() { return bindings().specs(); }
   // d1 > 0 and d2 > 0 for the colour; black (R+G+B = 0) is never kept.
-  // Inline: stage 2 and stage 7 call it per pixel.
+  // d_i > 0 with r = R/s, g = G/s is, multiplied by s > 0, c_i1 R + c_i2 G + o_i s > 0:
+  // no division per point; o_i s folded into the coefficients. In float, as
+  // stage 2 has always computed it (a colour on the line d_i = 0, such as
+  // R:G = 11:9, falls on one side in float and on the other in double; one
+  // definition keeps stages 2 and 7 on the same side).
   bool keep(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
-    const double s = static_cast<double>(r) + g + b;
-    if (s <= 0) return false;
-    // d_i > 0 with r = R/s, g = G/s is, multiplied by s > 0, c_i1 R + c_i2 G + o_i s > 0:
-    // no division per point.
-    return c11 * r + c12 * g + o1 * s > 0 && c21 * r + c22 * g + o2 * s > 0;
+    const auto R = static_cast<float>(r), G = static_cast<float>(g), B = static_cast<float>(b);
+    const auto a1 = static_cast<float>(c11 + o1), b1 = static_cast<float>(c12 + o1), e1 = static_cast<float>(o1);
+    const auto a2 = static_cast<float>(c21 + o2), b2 = static_cast<float>(c22 + o2), e2 = static_cast<float>(o2);
+    return R + G + B > 0 && a1 * R + b1 * G + e1 * B > 0 && a2 * R + b2 * G + e2 * B > 0;
   }
+};
+
+// The colour rule as one table lookup per pixel, for stage 2 and stage 7 alike.
+// With o1 = o2 = 0 (the paper's Eq. 3) the signs of d1, d2 depend on R and G
+// only: B enters through R + G + B, a positive factor, so a 256 x 256 table
+// built from keep() holds the rule exactly (R = G = 0 is never kept, as
+// keep() says). With offsets it is keep() itself.
+class ColourRule {
+ public:
+  explicit ColourRule(const ColorFilterParams& p);
+  bool keep(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
+    return table_.empty() ? p_.keep(r, g, b) : table_[static_cast<std::size_t>(r) << 8 | g] != 0;
+  }
+
+ private:
+  ColorFilterParams p_;
+  std::vector<std::uint8_t> table_;
 };
 
 // P_d: indices of finite points inside the box.

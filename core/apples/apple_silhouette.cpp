@@ -43,6 +43,10 @@ ColourSource::ColourSource(const RgbdFrame* rgbd, const PointCloud& cloud) {
     rgbd_ = rgbd;
     width_ = rgbd->color.cols;
     height_ = rgbd->color.rows;
+    if (rgbd->depth.type() == CV_16UC1 && rgbd->depth.size() == rgbd->color.size()) {
+      depth_ = &rgbd->depth;
+      unit_ = static_cast<float>(rgbd->intrinsics.depthUnitM);  // as rgbdToCloud scales it
+    }
   } else if (cloud.isOrganized() && cloud.hasColor() && cloud.rgb.size() == cloud.size()) {
     cloud_ = &cloud;
     width_ = static_cast<int>(cloud.width);
@@ -79,22 +83,66 @@ bool circleThrough(const cv::Point2d& a, const cv::Point2d& b, const cv::Point2d
   return std::isfinite(out.r);
 }
 
+// The columns x0..x1 (within lo..hi) of row y inside the disc
+// (x - mu)^2 + (y - mv)^2 <= reach2; false when the row misses it. The span
+// from the square root is corrected at its ends, so it holds exactly the
+// pixels the inequality admits.
+bool discSpan(double mu, double mv, double reach2, int y, int lo, int hi, int& x0, int& x1) {
+  const double dy2 = (y - mv) * (y - mv);
+  if (dy2 > reach2) return false;
+  const double half = std::sqrt(reach2 - dy2);
+  auto inside = [&](int x) { return (x - mu) * (x - mu) + dy2 <= reach2; };
+  x0 = static_cast<int>(std::ceil(mu - half));
+  x1 = static_cast<int>(std::floor(mu + half));
+  while (inside(x0 - 1)) --x0;
+  while (!inside(x0) && x0 <= x1) ++x0;
+  while (inside(x1 + 1)) ++x1;
+  while (!inside(x1) && x1 >= x0) --x1;
+  x0 = std::max(x0, lo), x1 = std::min(x1, hi);
+  return x0 <= x1;
+}
+
+// Of the 8-connected regions of `mask`, the label of the one holding most
+// seeds (ties: the lower label); 0 when no seed is on the mask. (A flood fill
+// from the seeds alone was slower: OpenCV's labelling runs at about a
+// nanosecond a pixel, and the fruit covers a third of the disc.)
+int largestVotedRegion(const cv::Mat& mask, const std::vector<cv::Point>& seeds, cv::Mat& labels) {
+  const int regions = cv::connectedComponents(mask, labels, 8, CV_32S);
+  std::vector<int> votes(static_cast<std::size_t>(regions), 0);
+  const cv::Rect all(0, 0, mask.cols, mask.rows);
+  for (const cv::Point& q : seeds)
+    if (all.contains(q)) ++votes[static_cast<std::size_t>(labels.at<int>(q))];
+  votes[0] = 0;  // background
+  const auto best = std::max_element(votes.begin(), votes.end());
+  return *best > 0 ? static_cast<int>(best - votes.begin()) : 0;
+}
+
+// Outline points as two arrays: the inlier count, 200 times per apple over
+// every point, then runs two points per SSE2 instruction.
+struct Outline {
+  std::vector<double> x, y;
+  std::size_t size() const { return x.size(); }
+  cv::Point2d operator[](std::size_t i) const { return {x[i], y[i]}; }
+};
+
 // |(|p - c| - r)| < band, compared in squares (no square root per point).
-int countOn(const std::vector<cv::Point2d>& pts, const Circle& c, double band) {
+int countOn(const Outline& pts, const Circle& c, double band) {
   const double lo = std::max(0.0, c.r - band), lo2 = lo * lo, hi2 = (c.r + band) * (c.r + band);
+  const double* xs = pts.x.data();
+  const double* ys = pts.y.data();
   int n = 0;
-  for (const auto& p : pts) {
-    const double dx = p.x - c.u, dy = p.y - c.v, d2 = dx * dx + dy * dy;
-    n += d2 > lo2 && d2 < hi2;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double dx = xs[i] - c.u, dy = ys[i] - c.v, d2 = dx * dx + dy * dy;
+    n += (d2 > lo2) & (d2 < hi2);
   }
   return n;
 }
 
 // Gauss-Newton on the geometric residuals |p - c| - r of the inliers.
-Circle refine(const std::vector<cv::Point2d>& pts, Circle c, double band) {
+Circle refine(const Outline& pts, Circle c, double band) {
   std::vector<cv::Point2d> in;
-  for (const auto& p : pts)
-    if (std::fabs(std::hypot(p.x - c.u, p.y - c.v) - c.r) < band) in.push_back(p);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (std::fabs(std::hypot(pts.x[i] - c.u, pts.y[i] - c.v) - c.r) < band) in.push_back(pts[i]);
   if (in.size() < 3) return c;
   for (int it = 0; it < 10; ++it) {
     Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
@@ -116,7 +164,7 @@ Circle refine(const std::vector<cv::Point2d>& pts, Circle c, double band) {
 
 }  // namespace
 
-void measureSilhouette(Apple& a, const PointCloud& cloud, const ColourSource& colour, const ColorFilterParams& rule,
+void measureSilhouette(Apple& a, const PointCloud& cloud, const ColourSource& colour, const ColourRule& rule,
                        const CameraIntrinsics& k, const SilhouetteParams& p, std::uint64_t stream) {
   a.silhouette = {};
   if (a.indices.empty() || !colour.available()) return;
@@ -154,60 +202,68 @@ void measureSilhouette(Apple& a, const PointCloud& cloud, const ColourSource& co
   // Never wider than the image (a point near the camera would make it huge).
   const double reach = std::min(1.3 * 0.5 * p.fruitMax * scale, std::hypot(colour.width(), colour.height()));
 
-  auto depthAt = [&](const cv::Point& g) {
-    return grid ? static_cast<double>(cloud.points[static_cast<std::size_t>(g.y) * cloud.width + static_cast<std::size_t>(g.x)].z())
-                : std::numeric_limits<double>::quiet_NaN();
-  };
-  const double far = zf + p.fruitMax;  // beyond the back of the largest fruit
-
   // 1. The colour rule on the disc around the apple's pixels, less what lies
-  //    behind the fruit (brown soil or bark passes a red rule too).
+  //    behind the fruit (brown soil or bark passes a red rule too). Row by
+  //    row over the disc's span: the pass touches each disc pixel once.
   const cv::Rect disc = cv::Rect(static_cast<int>(std::floor(mu - reach)), static_cast<int>(std::floor(mv - reach)),
                                  static_cast<int>(std::ceil(2 * reach)) + 1, static_cast<int>(std::ceil(2 * reach)) + 1) &
                         cv::Rect(0, 0, colour.width(), colour.height());
   if (disc.area() == 0) return;
   cv::Mat mask = cv::Mat::zeros(disc.size(), CV_8U);
-  const double reach2 = reach * reach;
-  auto inDisc = [&](int gx, int gy) { return (gx - mu) * (gx - mu) + (gy - mv) * (gy - mv) <= reach2; };
   cv::Mat behind = cv::Mat::zeros(disc.size(), CV_8U);  // depth beyond the fruit, for step 4
-  for (int y = 0; y < disc.height; ++y)
-    for (int x = 0; x < disc.width; ++x) {
-      if (!inDisc(x + disc.x, y + disc.y)) continue;
-      if (depthAt({x + disc.x, y + disc.y}) > far) {
-        behind.at<std::uint8_t>(y, x) = 1;
+  const double far = zf + p.fruitMax;                   // beyond the back of the largest fruit
+  const double reach2 = reach * reach;
+  const float unit = colour.depthUnit(), kNaN = std::numeric_limits<float>::quiet_NaN();
+  for (int y = 0; y < disc.height; ++y) {
+    const int gy = y + disc.y;
+    int x0, x1;
+    if (!discSpan(mu, mv, reach2, gy, disc.x, disc.x + disc.width - 1, x0, x1)) continue;
+    std::uint8_t* keep = mask.ptr<std::uint8_t>(y);
+    std::uint8_t* back = behind.ptr<std::uint8_t>(y);
+    // Depth only where the cloud lies on the image's grid (no depth, no
+    // "behind" otherwise); the frame's raw rows give the cloud's z.
+    const std::uint16_t* raw = grid ? colour.depthRow(gy) : nullptr;
+    const Eigen::Vector3f* depth = grid && !raw ? cloud.points.data() + static_cast<std::size_t>(gy) * cloud.width : nullptr;
+    for (int gx = x0; gx <= x1; ++gx) {
+      // 0 counts: no point (NaN in the cloud), never behind.
+      const float z = raw ? (raw[gx] ? static_cast<float>(raw[gx]) * unit : kNaN) : depth ? depth[gx].z() : kNaN;
+      if (z > far) {
+        back[gx - disc.x] = 1;
         continue;
       }
       std::uint8_t r, g, b;
-      colour.rgb(x + disc.x, y + disc.y, r, g, b);
-      if (rule.keep(r, g, b)) mask.at<std::uint8_t>(y, x) = 255;
+      colour.rgb(gx, gy, r, g, b);
+      keep[gx - disc.x] = rule.keep(r, g, b) ? 255 : 0;
     }
-  const cv::Mat small = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
-  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, small);
-
-  // 2. The region holding most of the apple's pixels.
-  cv::Mat labels;
-  const int regions = cv::connectedComponents(mask, labels, 8, CV_32S);
-  std::vector<int> votes(static_cast<std::size_t>(regions), 0);
-  for (const cv::Point& q : pixels) {
-    const cv::Point l = q - disc.tl();
-    if (l.x >= 0 && l.y >= 0 && l.x < disc.width && l.y < disc.height) ++votes[static_cast<std::size_t>(labels.at<int>(l))];
   }
-  votes[0] = 0;  // background
-  const int region = static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
-  if (votes[static_cast<std::size_t>(region)] == 0) return;
-  cv::Mat fruit = labels == region;
-  cv::morphologyEx(fruit, fruit, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
+
+  // 2. The region holding most of the apple's pixels, 5x5 closing on its
+  //    box. 4 px around the box keep the closing exact: the dilation reaches
+  //    2 px beyond the region and the erosion reads 2 px further.
+  std::vector<cv::Point> local;
+  local.reserve(pixels.size());
+  for (const cv::Point& q : pixels) local.push_back(q - disc.tl());
+  cv::Mat labels;
+  const int region = largestVotedRegion(mask, local, labels);
+  if (region == 0) return;
+  cv::Mat whole = labels == region;
+  const cv::Rect tight = cv::boundingRect(whole);
+  const cv::Rect box = cv::Rect(tight.x - 4, tight.y - 4, tight.width + 8, tight.height + 8) & cv::Rect(0, 0, disc.width, disc.height);
+  cv::Mat fruit;
+  cv::morphologyEx(whole(box), fruit, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}), {-1, -1}, 1,
+                   cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
 
   // 3. Its outline, less what the search disc or the image border cut.
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(fruit, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  std::vector<cv::Point2d> outline;
+  cv::findContours(fruit, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, disc.tl() + box.tl());
+  Outline outline;
   for (const auto& c : contours)
-    for (const cv::Point& q : c) {
-      const cv::Point g = q + disc.tl();
+    for (const cv::Point& g : c) {
       if (std::hypot(g.x - mu, g.y - mv) >= reach - 2) continue;
       if (g.x <= 0 || g.y <= 0 || g.x >= colour.width() - 1 || g.y >= colour.height() - 1) continue;
-      outline.emplace_back(g.x, g.y);
+      outline.x.push_back(g.x);
+      outline.y.push_back(g.y);
     }
   a.silhouette.frontDepth = zf;
   a.silhouette.outline = static_cast<int>(outline.size());
@@ -282,9 +338,10 @@ void measureDiameters(std::vector<Apple>& apples, const PointCloud& cloud, const
   if (p.source == DiameterSource::Sphere || !k) return;
   const ColourSource colour(rgbd, cloud);
   if (!colour.available()) return;
+  const ColourRule table(rule);
   for (std::size_t i = 0; i < apples.size(); ++i) {
     cancel.check();
-    measureSilhouette(apples[i], cloud, colour, rule, *k, p, 2000003 + i);
+    measureSilhouette(apples[i], cloud, colour, table, *k, p, 2000003 + i);
   }
 }
 

@@ -37,7 +37,7 @@
 //      grid: on the synthetic trees, whose depth is clean, the sphere is
 //      within 1-2 mm). z_f is the 5th percentile of the apple's depths.
 // Measured (README, issue 12): GRAP 45 matched apples -2.3 +- 14.9 mm with the
-// sphere, +2.3 +- 9.5 mm with this stage (fully visible: +3.8 +- 5.1 mm);
+// sphere, +2.3 +- 9.5 mm with this stage (fully visible: +3.9 +- 5.1 mm);
 // synthetic trees 1.7 -> 1.9 mm (VGA) and 1.3 -> 3.1 mm (720p) s.
 // The apple keeps its sphere's centre. Without a colour image, with fewer than
 // 12 outline points, or with under a quarter of them on the circle, the
@@ -62,7 +62,7 @@ struct SilhouetteParams {
   DiameterSource source = DiameterSource::Silhouette;
   double band = 1.5;      // px: outline points this near the circle are its inliers
   int iterations = 200;   // RANSAC circles per apple
-  double background = 0.03; // share of a circle's area allowed to show depth behind the fruit // share of the apple's pixels a circle must hold
+  double background = 0.03; // share of a circle's area allowed to show depth behind the fruit
   double agreement = 0.4; // the sphere is kept when its outline holds this share of the circle's inliers
   // Read from the stages that own them.
   double fruitMin = 0.05, fruitMax = 0.09;  // m (stage 4)
@@ -73,6 +73,9 @@ struct SilhouetteParams {
 
 // The colour of pixel (u, v): from the RGB-D frame's image when there is one,
 // else from an organized cloud's colours. `available()` is false without either.
+// With an RGB-D frame it also gives the raw depth rows: the cloud's z is
+// counts x unit (rgbdToCloud), and 2 bytes a pixel are read where the cloud
+// costs 12 (stage 7's colour pass is bound by memory, not arithmetic).
 class ColourSource {
  public:
   ColourSource(const RgbdFrame* rgbd, const PointCloud& cloud);
@@ -88,10 +91,15 @@ class ColourSource {
     const std::uint32_t c = cloud_->rgb[static_cast<std::size_t>(v) * cloud_->width + static_cast<std::size_t>(u)];
     r = static_cast<std::uint8_t>(c >> 16), g = static_cast<std::uint8_t>(c >> 8), b = static_cast<std::uint8_t>(c);
   }
+  // Row v of the frame's depth (0 = none), or null without an RGB-D frame.
+  const std::uint16_t* depthRow(int v) const { return depth_ ? depth_->ptr<std::uint16_t>(v) : nullptr; }
+  float depthUnit() const { return unit_; }
 
  private:
   const RgbdFrame* rgbd_ = nullptr;
   const PointCloud* cloud_ = nullptr;
+  const cv::Mat* depth_ = nullptr;
+  float unit_ = 0;
   int width_ = 0, height_ = 0;
 };
 
@@ -101,7 +109,7 @@ double radiusFromSilhouette(double radiusPx, double frontDepth, double focal);
 // Fits the silhouette circle of one apple (its `silhouette` member; valid =
 // false when it cannot be measured) and, when valid, sets its diameter from it.
 void measureSilhouette(Apple& apple, const PointCloud& cloud, const ColourSource& colour,
-                       const ColorFilterParams& colourRule, const CameraIntrinsics& k, const SilhouetteParams& p,
+                       const ColourRule& colourRule, const CameraIntrinsics& k, const SilhouetteParams& p,
                        std::uint64_t stream);
 
 // Stage 7 over every apple; with source = Sphere, or without intrinsics or

@@ -65,6 +65,40 @@ TEST(AppleColourFilter, FilterAgreesWithKeepAndNeedsColour) {
   EXPECT_THROW(colorFilter(c, all(c), ColorFilterParams{}), Error);
 }
 
+TEST(AppleColourFilter, TableIsTheRuleOnEveryColour) {
+  // The (R, G) table of stages 2 and 7 against keep() on all 2^24 colours,
+  // for the paper's rule (a table) and with an offset (keep() itself); and
+  // the colours on the line d1 = 0 (R:G = 11:9, where float and double
+  // differ) fall on the same side in both stages.
+  ColorFilterParams shifted;
+  shifted.o2 = 0.01;
+  for (const ColorFilterParams& p : {ColorFilterParams{}, shifted}) {
+    const ColourRule rule(p);
+    long differ = 0, kept = 0;
+    for (int r = 0; r < 256; ++r)
+      for (int g = 0; g < 256; ++g)
+        for (int b = 0; b < 256; ++b) {
+          const auto R = static_cast<std::uint8_t>(r), G = static_cast<std::uint8_t>(g), B = static_cast<std::uint8_t>(b);
+          differ += rule.keep(R, G, B) != p.keep(R, G, B);
+          kept += p.keep(R, G, B);
+        }
+    EXPECT_EQ(differ, 0);
+    EXPECT_GT(kept, 0);
+  }
+  PointCloud c;
+  for (int k = 1; k <= 23; ++k) {
+    c.points.emplace_back(0, 0, 1);
+    c.rgb.push_back(static_cast<std::uint32_t>((11 * k) << 16 | (9 * k) << 8 | 40));
+  }
+  c.setUnorganized();
+  const IndexList kept = colorFilter(c, all(c), ColorFilterParams{});
+  const ColourRule rule{ColorFilterParams{}};
+  for (int k = 1; k <= 23; ++k)
+    EXPECT_EQ(std::count(kept.begin(), kept.end(), static_cast<std::uint32_t>(k - 1)) == 1,
+              rule.keep(static_cast<std::uint8_t>(11 * k), static_cast<std::uint8_t>(9 * k), 40))
+        << "R:G = 11:9 at k = " << k;
+}
+
 TEST(AppleDistanceFilter, KeepsTheBoxAndDropsMissingPoints) {
   PointCloud c;
   c.points = {{0, 0, 1.0f}, {0, 0, 2.5f}, {0.5f, 0, 1.0f}, {0, 0, 0.2f}, {NAN, NAN, NAN}, {-0.5f, 0.1f, 1.9f}};
@@ -113,18 +147,35 @@ TEST(AppleClustering, GridMatchesKdTreeOnANoisyScene) {
 }
 
 TEST(AppleSplit, MaxPointDistanceIsExact) {
-  PointCloud c;
-  Rng rng(3);
-  for (int i = 0; i < 400; ++i)
-    c.points.emplace_back(static_cast<float>(rng.uniform(-0.05, 0.05)), static_cast<float>(rng.uniform(-0.02, 0.02)),
-                          static_cast<float>(1 + rng.uniform(-0.01, 0.01)));
-  c.setUnorganized();
-  IndexList idx(c.size());
-  for (std::uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
-  float brute = 0;
-  for (std::size_t i = 0; i < c.size(); ++i)
-    for (std::size_t j = i + 1; j < c.size(); ++j) brute = std::max(brute, (c.points[i] - c.points[j]).norm());
-  EXPECT_NEAR(maxPointDistance(c, idx), brute, 1e-6);
+  // A slab, a fruit's front cap (the shape it meets most) and two blobs (the
+  // longest pair spans the gap): the pruned search equals the brute force.
+  for (int shape = 0; shape < 3; ++shape) {
+    PointCloud c;
+    Rng rng(3 + shape);
+    for (int i = 0; i < 400; ++i) {
+      Eigen::Vector3f q;
+      if (shape == 0) {
+        q = {static_cast<float>(rng.uniform(-0.05, 0.05)), static_cast<float>(rng.uniform(-0.02, 0.02)),
+             static_cast<float>(1 + rng.uniform(-0.01, 0.01))};
+      } else if (shape == 1) {
+        const double th = rng.uniform(0, 1.2), ph = rng.uniform(0, 2 * M_PI);
+        q = {static_cast<float>(0.04 * std::sin(th) * std::cos(ph)), static_cast<float>(0.04 * std::sin(th) * std::sin(ph)),
+             static_cast<float>(1 - 0.04 * std::cos(th))};
+      } else {
+        const double side = i % 2 ? 0.06 : -0.06;
+        q = {static_cast<float>(side + rng.uniform(-0.01, 0.01)), static_cast<float>(rng.uniform(-0.01, 0.01)),
+             static_cast<float>(1 + rng.uniform(-0.01, 0.01))};
+      }
+      c.points.push_back(q);
+    }
+    c.setUnorganized();
+    IndexList idx(c.size());
+    for (std::uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    float brute = 0;
+    for (std::size_t i = 0; i < c.size(); ++i)
+      for (std::size_t j = i + 1; j < c.size(); ++j) brute = std::max(brute, (c.points[i] - c.points[j]).norm());
+    EXPECT_EQ(maxPointDistance(c, idx), brute) << "shape " << shape;
+  }
 }
 
 TEST(AppleSplit, HoughSeparatesTwoTouchingApplesAndLeavesOneAlone) {
