@@ -12,6 +12,7 @@
 
 #include <filesystem>
 
+#include "bench/bench_ratio.h"
 #include "core/apples/apple_scene.h"
 #include "apples/apple_clustering.h"
 #include "apples/apple_pipeline.h"
@@ -159,3 +160,15 @@ BENCHMARK(BM_PlainPclEuclidean_GrapCrop640)->Unit(benchmark::kMillisecond)->MinT
 BENCHMARK(BM_PlainPclEuclidean_GrapFull)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OurClustering_Synthetic640)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OurClustering_GrapFull)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+// Plain PCL clustering alone against our whole pipeline and our clustering,
+// on the same points (the ratios printed after the table).
+namespace {
+const bool kRatios =
+    orchard::bench::ratio("BM_PlainPclEuclidean_GrapFull", "BM_AppleWhole_GrapFull",
+                          "PCL Euclidean clustering alone / our whole pipeline, full GRAP frame") &&
+    orchard::bench::ratio("BM_PlainPclEuclidean_GrapFull", "BM_OurClustering_GrapFull",
+                          "PCL Euclidean clustering / our clustering, full GRAP frame") &&
+    orchard::bench::ratio("BM_PlainPclEuclidean_Synthetic640", "BM_AppleWhole_Synthetic640",
+                          "PCL Euclidean clustering alone / our whole pipeline, synthetic 640x480");
+}  // namespace

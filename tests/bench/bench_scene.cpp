@@ -7,11 +7,26 @@
 
 namespace orchard::bench {
 
+namespace {
+
+OrchardSceneOptions zedScene() {
+  OrchardSceneOptions o;
+  o.layout = orchardLayout("plum-spring");
+  o.seed = 11;
+  return o;
+}
+
+}  // namespace
+
+std::shared_ptr<const PointCloud> zedCloudOrganized() {
+  static const std::shared_ptr<const PointCloud> cloud =
+      std::make_shared<const PointCloud>(renderOrchard(zedScene()).cloud);  // the camera's default: 1280x720, 90 deg
+  return cloud;
+}
+
 std::shared_ptr<const PointCloud> zedCloud() {
   static const std::shared_ptr<const PointCloud> cloud = [] {
-    OrchardSceneOptions o;
-    o.layout = orchardLayout("plum-spring");
-    o.seed = 11;
+    OrchardSceneOptions o = zedScene();
     // The paper's ZED clouds have 777,600 points; a 1280x720 render loses sky
     // and dropout pixels, so render finer and cut to exactly that many.
     o.camera.width = 1440;

@@ -4,10 +4,12 @@
 #include <benchmark/benchmark.h>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/common/transforms.h>
+#include <pcl/filters/filter.h>
 #include <pcl/filters/random_sample.h>
 #include <pcl/point_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include "bench_ratio.h"
 #include "bench_scene.h"
 #include "trunks/ground_extract.h"
 #include "trunks/ground_plane.h"
@@ -18,8 +20,7 @@ using namespace orchard;
 
 namespace {
 
-void BM_TrunkPipelineWhole(benchmark::State& state) {
-  const auto cloud = bench::zedCloud();
+void runWhole(benchmark::State& state, const std::shared_ptr<const PointCloud>& cloud) {
   const auto& pipeline = trunks::trunkPipeline();
   const ParamSet params = pipeline.defaultParams();
   trunks::TrunkFrame frame;
@@ -33,7 +34,10 @@ void BM_TrunkPipelineWhole(benchmark::State& state) {
   state.counters["candidates"] = static_cast<double>(trees);
   state.counters["points"] = static_cast<double>(cloud->size());
 }
+void BM_TrunkPipelineWhole(benchmark::State& state) { runWhole(state, bench::zedCloud()); }
 BENCHMARK(BM_TrunkPipelineWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+void BM_TrunkPipelineWhole_ZedOrganized(benchmark::State& state) { runWhole(state, bench::zedCloudOrganized()); }
+BENCHMARK(BM_TrunkPipelineWhole_ZedOrganized)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // Re-run after a change of one parameter owned by the given stage: the cost of
 // a slider move (stages upstream come from the cache).
@@ -68,16 +72,27 @@ void BM_OurStages1to3(benchmark::State& state) {
 }
 BENCHMARK(BM_OurStages1to3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-// Stages 1-3 the plain way: pcl::RandomSample, pcl::SACSegmentation (RANSAC
-// plane, same threshold and iteration budget as ours) and a loop over the full
-// cloud that keeps the points within T_p and rotates them into the ground frame.
-void BM_PlainPclStages1to3(benchmark::State& state) {
-  const auto cloud = bench::zedCloud();
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
-  xyz->reserve(cloud->size());
-  for (const auto& p : cloud->points) xyz->push_back({p.x(), p.y(), p.z()});
+// Stages 1-3 the plain way, as issue 12 writes them: pcl::RandomSample to
+// 350,000 points, pcl::SACSegmentation (RANSAC plane, distance threshold
+// 0.25 m, at most 100 iterations) and a loop over the full cloud that keeps
+// the points within T_p and rotates them into the ground frame.
+// The organized cloud's NaNs are removed first (pcl::removeNaNFromPointCloud),
+// as a user must before RandomSample and SACSegmentation; inside the timing.
+void plainPcl(benchmark::State& state, const std::shared_ptr<const PointCloud>& cloud) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr input(new pcl::PointCloud<pcl::PointXYZ>);
+  input->reserve(cloud->size());
+  for (const auto& p : cloud->points) input->push_back({p.x(), p.y(), p.z()});
+  input->width = cloud->width;
+  input->height = cloud->height;
+  input->is_dense = false;
   const ParamSet params = trunks::trunkPipeline().defaultParams();
+  std::size_t finite = 0;
   for (auto _ : state) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::Indices kept;
+    pcl::removeNaNFromPointCloud(*input, *xyz, kept);
+    finite = xyz->size();
+
     pcl::PointCloud<pcl::PointXYZ>::Ptr sample(new pcl::PointCloud<pcl::PointXYZ>);
     pcl::RandomSample<pcl::PointXYZ> rs;
     rs.setInputCloud(xyz);
@@ -88,8 +103,8 @@ void BM_PlainPclStages1to3(benchmark::State& state) {
     pcl::SACSegmentation<pcl::PointXYZ> seg;
     seg.setModelType(pcl::SACMODEL_PLANE);
     seg.setMethodType(pcl::SAC_RANSAC);
-    seg.setDistanceThreshold(params.real("ransac_threshold"));
-    seg.setMaxIterations(static_cast<int>(params.integer("ransac_iterations")));
+    seg.setDistanceThreshold(0.25);  // the issue's baseline: the paper's 0.25 m,
+    seg.setMaxIterations(100);       // at most 100 iterations
     seg.setOptimizeCoefficients(true);
     seg.setInputCloud(sample);
     pcl::ModelCoefficients coeff;
@@ -109,8 +124,18 @@ void BM_PlainPclStages1to3(benchmark::State& state) {
     pcl::transformPointCloud(ground, rotated, T);
     benchmark::DoNotOptimize(rotated.data());
   }
-  state.counters["points"] = static_cast<double>(xyz->size());
+  state.counters["points"] = static_cast<double>(finite);
 }
+void BM_PlainPclStages1to3(benchmark::State& state) { plainPcl(state, bench::zedCloud()); }
 BENCHMARK(BM_PlainPclStages1to3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+void BM_PlainPclStages1to3_ZedOrganized(benchmark::State& state) { plainPcl(state, bench::zedCloudOrganized()); }
+BENCHMARK(BM_PlainPclStages1to3_ZedOrganized)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The issue's figure: plain PCL's stages 1-3 over our whole pipeline (>= 15x).
+const bool kRatios = bench::ratio("BM_PlainPclStages1to3", "BM_TrunkPipelineWhole",
+                                  "plain PCL stages 1-3 / our whole pipeline, 777,600 points") &&
+                     bench::ratio("BM_PlainPclStages1to3_ZedOrganized", "BM_TrunkPipelineWhole_ZedOrganized",
+                                  "plain PCL stages 1-3 / our whole pipeline, organized 1280x720") &&
+                     bench::ratio("BM_PlainPclStages1to3", "BM_OurStages1to3", "plain PCL stages 1-3 / our stages 1-3");
 
 }  // namespace
