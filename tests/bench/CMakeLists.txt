@@ -10,7 +10,7 @@ target_link_libraries(orchard_bench_trunks PRIVATE orchard_core orchard_bench_ma
 target_include_directories(orchard_bench_trunks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 if(TARGET orchard_widgets)
-  add_executable(orchard_bench_gui bench_gui_rerun.cpp bench_scene.cpp)
+  add_executable(orchard_bench_gui bench_gui_rerun.cpp bench_gui_repaint.cpp bench_scene.cpp)
   target_link_libraries(orchard_bench_gui PRIVATE orchard_widgets orchard_bench_main orchard_warnings)
 endif()
 

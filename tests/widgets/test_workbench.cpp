@@ -6,7 +6,9 @@
 
 #include <QSignalSpy>
 
+#include "common/cloud_view.h"
 #include "trunks/detection_table.h"
+#include "trunks/top_down_view.h"
 #include "common/param_model.h"
 #include "synth/orchard_scene.h"
 #include "trunks/trunk_workbench.h"
@@ -49,4 +51,40 @@ TEST(Workbench, FrameAndParameterChangesRunThePipelineAndReportStatus) {
   ASSERT_TRUE(finished.wait(20000));
   EXPECT_TRUE(finished.last().at(0).toString().contains("trees 0"));
   EXPECT_EQ(wb.runner().lastFirstRecomputed(), trunks::trunkPipeline().stageOf("t_o"));
+}
+
+TEST(Workbench, AChangeOfStagesFourToSixRedrawsDetectionsWithoutTheCloud) {
+  // The 3D cloud and the top-down point image depend on the frame, the plane
+  // and XYZ_P only: a T_O change (stage 6) must not transform, bin and upload
+  // every point again; a T_P change (stage 3) must.
+  ensureApp();
+  TrunkWorkbench wb;
+  wb.runner().setDebounceMs(10);
+  QSignalSpy finished(&wb, &PipelineWorkbench::runFinished);
+  OrchardSceneOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  SyntheticFrame f = renderOrchard(o);
+  LoadedFrame frame;
+  frame.path = "synthetic";
+  frame.cloud = std::make_shared<const PointCloud>(std::move(f.cloud));
+  wb.setFrame(frame);
+  ASSERT_TRUE(finished.wait(20000));
+  EXPECT_EQ(wb.cloudView()->cloudsSet(), 1);
+  EXPECT_EQ(wb.topDownView()->pointImagesMade(), 1);
+  const auto accepted = [&] {
+    int n = 0;
+    for (const auto& d : wb.cloudView()->detections()) n += d.accepted;
+    return n;
+  };
+  ASSERT_GT(accepted(), 0);
+  wb.model()->set("t_o", 1e5);
+  ASSERT_TRUE(finished.wait(20000));
+  EXPECT_EQ(accepted(), 0);  // the detections did follow
+  EXPECT_EQ(wb.cloudView()->cloudsSet(), 1);
+  EXPECT_EQ(wb.topDownView()->pointImagesMade(), 1);
+  wb.model()->set("t_p", 0.3);
+  ASSERT_TRUE(finished.wait(20000));
+  EXPECT_EQ(wb.cloudView()->cloudsSet(), 2);  // XYZ_P changed: the ground colouring with it
+  EXPECT_EQ(wb.topDownView()->pointImagesMade(), 1);  // the plane did not
 }

@@ -87,6 +87,7 @@ void CloudView::requestRender() {
 
 void CloudView::setCloud(const PointCloud& cloud, const Eigen::Isometry3f& groundFromInput,
                          const std::vector<std::uint32_t>& groundIndices) {
+  ++cloudsSet_;
   std::vector<std::uint8_t> inGround(cloud.size(), 0);
   for (std::uint32_t i : groundIndices)
     if (i < inGround.size()) inGround[i] = 1;

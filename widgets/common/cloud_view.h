@@ -105,6 +105,7 @@ class CloudView : public QWidget {
   QString placeholderText() const;
 
   std::size_t pointCount() const;  // finite points drawn
+  int cloudsSet() const { return cloudsSet_; }  // setCloud calls: each transforms and uploads every point
   const std::vector<CylinderMark>& detections() const;
 
  signals:
@@ -116,6 +117,7 @@ class CloudView : public QWidget {
  private:
   struct Impl;
   std::unique_ptr<Impl> d_;
+  int cloudsSet_ = 0;
 
   void showPlaceholder(const QString& why);
   void onClicked(QPoint pos);

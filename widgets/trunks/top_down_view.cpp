@@ -86,6 +86,23 @@ void TopDownView::rebuild() {
 
 void TopDownView::addPoints() {
   if (!snapshot_ || !snapshot_->cloud) return;
+  // The point image depends on the cloud and the ground plane only: a re-run
+  // of stages 3-6 (most slider moves) reuses it instead of binning every point.
+  if (pointImage_.isNull() || imageCloud_ != snapshot_->cloud ||
+      !(imageFrom_ == snapshot_->groundFromInput.matrix())) {
+    pointImage_ = pointImage();
+    ++pointImagesMade_;
+    imageCloud_ = snapshot_->cloud;
+    imageFrom_ = snapshot_->groundFromInput.matrix();
+  }
+  auto* item = scene_->addPixmap(pointImage_);
+  item->setTransform(QTransform::fromScale(kCell, kCell));
+  item->setPos(-kExtent, -kExtent);
+  item->setZValue(0);
+  hasImage_ = true;
+}
+
+QPixmap TopDownView::pointImage() const {
   const int w = static_cast<int>(2 * kExtent / kCell), h = static_cast<int>(kExtent / kCell) + 20;
   // Highest point per cell (above the ground): trunks and canopy stand out
   // against the ground, which is what an annotator looks for.
@@ -99,11 +116,7 @@ void TopDownView::addPoints() {
     keepHighest(top[static_cast<std::size_t>(r) * w + c], std::min(g.z(), 3.0f));
   }
   // From 0.2 m below the ground plane (its noise) to 2.3 m above it.
-  auto* item = scene_->addPixmap(QPixmap::fromImage(heightImage(top, w, h, -0.2, 2.5)));
-  item->setTransform(QTransform::fromScale(kCell, kCell));
-  item->setPos(-kExtent, -kExtent);
-  item->setZValue(0);
-  hasImage_ = true;
+  return QPixmap::fromImage(heightImage(top, w, h, -0.2, 2.5));
 }
 
 void TopDownView::addDetections() {

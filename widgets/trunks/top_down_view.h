@@ -7,6 +7,9 @@
 //
 // Scene coordinates: scene x = -y (left is left), scene y = -x (ahead is up).
 #include <QGraphicsView>
+#include <QPixmap>
+#include <Eigen/Core>
+#include <memory>
 #include <optional>
 
 #include "annotation/frame_truth.h"
@@ -36,6 +39,7 @@ class TopDownView : public QGraphicsView {
   static QPointF groundAt(QPointF scene) { return {-scene.y(), -scene.x()}; }
   int truthItemCount() const { return truthItems_; }  // drawn trunks + marks, for tests
   bool hasImage() const { return hasImage_; }
+  int pointImagesMade() const { return pointImagesMade_; }  // each bins every point of the cloud
 
  protected:
   void wheelEvent(QWheelEvent* event) override;
@@ -45,12 +49,18 @@ class TopDownView : public QGraphicsView {
  private:
   void rebuild();
   void addPoints();
+  QPixmap pointImage() const;  // highest point per 5 cm cell, as heights
   void addDetections();
   void addTruth();
   double toleranceAt(QPoint viewPos) const;
 
   QGraphicsScene* scene_;
   TrunkSnapshotPtr snapshot_;
+  // The last point image and what it was made from.
+  QPixmap pointImage_;
+  std::shared_ptr<const orchard::PointCloud> imageCloud_;
+  Eigen::Matrix4f imageFrom_ = Eigen::Matrix4f::Zero();
+  int pointImagesMade_ = 0;
   std::optional<orchard::FrameTruth> truth_;
   int selectedTruth_ = -1;
   int highlighted_ = -1;

@@ -133,6 +133,14 @@ void TrunkWorkbench::setDemoMode(bool on) {
 void TrunkWorkbench::demoTick() { player_->play(); }
 
 void TrunkWorkbench::showRun(TrunkSnapshotPtr s, const orchard::RunReport& report) {
+  // The 3D cloud is transformed and uploaded again only when what it shows
+  // changed: the frame, the ground plane (stage 2) or XYZ_P (stage 3). A change
+  // in stages 4-6 moves detections only (777,600 points took most of a T_O
+  // change's repaint).
+  const TrunkSnapshotPtr shown = snapshot_;
+  const bool cloudChanged = !shown || shown->cloud != s->cloud ||
+                            !(shown->groundFromInput.matrix() == s->groundFromInput.matrix()) ||
+                            shown->groundIndices != s->groundIndices;
   snapshot_ = s;
   tool_->setDetections(s->selection.detections);
   polar_->setSnapshot(s);
@@ -143,7 +151,7 @@ void TrunkWorkbench::showRun(TrunkSnapshotPtr s, const orchard::RunReport& repor
     polar_->fitImage();
     fitted_ = true;
   }
-  cloud_->setCloud(*s->cloud, s->groundFromInput, s->groundIndices);
+  if (cloudChanged) cloud_->setCloud(*s->cloud, s->groundFromInput, s->groundIndices);
   cloud_->setDetections(trunkMarks(s->selection.detections));
   table_->setDetections(s->selection.detections);
   scoreFrame();
