@@ -4,10 +4,15 @@
 
 namespace orchard::trunks {
 
-DrawCut smallestDraws(const std::vector<std::uint32_t>& draw, const std::uint8_t* eligible, std::size_t want) {
-  const std::size_t n = draw.size();
-  std::vector<std::uint32_t> histogram(65536, 0);
-  for (std::size_t i = 0; i < n; ++i) histogram[draw[i] >> 16] += eligible ? eligible[i] : 1u;
+DrawCut smallestDraws(const std::uint32_t* draw, const std::uint8_t* eligible, std::size_t n, std::size_t want,
+                      const std::uint32_t* counted) {
+  std::vector<std::uint32_t> own;
+  if (!counted) {
+    own.assign(kDrawBins, 0);
+    for (std::size_t i = 0; i < n; ++i) own[draw[i] >> 16] += eligible ? eligible[i] : 1u;
+    counted = own.data();
+  }
+  const std::uint32_t* histogram = counted;
   std::size_t below = 0;
   std::uint32_t bin = 0;
   while (bin < 65535 && below + histogram[bin] < want) below += histogram[bin++];

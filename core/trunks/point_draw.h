@@ -47,6 +47,10 @@ struct DrawCut {
   std::uint32_t last = 0;
   std::size_t ties = 0;
 };
-DrawCut smallestDraws(const std::vector<std::uint32_t>& draw, const std::uint8_t* eligible, std::size_t want);
+// `histogram` (65,536 bins, the eligible draws counted by their top 16 bits)
+// saves the first pass when the caller counted them while drawing.
+constexpr std::size_t kDrawBins = 65536;
+DrawCut smallestDraws(const std::uint32_t* draw, const std::uint8_t* eligible, std::size_t n, std::size_t want,
+                      const std::uint32_t* histogram = nullptr);
 
 }  // namespace orchard::trunks

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 
 #include "trunks/point_draw.h"
 
@@ -34,15 +35,20 @@ std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const Samplin
                                           std::vector<std::uint32_t>* draws) {
   const auto& pts = cloud.points;
   const std::size_t n = pts.size();
-  // Pass 1: each point's draw (see point_draw.h) and whether it is finite.
+  // Pass 1: each point's draw (see point_draw.h), whether it is finite, and
+  // the histogram the cut is found from (counted here: one pass less). The
+  // buffers are written whole, so they are not zero-filled first (4.5 MB a
+  // run on a ZED cloud).
   const std::uint32_t seedMix = drawSeed(p.seed, 1);
-  std::vector<std::uint32_t> draw(n);
-  std::vector<std::uint8_t> ok(n);
+  const std::unique_ptr<std::uint32_t[]> draw(new std::uint32_t[n]);
+  const std::unique_ptr<std::uint8_t[]> ok(new std::uint8_t[n]);
+  std::vector<std::uint32_t> histogram(kDrawBins, 0);
   std::size_t valid = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if ((i & 0x3FFFF) == 0) cancel.check();
     ok[i] = finite(pts[i]);
     draw[i] = pointDraw(pts[i], seedMix);
+    histogram[draw[i] >> 16] += ok[i];
     valid += ok[i];
   }
   if (finiteCount) *finiteCount = valid;
@@ -58,7 +64,7 @@ std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const Samplin
       }
     return out;
   }
-  DrawCut cut = smallestDraws(draw, ok.data(), want);
+  DrawCut cut = smallestDraws(draw.get(), ok.get(), n, want, histogram.data());
   // Pass 2, in cloud order. The keep decision is applied without a branch
   // (write always, advance by the decision): at ~45 % kept, a branch would
   // mispredict half the time.
