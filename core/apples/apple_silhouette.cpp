@@ -102,6 +102,33 @@ bool discSpan(double mu, double mv, double reach2, int y, int lo, int hi, int& x
   return x0 <= x1;
 }
 
+// One row of the search disc, columns x0..x1: keep[] = 255 where the colour
+// passes, back[] = 1 where the depth lies beyond `far` (such a pixel is not
+// coloured). The row pointers come from the caller (bgr or rgb, raw or
+// depth, one of each or none); __restrict: the byte stores alias nothing the
+// loop reads, so nothing is reloaded after each.
+void classifyRow(const ColourRule& rule, const std::uint8_t* bgr, const std::uint32_t* rgb, const std::uint16_t* raw,
+                 float unit, const Eigen::Vector3f* depth, double far, int x0, int x1, std::uint8_t* __restrict keep,
+                 std::uint8_t* __restrict back) {
+  const float kNaN = std::numeric_limits<float>::quiet_NaN();
+  for (int gx = x0, i = 0; gx <= x1; ++gx, ++i) {
+    // 0 counts: no point (NaN in the cloud), never behind.
+    const float z = raw ? (raw[gx] ? static_cast<float>(raw[gx]) * unit : kNaN) : depth ? depth[gx].z() : kNaN;
+    if (z > far) {
+      back[i] = 1;
+      continue;
+    }
+    std::uint8_t r, g, b;
+    if (bgr) {
+      b = bgr[3 * gx], g = bgr[3 * gx + 1], r = bgr[3 * gx + 2];
+    } else {
+      const std::uint32_t c = rgb[gx];
+      r = static_cast<std::uint8_t>(c >> 16), g = static_cast<std::uint8_t>(c >> 8), b = static_cast<std::uint8_t>(c);
+    }
+    keep[i] = rule.keep(r, g, b) ? 255 : 0;
+  }
+}
+
 // Of the 8-connected regions of `mask`, the label of the one holding most
 // seeds (ties: the lower label); 0 when no seed is on the mask. (A flood fill
 // from the seeds alone was slower: OpenCV's labelling runs at about a
@@ -213,28 +240,17 @@ void measureSilhouette(Apple& a, const PointCloud& cloud, const ColourSource& co
   cv::Mat behind = cv::Mat::zeros(disc.size(), CV_8U);  // depth beyond the fruit, for step 4
   const double far = zf + p.fruitMax;                   // beyond the back of the largest fruit
   const double reach2 = reach * reach;
-  const float unit = colour.depthUnit(), kNaN = std::numeric_limits<float>::quiet_NaN();
+  const float unit = colour.depthUnit();
   for (int y = 0; y < disc.height; ++y) {
     const int gy = y + disc.y;
     int x0, x1;
     if (!discSpan(mu, mv, reach2, gy, disc.x, disc.x + disc.width - 1, x0, x1)) continue;
-    std::uint8_t* keep = mask.ptr<std::uint8_t>(y);
-    std::uint8_t* back = behind.ptr<std::uint8_t>(y);
     // Depth only where the cloud lies on the image's grid (no depth, no
     // "behind" otherwise); the frame's raw rows give the cloud's z.
     const std::uint16_t* raw = grid ? colour.depthRow(gy) : nullptr;
     const Eigen::Vector3f* depth = grid && !raw ? cloud.points.data() + static_cast<std::size_t>(gy) * cloud.width : nullptr;
-    for (int gx = x0; gx <= x1; ++gx) {
-      // 0 counts: no point (NaN in the cloud), never behind.
-      const float z = raw ? (raw[gx] ? static_cast<float>(raw[gx]) * unit : kNaN) : depth ? depth[gx].z() : kNaN;
-      if (z > far) {
-        back[gx - disc.x] = 1;
-        continue;
-      }
-      std::uint8_t r, g, b;
-      colour.rgb(gx, gy, r, g, b);
-      keep[gx - disc.x] = rule.keep(r, g, b) ? 255 : 0;
-    }
+    classifyRow(rule, colour.bgrRow(gy), colour.rgbRow(gy), raw, unit, depth, far, x0, x1,
+                mask.ptr<std::uint8_t>(y) + (x0 - disc.x), behind.ptr<std::uint8_t>(y) + (x0 - disc.x));
   }
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
 

@@ -91,6 +91,12 @@ class ColourSource {
     const std::uint32_t c = cloud_->rgb[static_cast<std::size_t>(v) * cloud_->width + static_cast<std::size_t>(u)];
     r = static_cast<std::uint8_t>(c >> 16), g = static_cast<std::uint8_t>(c >> 8), b = static_cast<std::uint8_t>(c);
   }
+  // Row v of the frame's BGR image, or null when the colours are the cloud's;
+  // row v of the cloud's 0xRRGGBB colours, or null when they are the image's.
+  const std::uint8_t* bgrRow(int v) const { return rgbd_ ? rgbd_->color.ptr<std::uint8_t>(v) : nullptr; }
+  const std::uint32_t* rgbRow(int v) const {
+    return cloud_ ? cloud_->rgb.data() + static_cast<std::size_t>(v) * cloud_->width : nullptr;
+  }
   // Row v of the frame's depth (0 = none), or null without an RGB-D frame.
   const std::uint16_t* depthRow(int v) const { return depth_ ? depth_->ptr<std::uint16_t>(v) : nullptr; }
   float depthUnit() const { return unit_; }

@@ -7,6 +7,8 @@
 #include <numeric>
 #include <tuple>
 
+#include "framework/simd_clones.h"
+
 namespace orchard::apples {
 
 const ParamBindings<SphereFitParams>& SphereFitParams::bindings() {
@@ -61,12 +63,32 @@ bool sphereThrough(const Eigen::Vector3f* q[4], Model& m) {
   return std::isfinite(m.r);
 }
 
-int countInliers(const std::vector<Eigen::Vector3f>& pts, const Model& m, float t) {
+// The cluster's points as three arrays: the inlier count, once per RANSAC
+// hypothesis over every point, then runs 4 (8 with AVX2) points an instruction.
+struct Points {
+  std::vector<float> x, y, z;
+  explicit Points(const std::vector<Eigen::Vector3f>& pts) {
+    for (const auto& p : pts) x.push_back(p.x()), y.push_back(p.y()), z.push_back(p.z());
+  }
+};
+
+// | |p - c| - r | < t, as (p - c).norm() rounds it: ((dx^2 + dy^2) + dz^2),
+// then a correctly rounded square root, so the counts are Eigen's to the bit.
+ORCHARD_AVX2_CLONES
+int countOn(const float* xs, const float* ys, const float* zs, std::size_t n, float cx, float cy, float cz, float r,
+            float t) {
+  int count = 0;
+#pragma omp simd reduction(+ : count)
+  for (std::size_t i = 0; i < n; ++i) {
+    const float dx = xs[i] - cx, dy = ys[i] - cy, dz = zs[i] - cz;
+    count += std::fabs(std::sqrt(dx * dx + dy * dy + dz * dz) - r) < t ? 1 : 0;
+  }
+  return count;
+}
+
+int countInliers(const Points& pts, const Model& m, float t) {
   const Eigen::Vector3f c = m.c.cast<float>();
-  const float r = static_cast<float>(m.r);
-  int n = 0;
-  for (const auto& p : pts) n += std::fabs((p - c).norm() - r) < t;
-  return n;
+  return countOn(pts.x.data(), pts.y.data(), pts.z.data(), pts.x.size(), c.x(), c.y(), c.z(), static_cast<float>(m.r), t);
 }
 
 bool plausible(const Model& m, const SphereFitParams& p, double meanZ) {
@@ -119,6 +141,7 @@ Sphere fitSphereRansac(const PointCloud& cloud, const IndexList& indices, const 
   meanZ /= static_cast<double>(pts.size());
   const auto n = static_cast<std::uint32_t>(pts.size());
   const float t = static_cast<float>(p.threshold);
+  const Points soa(pts);
   Model best{};
   int bestCount = -1;
   for (int it = 0; it < p.iterations; ++it) {
@@ -133,7 +156,7 @@ Sphere fitSphereRansac(const PointCloud& cloud, const IndexList& indices, const 
     const Eigen::Vector3f* q[4] = {&pts[s[0]], &pts[s[1]], &pts[s[2]], &pts[s[3]]};
     Model m;
     if (!sphereThrough(q, m) || !plausible(m, p, meanZ)) continue;
-    const int count = countInliers(pts, m, t);
+    const int count = countInliers(soa, m, t);
     if (count > bestCount) bestCount = count, best = m;
   }
   if (bestCount < 0) return out;
@@ -143,7 +166,7 @@ Sphere fitSphereRansac(const PointCloud& cloud, const IndexList& indices, const 
   }
   out.centre = best.c;
   out.radius = best.r;
-  out.inliers = countInliers(pts, best, t);
+  out.inliers = countInliers(soa, best, t);
   out.valid = true;
   return out;
 }
