@@ -123,8 +123,8 @@ std::vector<IndexList> euclideanClustersGrid(const PointCloud& cloud, const Inde
     // The window's neighbours are collected without a branch and united
     // after: whether a neighbour is near is a coin toss on real depth (on
     // the GRAP frames, 30 % of the points in a window), and a mispredicted
-    // branch per pixel was most of this stage's time. Same unions in the
-    // same order as testing each in turn.
+    // branch per pixel was most of this stage's time. The same pairs are
+    // joined as when testing each in turn, so the same clusters come out.
     const int vEnd = std::min(h - 1, v + rv);
     std::uint32_t root = uf.find(static_cast<std::uint32_t>(s));
     for (int vv = v; vv <= vEnd; ++vv) {
@@ -143,12 +143,12 @@ std::vector<IndexList> euclideanClustersGrid(const PointCloud& cloud, const Inde
   }
   // Sizes first: only the clusters kept get a list (most roots on real
   // depth are rim fragments of a few points).
-  std::vector<std::uint32_t> root(indices.size()), size(indices.size(), 0);
-  for (std::size_t s = 0; s < indices.size(); ++s) ++size[root[s] = uf.find(static_cast<std::uint32_t>(s))];
+  std::vector<std::uint32_t> rootOf(indices.size()), size(indices.size(), 0);
+  for (std::size_t s = 0; s < indices.size(); ++s) ++size[rootOf[s] = uf.find(static_cast<std::uint32_t>(s))];
   std::vector<std::uint32_t> listOf(indices.size(), UINT32_MAX);
   std::vector<IndexList> out;
   for (std::size_t s = 0; s < indices.size(); ++s) {
-    const std::uint32_t r = root[s];
+    const std::uint32_t r = rootOf[s];
     if (static_cast<int>(size[r]) < p.minSize || static_cast<int>(size[r]) > p.maxSize) continue;
     if (listOf[r] == UINT32_MAX) {
       listOf[r] = static_cast<std::uint32_t>(out.size());
