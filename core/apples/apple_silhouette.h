@@ -71,8 +71,9 @@ struct SilhouetteParams {
   static const ParamSpecList& specs() { return bindings().specs(); }
 };
 
-// The colour of pixel (u, v): from the RGB-D frame's image when there is one,
-// else from an organized cloud's colours. `available()` is false without either.
+// The colours of the image's rows: from the RGB-D frame's image when there is
+// one, else from an organized cloud's colours. `available()` is false without
+// either.
 // With an RGB-D frame it also gives the raw depth rows: the cloud's z is
 // counts x unit (rgbdToCloud), and 2 bytes a pixel are read where the cloud
 // costs 12 (stage 7's colour pass is bound by memory, not arithmetic).
@@ -82,15 +83,6 @@ class ColourSource {
   bool available() const { return width_ > 0; }
   int width() const { return width_; }
   int height() const { return height_; }
-  void rgb(int u, int v, std::uint8_t& r, std::uint8_t& g, std::uint8_t& b) const {  // per pixel: inline
-    if (rgbd_) {
-      const auto* p = rgbd_->color.ptr<std::uint8_t>(v) + 3 * u;  // BGR
-      b = p[0], g = p[1], r = p[2];
-      return;
-    }
-    const std::uint32_t c = cloud_->rgb[static_cast<std::size_t>(v) * cloud_->width + static_cast<std::size_t>(u)];
-    r = static_cast<std::uint8_t>(c >> 16), g = static_cast<std::uint8_t>(c >> 8), b = static_cast<std::uint8_t>(c);
-  }
   // Row v of the frame's BGR image, or null when the colours are the cloud's;
   // row v of the cloud's 0xRRGGBB colours, or null when they are the image's.
   const std::uint8_t* bgrRow(int v) const { return rgbd_ ? rgbd_->color.ptr<std::uint8_t>(v) : nullptr; }
