@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "framework/simd_clones.h"
 #include "trunks/fast_math.h"
@@ -159,11 +160,20 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
   const auto& pts = cloud.points;
   const std::size_t n = pts.size();
 
-  // Pass 1: the height decides; ground indices are compacted without a branch
+  // One pass: the height decides, and the ground-frame x, y of every point
+  // are written beside its index; all three are compacted without a branch
   // (about half the points are ground, so a branch would mispredict often).
+  // A second pass gathering x, y for the kept indices read the cloud twice.
+  // The buffers are written before they are read: not zero-filled.
   const float r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2), tz = t.z();
+  const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const float tx = t.x(), ty = t.y();
   out.indices.resize(n);
   std::uint32_t* idx = out.indices.data();  // locals: the compiler need not reload through the vector
+  const std::unique_ptr<float[]> xs(new float[std::max<std::size_t>(n, sample.size())]);
+  const std::unique_ptr<float[]> ys(new float[std::max<std::size_t>(n, sample.size())]);
+  float* xo = xs.get();
+  float* yo = ys.get();
   const float* xyz = n ? pts[0].data() : nullptr;
   std::size_t k = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -171,38 +181,28 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
     const float* q = xyz + 3 * i;
     const float z = r20 * q[0] + r21 * q[1] + r22 * q[2] + tz;
     idx[k] = static_cast<std::uint32_t>(i);
+    xo[k] = r00 * q[0] + r01 * q[1] + r02 * q[2] + tx;
+    yo[k] = r10 * q[0] + r11 * q[1] + r12 * q[2] + ty;
     k += std::fabs(z) <= tp;  // false for NaN
   }
   out.indices.resize(k);
   cancel.check();
 
-  // Pass 2: ground-frame x, y of XYZ_P, then polar coordinates.
-  std::vector<float> xs(k), ys(k);
-  const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
-  const float tx = t.x(), ty = t.y();
-  float* xo = xs.data();
-  float* yo = ys.data();
-  for (std::size_t j = 0; j < k; ++j) {
-    const float* q = xyz + 3 * idx[j];
-    xo[j] = r00 * q[0] + r01 * q[1] + r02 * q[2] + tx;
-    yo[j] = r10 * q[0] + r11 * q[1] + r12 * q[2] + ty;
-  }
+  // Polar coordinates of XYZ_P.
   out.polar.resize(k);
-  toPolar(xs.data(), ys.data(), k, out.polar.range.data(), out.polar.bearing.data());
+  toPolar(xo, yo, k, out.polar.range.data(), out.polar.bearing.data());
   cancel.check();
 
   const std::size_t m = sample.size();
-  xs.resize(m);
-  ys.resize(m);
   out.sampleHeight.resize(m);
   for (std::size_t j = 0; j < m; ++j) {
     const Eigen::Vector3f g = R * sample[j] + t;
-    xs[j] = g.x();
-    ys[j] = g.y();
+    xo[j] = g.x();
+    yo[j] = g.y();
     out.sampleHeight[j] = g.z();
   }
   out.samplePolar.resize(m);
-  toPolar(xs.data(), ys.data(), m, out.samplePolar.range.data(), out.samplePolar.bearing.data());
+  toPolar(xo, yo, m, out.samplePolar.range.data(), out.samplePolar.bearing.data());
 
   if (cloud.isOrganized() && cloud.width >= 2 && static_cast<std::size_t>(cloud.width) * cloud.height == n) {
     auto a = columnOnGround(cloud, 0, R, t.z());
