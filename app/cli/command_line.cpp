@@ -9,6 +9,9 @@
 #include "cli_common.h"
 #include "framework/errors.h"
 #include "framework/provenance.h"
+#include "framework/worker_threads.h"
+
+#include <opencv2/core/utility.hpp>
 
 namespace orchard::cli {
 namespace {
@@ -60,6 +63,18 @@ int runCommandLine(int argc, char** argv) {
   CLI::App app{"OrchardLab command line: run perception pipelines, make synthetic scenes, evaluate."};
   app.require_subcommand(1);
   app.set_version_flag("--version", orchard::orchardVersion() + " (" + orchard::orchardGitCommit() + ")");
+  // One option for every command, given before or after the command's name
+  // (fallthrough): the stages' worker threads. Applied once parsing is done,
+  // before any command runs.
+  int threads = 0;
+  app.add_option("--threads", threads,
+                 "Worker threads the heavy stages split over (default 0: one per core); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  app.fallthrough();
+  app.parse_complete_callback([&threads] {
+    orchard::setWorkerThreads(threads);
+    cv::setNumThreads(orchard::workerThreads());  // OpenCV's own parallel loops too
+  });
   addRunCommands(app);
   addToolCommands(app);
   addSynthCommands(app);

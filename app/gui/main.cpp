@@ -7,12 +7,14 @@
 
 #include "framework/memory_policy.h"
 #include "window/main_window.h"
+#include "window/threads_menu.h"
 
 int main(int argc, char** argv) {
   orchard::keepFreedMemoryForReuse();
   QApplication app(argc, argv);
   QApplication::setOrganizationName("OrchardLab");
   QApplication::setApplicationName("OrchardLab");
+  orchard::gui::applySavedWorkerThreads();  // Parameters > Threads, before the first run
   QCommandLineParser cli;
   cli.setApplicationDescription("OrchardLab workbench: tune perception pipelines live.");
   cli.addHelpOption();

@@ -5,14 +5,23 @@
 #include <vector>
 
 #include "framework/thread_sanitizer.h"
+#include "framework/worker_threads.h"
 
 namespace orchard {
 
 void parallelFor(const cv::Range& range, const std::function<void(const cv::Range&)>& body, double stripes) {
+  // The default split follows the worker-thread setting (--threads): four
+  // stripes a thread, so that uneven stripes even out; one thread runs the
+  // whole range here, without a handoff.
+  if (stripes <= 0) stripes = workerThreads() == 1 ? 1 : 4 * workerThreads();
+  if (stripes <= 1) {
+    if (range.end > range.start) body(range);
+    return;
+  }
 #if ORCHARD_UNDER_TSAN
   const int n = range.end - range.start;
   if (n <= 0) return;
-  const int parts = std::clamp(stripes > 0 ? static_cast<int>(stripes) : cv::getNumThreads(), 1, n);
+  const int parts = std::clamp(static_cast<int>(stripes), 1, n);
   std::vector<std::thread> threads;
   threads.reserve(static_cast<std::size_t>(parts));
   for (int k = 0; k < parts; ++k)

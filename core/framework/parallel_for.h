@@ -1,7 +1,8 @@
 #pragma once
 // cv::parallel_for_ for OrchardLab's own loops: body(r) for sub-ranges r that
-// partition `range`, about `stripes` of them (<= 0: OpenCV's choice), on
-// OpenCV's threads.
+// partition `range`, about `stripes` of them (<= 0: four per worker thread,
+// framework/worker_threads.h), on OpenCV's threads; one stripe (or one worker
+// thread) runs in the caller's thread.
 //
 // Under ThreadSanitizer the same sub-ranges run on std::threads, joined before
 // the call returns. Debian's OpenCV hands its bodies to TBB, whose scheduler

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "framework/simd_clones.h"
+#include "framework/worker_threads.h"
 #include "trunks/fast_math.h"
 
 namespace orchard::trunks {
@@ -36,6 +37,9 @@ void toPolar(const float* x, const float* y, std::size_t n, float* range, float*
 }
 
 namespace {
+
+// A thread's handoff is worth it from about this many points a part.
+constexpr std::size_t kPointsPerPart = 100000;
 
 float interpolate(const std::vector<std::pair<float, float>>& curve, float range) {
   auto it = std::lower_bound(curve.begin(), curve.end(), std::make_pair(range, -1e9f));
@@ -165,44 +169,79 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
   // (about half the points are ground, so a branch would mispredict often).
   // A second pass gathering x, y for the kept indices read the cloud twice.
   // The buffers are written before they are read: not zero-filled.
-  const float r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2), tz = t.z();
-  const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
-  const float tx = t.x(), ty = t.y();
+  // Over several worker threads, each part compacts into its own stretch of
+  // the buffers (it keeps at most its own points), and its polar
+  // coordinates and indices are then written at its offset: the parts'
+  // outputs concatenated in cloud order, as one pass makes them.
+  const int parts = partsFor(n, kPointsPerPart);
   out.indices.resize(n);
-  std::uint32_t* idx = out.indices.data();  // locals: the compiler need not reload through the vector
+  // One part compacts straight into the output's indices.
+  std::unique_ptr<std::uint32_t[]> partIdx(parts > 1 ? new std::uint32_t[n] : nullptr);
+  std::uint32_t* const idxOut = parts > 1 ? partIdx.get() : out.indices.data();
   const std::unique_ptr<float[]> xs(new float[std::max<std::size_t>(n, sample.size())]);
   const std::unique_ptr<float[]> ys(new float[std::max<std::size_t>(n, sample.size())]);
-  float* xo = xs.get();
-  float* yo = ys.get();
-  const float* xyz = n ? pts[0].data() : nullptr;
+  float* const xo = xs.get();
+  float* const yo = ys.get();
+  std::vector<std::size_t> keptIn(static_cast<std::size_t>(parts));
+  forEachPart(parts, [&](int part) {
+    const PartRange r = partRange(n, part, parts);
+    // Local copies: what the lambda captures by reference has escaped, and
+    // would be reloaded after every store.
+    std::uint32_t* const idx = idxOut;
+    float* const xo = xs.get();
+    float* const yo = ys.get();
+    const float* const xyz = n ? pts[0].data() : nullptr;
+    const float r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2), tz = t.z();
+    const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+    const float tx = t.x(), ty = t.y();
+    std::size_t k = r.begin;
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      if ((i & 0x3FFFF) == 0) cancel.check();
+      const float* q = xyz + 3 * i;
+      const float z = r20 * q[0] + r21 * q[1] + r22 * q[2] + tz;
+      idx[k] = static_cast<std::uint32_t>(i);
+      xo[k] = r00 * q[0] + r01 * q[1] + r02 * q[2] + tx;
+      yo[k] = r10 * q[0] + r11 * q[1] + r12 * q[2] + ty;
+      k += std::fabs(z) <= tp;  // false for NaN
+    }
+    keptIn[static_cast<std::size_t>(part)] = k - r.begin;
+  });
   std::size_t k = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if ((i & 0x3FFFF) == 0) cancel.check();
-    const float* q = xyz + 3 * i;
-    const float z = r20 * q[0] + r21 * q[1] + r22 * q[2] + tz;
-    idx[k] = static_cast<std::uint32_t>(i);
-    xo[k] = r00 * q[0] + r01 * q[1] + r02 * q[2] + tx;
-    yo[k] = r10 * q[0] + r11 * q[1] + r12 * q[2] + ty;
-    k += std::fabs(z) <= tp;  // false for NaN
-  }
+  for (std::size_t kept : keptIn) k += kept;
   out.indices.resize(k);
   cancel.check();
 
   // Polar coordinates of XYZ_P.
   out.polar.resize(k);
-  toPolar(xo, yo, k, out.polar.range.data(), out.polar.bearing.data());
+  forEachPart(parts, [&](int part) {
+    const std::size_t from = partRange(n, part, parts).begin, count = keptIn[static_cast<std::size_t>(part)];
+    std::size_t to = 0;
+    for (int q = 0; q < part; ++q) to += keptIn[static_cast<std::size_t>(q)];
+    if (parts > 1) std::copy(idxOut + from, idxOut + from + count, out.indices.data() + to);
+    toPolar(xo + from, yo + from, count, out.polar.range.data() + to, out.polar.bearing.data() + to);
+  });
   cancel.check();
 
   const std::size_t m = sample.size();
   out.sampleHeight.resize(m);
-  for (std::size_t j = 0; j < m; ++j) {
-    const Eigen::Vector3f g = R * sample[j] + t;
-    xo[j] = g.x();
-    yo[j] = g.y();
-    out.sampleHeight[j] = g.z();
-  }
   out.samplePolar.resize(m);
-  toPolar(xo, yo, m, out.samplePolar.range.data(), out.samplePolar.bearing.data());
+  const int sampleParts = partsFor(m, kPointsPerPart);
+  forEachPart(sampleParts, [&](int part) {
+    const PartRange r = partRange(m, part, sampleParts);
+    // Local copies (a float store could otherwise alias the captured R, t).
+    const Eigen::Matrix3f Rl = R;
+    const Eigen::Vector3f tl = t;
+    const Eigen::Vector3f* const in = sample.data();
+    float* const height = out.sampleHeight.data();
+    for (std::size_t j = r.begin; j < r.end; ++j) {
+      const Eigen::Vector3f g = Rl * in[j] + tl;
+      xo[j] = g.x();
+      yo[j] = g.y();
+      height[j] = g.z();
+    }
+    toPolar(xo + r.begin, yo + r.begin, r.end - r.begin, out.samplePolar.range.data() + r.begin,
+            out.samplePolar.bearing.data() + r.begin);
+  });
 
   if (cloud.isOrganized() && cloud.width >= 2 && static_cast<std::size_t>(cloud.width) * cloud.height == n) {
     auto a = columnOnGround(cloud, 0, R, t.z());

@@ -9,6 +9,7 @@
 #include "framework/errors.h"
 #include "framework/simd_clones.h"
 #include "framework/rng.h"
+#include "framework/worker_threads.h"
 #include "trunks/point_draw.h"
 
 namespace orchard::trunks {
@@ -201,26 +202,48 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
   const Eigen::Vector3f up = upAxis(p.frame);
   const float cosTilt = static_cast<float>(std::cos(p.maxTiltDeg * M_PI / 180.0));
   const float thr = static_cast<float>(p.threshold);
-  Eigen::Vector3f bestN(0, 0, 0);
-  float bestD = 0;
-  int bestScore = -1;
+  // The hypotheses first, in the random stream's order (a degenerate or
+  // tilted one still uses its three picks), then scored over the worker
+  // threads; the first best in hypothesis order wins, as in one loop.
+  struct Hypothesis {
+    Eigen::Vector3f n;
+    float d;
+  };
+  std::vector<Hypothesis> hypotheses;
+  hypotheses.reserve(static_cast<std::size_t>(p.iterations));
   for (int it = 0; it < p.iterations; ++it) {
-    if ((it & 31) == 0) cancel.check();
     const Eigen::Vector3f a = pick(), b = pick(), c = pick();
     Eigen::Vector3f nn = (b - a).cross(c - a);
     const float len = nn.norm();
     if (len < 1e-6f) continue;
     nn /= len;
     if (std::fabs(nn.dot(up)) < cosTilt) continue;
-    const float dd = -nn.dot(a);
-    int score = 0;
-    for (const auto& q : subset) score += std::fabs(nn.dot(q) + dd) < thr;
-    if (score > bestScore) {
-      bestScore = score;
-      bestN = nn;
-      bestD = dd;
-    }
+    hypotheses.push_back({nn, -nn.dot(a)});
   }
+  struct Best {
+    int score = -1;
+    std::size_t at = 0;
+  };
+  const int parts = partsFor(hypotheses.size() * subset.size(), 200000);
+  std::vector<Best> bestOf(static_cast<std::size_t>(parts));
+  forEachPart(parts, [&](int part) {
+    const PartRange r = partRange(hypotheses.size(), part, parts);
+    Best& best = bestOf[static_cast<std::size_t>(part)];
+    for (std::size_t h = r.begin; h < r.end; ++h) {
+      if ((h & 31) == 0) cancel.check();
+      const Eigen::Vector3f nn = hypotheses[h].n;
+      const float dd = hypotheses[h].d;
+      int score = 0;
+      for (const auto& q : subset) score += std::fabs(nn.dot(q) + dd) < thr;
+      if (score > best.score) best = {score, h};
+    }
+  });
+  Best best;
+  for (const Best& b : bestOf)
+    if (b.score > best.score) best = b;
+  const int bestScore = best.score;
+  Eigen::Vector3f bestN = bestScore >= 0 ? hypotheses[best.at].n : Eigen::Vector3f(0, 0, 0);
+  float bestD = bestScore >= 0 ? hypotheses[best.at].d : 0.f;
   if (bestScore < 3)
     throw Error("ground plane: no plane within " + std::to_string(static_cast<int>(p.maxTiltDeg)) +
                 " deg of the sensor's up axis has support; is input_frame right?");

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "framework/errors.h"
+#include "framework/worker_threads.h"
 
 namespace orchard::trunks {
 
@@ -155,7 +156,11 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
   const double bottom = std::floor(bmin / p.thetaCoarse - 1e-9) * p.thetaCoarse;
 
   std::vector<PolarImage> images(static_cast<std::size_t>(p.levels));
-  for (int i = 0; i < p.levels; ++i) {
+  // The levels are independent: one worker thread each (each level's pass
+  // over the points costs about the same).
+  const int parts = partsFor(static_cast<std::size_t>(p.levels), 1);
+  forEachPart(parts, [&](int part) {
+  for (int i = part; i < p.levels; i += parts) {
     PolarImage& im = images[static_cast<std::size_t>(i)];
     PolarGeometry& g = im.geometry;
     levelResolution(p, i, g.mu, g.thetaDeg);
@@ -190,6 +195,7 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
     im.filledPixels = fillHoles(im.occupied, g, sensorHeight, p, sampling);
     if (p.fovWall) im.filledPixels += wallOffFieldOfView(im.occupied, g, fov);
   }
+  });
   return images;
 }
 

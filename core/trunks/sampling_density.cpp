@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/worker_threads.h"
 #include "trunks/fast_math.h"
 #include "trunks/point_draw.h"
 
@@ -194,7 +195,15 @@ SamplingDensity measureSamplingDensity(const ExtractedGround& ground, double sen
   std::vector<std::vector<float>> bins(binB.size());
   if (!allB.empty()) {
     const AngularGrid grid(allB, allE);
-    for (std::size_t i = 0; i < allB.size(); ++i) bins[binOf[i]].push_back(grid.nearest(i, 6));
+    // The queries are independent: over the worker threads, into one array,
+    // then binned in order.
+    std::vector<float> nearest(allB.size());
+    const int parts = partsFor(allB.size(), 2000);
+    forEachPart(parts, [&](int part) {
+      const PartRange r = partRange(allB.size(), part, parts);
+      for (std::size_t i = r.begin; i < r.end; ++i) nearest[i] = grid.nearest(i, 6);
+    });
+    for (std::size_t i = 0; i < allB.size(); ++i) bins[binOf[i]].push_back(nearest[i]);
   }
   std::vector<float> weight;  // of each bin in the fit: its points, at most 1000
   for (std::size_t k = 0; k < bins.size(); ++k) {

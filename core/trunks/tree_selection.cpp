@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "framework/worker_threads.h"
+
 namespace orchard::trunks {
 
 const ParamBindings<SelectionParams>& SelectionParams::bindings() {
@@ -371,10 +373,19 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
   // The trunk zone: above tall grass, below the canopy.
   const ZonePoints zone =
       p.position == TrunkPosition::TrunkCentre ? bandPoints(ground, sampling, p.trunkZoneLow, p.trunkZoneHigh) : ZonePoints{};
-  for (const Group& grp : groupFinals(finals, g, p.mergeDistance)) {
-    cancel.check();
-    for (auto& d : candidatesFromGroup(grp, finals, finest, zone, p)) out.detections.push_back(d);
-  }
+  // Each group's trunks are found on their own (each scans the zone's
+  // points): over the worker threads, then concatenated in group order.
+  const std::vector<Group> groups = groupFinals(finals, g, p.mergeDistance);
+  std::vector<std::vector<TrunkDetection>> found(groups.size());
+  const int parts = partsFor(groups.size(), 4);
+  forEachPart(parts, [&](int part) {
+    const PartRange r = partRange(groups.size(), part, parts);
+    for (std::size_t k = r.begin; k < r.end; ++k) {
+      cancel.check();
+      found[k] = candidatesFromGroup(groups[k], finals, finest, zone, p);
+    }
+  });
+  for (auto& f : found) out.detections.insert(out.detections.end(), f.begin(), f.end());
   scoreAndMerge(out, g, p);
   std::sort(out.detections.begin(), out.detections.end(),
             [](const TrunkDetection& a, const TrunkDetection& b) { return a.range < b.range; });

@@ -11,6 +11,7 @@
 
 #include "bench_ratio.h"
 #include "bench_scene.h"
+#include "framework/worker_threads.h"
 #include "trunks/ground_extract.h"
 #include "trunks/ground_plane.h"
 #include "trunks/sampling.h"
@@ -20,7 +21,10 @@ using namespace orchard;
 
 namespace {
 
-void runWhole(benchmark::State& state, const std::shared_ptr<const PointCloud>& cloud) {
+// threads: the worker threads the stages split over (--threads); the
+// binary's default is one (bench_main.cpp).
+void runWhole(benchmark::State& state, const std::shared_ptr<const PointCloud>& cloud, int threads = 1) {
+  const ScopedWorkerThreads scope(threads);
   const auto& pipeline = trunks::trunkPipeline();
   const ParamSet params = pipeline.defaultParams();
   trunks::TrunkFrame frame;
@@ -38,6 +42,10 @@ void BM_TrunkPipelineWhole(benchmark::State& state) { runWhole(state, bench::zed
 BENCHMARK(BM_TrunkPipelineWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 void BM_TrunkPipelineWhole_ZedOrganized(benchmark::State& state) { runWhole(state, bench::zedCloudOrganized()); }
 BENCHMARK(BM_TrunkPipelineWhole_ZedOrganized)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+void BM_TrunkPipelineWhole_ZedOrganized_2Threads(benchmark::State& state) {
+  runWhole(state, bench::zedCloudOrganized(), 2);
+}
+BENCHMARK(BM_TrunkPipelineWhole_ZedOrganized_2Threads)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 // Re-run after a change of one parameter owned by the given stage: the cost of
 // a slider move (stages upstream come from the cache).
@@ -136,6 +144,10 @@ const bool kRatios = bench::ratio("BM_PlainPclStages1to3", "BM_TrunkPipelineWhol
                                   "plain PCL stages 1-3 / our whole pipeline, 777,600 points") &&
                      bench::ratio("BM_PlainPclStages1to3_ZedOrganized", "BM_TrunkPipelineWhole_ZedOrganized",
                                   "plain PCL stages 1-3 / our whole pipeline, organized 1280x720") &&
+                     bench::ratio("BM_PlainPclStages1to3_ZedOrganized", "BM_TrunkPipelineWhole_ZedOrganized_2Threads",
+                                  "plain PCL stages 1-3 / our whole pipeline on 2 threads, organized 1280x720") &&
+                     bench::ratio("BM_TrunkPipelineWhole_ZedOrganized", "BM_TrunkPipelineWhole_ZedOrganized_2Threads",
+                                  "our whole pipeline, 1 thread / 2 threads, organized 1280x720") &&
                      bench::ratio("BM_PlainPclStages1to3", "BM_OurStages1to3", "plain PCL stages 1-3 / our stages 1-3");
 
 }  // namespace

@@ -153,6 +153,29 @@ TEST(Cli, SweepWritesOneCsvRowPerValue) {
   EXPECT_NE(cli("sweep " + cloud + " --gt " + gt + " --param t_o --range 1:2").status, 0);
 }
 
+// --threads N, before or after the command (and its alias): the same
+// detections on one thread and on three; a bad count is one error naming it.
+TEST(Cli, ThreadsChangeNothingButTheTime) {
+  const std::string cloud = tmp("threads.pcd");
+  ASSERT_EQ(cli("synth orchard --preset walnut-spring --seed 6 --out " + cloud).status, 0);
+  std::vector<nlohmann::json> results;
+  for (const std::string args : {"--threads 1 run --pipeline trunks ", "run --pipeline trunks --threads 3 ",
+                                 "trunks run --threads 2 "}) {
+    const std::string out = tmp("threads_" + std::to_string(results.size()) + ".json");
+    const CliRun r = cli(args + cloud + " --out " + out);
+    ASSERT_EQ(r.status, 0) << args << r.output;
+    results.push_back(readJson(out));
+  }
+  ASSERT_FALSE(results[0]["frames"][0]["detections"].empty());
+  for (const auto& j : results) {
+    EXPECT_EQ(j["frames"][0]["detections"], results[0]["frames"][0]["detections"]);
+    EXPECT_EQ(j["frames"][0]["ground_plane"], results[0]["frames"][0]["ground_plane"]);
+  }
+  const CliRun bad = cli("run " + cloud + " --threads -2");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("--threads"), std::string::npos) << bad.output;
+}
+
 TEST(Cli, ErrorsAreOneLineNamingTheFileOrKey) {
   CliRun r = cli("trunks run /nonexistent/cloud.pcd");
   EXPECT_NE(r.status, 0);

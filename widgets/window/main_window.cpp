@@ -36,6 +36,7 @@
 #include "common/workbench.h"
 #include "window/demo_mode.h"
 #include "window/message_log.h"
+#include "window/threads_menu.h"
 
 namespace orchard::gui {
 
@@ -248,6 +249,8 @@ void MainWindow::buildMenus() {
     if (!p.isEmpty()) active().model()->savePreset(p);
   });
   params->addAction(tr("&Reset all to defaults"), this, [this] { active().model()->resetAll(); });
+  params->addSeparator();
+  addThreadsMenu(params);
   viewMenu_ = menuBar()->addMenu(tr("&View"));
   // Owned by the window, not only by the menu: demo mode hides the menu bar,
   // and a hidden menu bar's shortcuts do not fire.

@@ -1,5 +1,6 @@
 #include "stereo/matchers/cost_volume.h"
 #include "framework/parallel_for.h"
+#include "framework/worker_threads.h"
 
 #include <algorithm>
 #include <cmath>
@@ -196,7 +197,7 @@ cv::Mat winnerTakesAll(const CostVolumeJob& job, cv::Size imageSize, TargetWinne
   if (count <= 0) return nanImage(job.box.size());
   // Contiguous runs of disparities, one per thread; merged in ascending
   // order below, so the ties fall as in one run.
-  const int parts = job.parallel ? std::clamp(count / 8, 1, std::max(1, cv::getNumThreads())) : 1;
+  const int parts = job.parallel ? std::clamp(count / 8, 1, workerThreads()) : 1;
   std::vector<Winners> winners(static_cast<std::size_t>(parts));
   const auto run = [&](const cv::Range& r) {
     for (int k = r.start; k < r.end; ++k) {

@@ -57,7 +57,7 @@ struct CostVolumeJob {
   std::function<void(const cv::Mat& cost, const cv::Rect& inArea, cv::Mat& out)> aggregate;
   // The closures may run on several threads at once, each on disparities of
   // its own, reading shared state only: the slices are then computed in
-  // parallel (orchard::parallelFor, cv::getNumThreads() threads). The result is
+  // parallel (orchard::parallelFor, workerThreads() threads). The result is
   // the same as one thread's.
   bool parallel = false;
 };

@@ -7,6 +7,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "framework/worker_threads.h"
 #include "stereo/matchers/guided_filter.h"
 #include "stereo/matchers/stereo_matcher.h"
 #include "synthetic_pairs.h"
@@ -150,13 +151,13 @@ TEST(GfThreads, ResultDoesNotDependOnTheThreadCount) {
   const Pair p = layeredPair(mask);
   MatchInput segment = input(p.left, p.right);
   segment.referenceMask = mask;
-  const int threads = cv::getNumThreads();
   for (const MatchInput& in : {input(p.left, p.right), segment}) {
-    cv::setNumThreads(1);
-    const cv::Mat one = matchLeft(matcherById("gf"), in, defaultMatcherParams());
-    cv::setNumThreads(4);
+    const cv::Mat one = [&] {
+      const ScopedWorkerThreads threads(1);
+      return matchLeft(matcherById("gf"), in, defaultMatcherParams());
+    }();
+    const ScopedWorkerThreads threads(4);
     const cv::Mat four = matchLeft(matcherById("gf"), in, defaultMatcherParams());
-    cv::setNumThreads(threads);
     EXPECT_EQ(differing(one, four), 0);
   }
 }
