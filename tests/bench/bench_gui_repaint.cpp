@@ -106,13 +106,16 @@ bool spin(Done done, std::chrono::milliseconds limit) {
 
 void BM_TOChangeToLastViewRepainted(benchmark::State& state) {
   app();
+  // One window, the views over the details, as the main window lays them out.
+  // Declared first, so destroyed last: the workbench deletes its views while
+  // the window still holds them (the other order deleted them twice, an
+  // occasional crash at the end of a repetition).
+  QSplitter window(Qt::Vertical);
   TrunkWorkbench wb;
   wb.runner().setDebounceMs(0);
   int finished = 0;
   Clock::time_point finishedAt;
   QObject::connect(&wb, &PipelineWorkbench::runFinished, [&] { ++finished, finishedAt = Clock::now(); });
-  // One window, the views over the details, as the main window lays them out.
-  QSplitter window(Qt::Vertical);
   window.addWidget(wb.mainView());
   window.addWidget(wb.detailView());
   window.resize(1600, 1000);

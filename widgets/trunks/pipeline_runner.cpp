@@ -24,7 +24,17 @@ std::shared_ptr<const TrunkFrameSnapshot> TrunkFrameSnapshot::of(const orchard::
   s->concavity = f.concavity;  // plain vectors: copied by value
   s->selection.detections = f.selection.detections;
   s->selection.density = f.selection.density.clone();
+  s->stageKeys = f.cache.keys;
   return s;
+}
+
+bool TrunkFrameSnapshot::sameOutputsUpTo(const TrunkFrameSnapshot& other, const std::string& stageId) const {
+  const auto& stages = orchard::trunks::trunkPipeline().stages();
+  for (std::size_t i = 0; i < stages.size(); ++i)
+    if (stages[i].id == stageId)
+      return cloud == other.cloud && i < stageKeys.size() && i < other.stageKeys.size() &&
+             stageKeys[i] == other.stageKeys[i];
+  return false;
 }
 
 // ---------------------------------------------------------------------------

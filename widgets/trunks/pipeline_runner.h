@@ -36,6 +36,14 @@ struct TrunkFrameSnapshot {
   std::vector<orchard::trunks::PolarImage> polar;
   std::vector<orchard::trunks::ConcavityLevel> concavity;
   orchard::trunks::Selection selection;
+  // Each stage's cache key in the run (framework/pipeline.h): it covers the
+  // input and every parameter up to that stage, so two snapshots of one
+  // runner with equal keys up to a stage have the same outputs up to it.
+  std::vector<std::uint64_t> stageKeys;
+
+  // Whether this snapshot's outputs up to stage `stageId` are `other`'s (a
+  // view then redraws only what the later stages changed).
+  bool sameOutputsUpTo(const TrunkFrameSnapshot& other, const std::string& stageId) const;
 
   static std::shared_ptr<const TrunkFrameSnapshot> of(const orchard::trunks::TrunkFrame& frame,
                                                       const orchard::ParamSet& params,

@@ -151,6 +151,12 @@ const PolarGeometry* PolarView::geometry() const {
 }
 
 void PolarView::setSnapshot(TrunkSnapshotPtr snapshot) {
+  // M_D is stage 6's own output: shown, it is rebuilt with the candidates.
+  if (snapshot_ && snapshot && !density_ && snapshot->sameOutputsUpTo(*snapshot_, "concavity")) {
+    snapshot_ = std::move(snapshot);
+    redrawCandidates();
+    return;
+  }
   const PolarGeometry* before = geometry();
   const int rows = before ? before->rows : -1, cols = before ? before->cols : -1;
   snapshot_ = std::move(snapshot);
@@ -196,7 +202,29 @@ void PolarView::showDensity() {
   rebuild(true);
 }
 
+// The candidate squares of a new snapshot whose images and coins are the
+// shown ones. The I_1 finals (stage 5) stay; the selection is kept by index,
+// as a rebuild keeps it.
+void PolarView::redrawCandidates() {
+  ++candidateRedraws_;
+  quiet_ = true;  // removing the selected square must not report a deselection
+  const int keep = highlighted_;
+  auto& squares = layerItems_[Candidates];
+  for (QGraphicsItem* item : squares) {
+    scene_->removeItem(item);
+    delete item;
+  }
+  squares.clear();
+  detections_.clear();
+  highlighted_ = -1;
+  if (geometry()) addCandidates(/*coarse=*/false);
+  for (QGraphicsItem* item : squares) item->setVisible(layers_[Candidates]);
+  quiet_ = false;
+  if (keep >= 0) highlightDetection(keep);
+}
+
 void PolarView::rebuild(bool refit) {
+  ++rebuilds_;
   quiet_ = true;
   const int keep = highlighted_;
   scene_->clear();
@@ -260,11 +288,11 @@ void PolarView::addCoins() {
   }
 }
 
-void PolarView::addCandidates() {
+void PolarView::addCandidates(bool coarse) {
   // Candidates belong to I_N (and M_D, at the same geometry).
   if (!density_ && level_ + 1 != levelCount()) return;
   const PolarGeometry& gn = *geometry();
-  if (levelCount() > 1 && !snapshot_->concavity.empty()) {
+  if (coarse && levelCount() > 1 && !snapshot_->concavity.empty()) {
     const PolarGeometry& g1 = snapshot_->polar.front().geometry;
     for (const CoinStep& s : snapshot_->concavity.front().finals) {
       // The I_1 pixel's range and bearing extent, in I_N pixels.

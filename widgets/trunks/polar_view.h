@@ -54,7 +54,15 @@ class PolarView : public QGraphicsView {
   // are on, the scale at the current zoom (empty before a snapshot).
   ViewLegend legend() const;
 
-  void setSnapshot(TrunkSnapshotPtr snapshot);  // keeps the shown level and zoom where possible
+  // Keeps the shown level and zoom where possible. A snapshot whose stages
+  // 1-5 are the shown one's (a stage 6 parameter changed: T_O, K_O, ...)
+  // redraws the candidate squares only; the image, the coins, the range
+  // lines and the truth stay.
+  void setSnapshot(TrunkSnapshotPtr snapshot);
+  // What the snapshots cost the scene: whole rebuilds, and redraws of the
+  // candidate layer alone.
+  int rebuilds() const { return rebuilds_; }
+  int candidateRedraws() const { return candidateRedraws_; }
   TrunkSnapshotPtr snapshot() const { return snapshot_; }
   void setGroundTruth(const orchard::FrameTruth& truth);
   void clearGroundTruth();
@@ -112,9 +120,10 @@ class PolarView : public QGraphicsView {
 
  private:
   void rebuild(bool refit);
+  void redrawCandidates();
   void addImage();
   void addCoins();
-  void addCandidates();
+  void addCandidates(bool coarse = true);  // coarse: also I_1's finals
   void addRangeLines();
   void addTruth();
   void refreshTruth();
@@ -136,6 +145,7 @@ class PolarView : public QGraphicsView {
   int highlighted_ = -1;
   int selectedTruth_ = -1;
   bool quiet_ = false;  // true while the view itself changes the selection
+  int rebuilds_ = 0, candidateRedraws_ = 0;
 };
 
 }  // namespace orchard::gui

@@ -201,6 +201,71 @@ TEST_F(PolarViewTest, LayersAndGroundTruthToggleWithoutRebuildingTheCoins) {
   EXPECT_NEAR(view->transform().m11(), 4 * before, 1e-9 * before);
 }
 
+namespace {
+QColor qcolor(trunks::Rgb c) { return QColor(c.r, c.g, c.b); }
+
+// Pixels of the grabbed view in a colour (exactly: the squares are drawn
+// unblended in it) within the candidate squares' boxes, a pixel around each.
+int pixelsInSquares(PolarView& view, const std::vector<trunks::TrunkDetection>& dets, int kO, const QColor& colour) {
+  const QImage img = view.grab().toImage().convertToFormat(QImage::Format_RGB32);
+  int n = 0;
+  for (int i = 0; i < static_cast<int>(dets.size()); ++i) {
+    const QPointF c = view.detectionCentre(i);
+    const QRect box = view.mapFromScene(QRectF(c.x() - kO / 2.0, c.y() - kO / 2.0, kO, kO)).boundingRect().adjusted(-1, -1, 1, 1);
+    for (int y = std::max(0, box.top()); y <= std::min(img.height() - 1, box.bottom()); ++y)
+      for (int x = std::max(0, box.left()); x <= std::min(img.width() - 1, box.right()); ++x)
+        n += QColor(img.pixel(x, y)).rgb() == colour.rgb();
+  }
+  return n;
+}
+}  // namespace
+
+// Issue 12: a stage 6 change (T_O) redraws the candidate squares only; the
+// image and the coins stay, and what is on screen follows: the accepted
+// squares' green goes when T_O rejects them all, and comes back. A change
+// upstream (stage 4) rebuilds.
+TEST_F(PolarViewTest, AThresholdChangeRedrawsOnlyTheCandidateSquares) {
+  trunks::TrunkFrame frame;
+  frame.setCloud(std::make_shared<const PointCloud>(scene().synth.cloud));
+  ParamSet params = trunks::trunkPipeline().defaultParams();
+  const auto snapshotAfter = [&](std::uint64_t generation) {
+    trunks::trunkPipeline().run(params, frame);
+    return gui::TrunkFrameSnapshot::of(frame, params, generation);
+  };
+  const TrunkSnapshotPtr accepting = snapshotAfter(1);
+  std::size_t accepted = 0;
+  for (const auto& d : accepting->selection.detections) accepted += d.accepted;
+  ASSERT_GT(accepted, 0u);
+  view->show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(view.get()));
+  view->setSnapshot(accepting);
+  view->showLevel(view->levelCount() - 1);
+  const QColor green = qcolor(trunks::kAcceptedColour), red = qcolor(trunks::kRejectedColour);
+  const int kO = static_cast<int>(params.integer("k_o"));
+  const int greenBefore = pixelsInSquares(*view, accepting->selection.detections, kO, green);
+  EXPECT_GT(greenBefore, 0);
+  const int rebuilds = view->rebuilds(), redraws = view->candidateRedraws(), coins = view->coinPathCount();
+
+  params.set("t_o", 99000);  // every candidate rejected
+  const TrunkSnapshotPtr rejecting = snapshotAfter(2);
+  view->setSnapshot(rejecting);
+  EXPECT_EQ(view->rebuilds(), rebuilds) << "the image and the coins were rebuilt";
+  EXPECT_EQ(view->candidateRedraws(), redraws + 1);
+  EXPECT_EQ(view->coinPathCount(), coins);
+  EXPECT_EQ(view->detectionCount(), static_cast<int>(rejecting->selection.detections.size()));
+  EXPECT_EQ(pixelsInSquares(*view, rejecting->selection.detections, kO, green), 0) << "an accepted square is still drawn";
+  EXPECT_GT(pixelsInSquares(*view, rejecting->selection.detections, kO, red), 0);
+
+  params.set("t_o", trunks::SelectionParams{}.tO);
+  view->setSnapshot(snapshotAfter(3));
+  EXPECT_EQ(view->rebuilds(), rebuilds);
+  EXPECT_EQ(pixelsInSquares(*view, accepting->selection.detections, kO, green), greenBefore);
+
+  params.set("hole_angle", 0.0);  // stage 4: new images
+  view->setSnapshot(snapshotAfter(4));
+  EXPECT_EQ(view->rebuilds(), rebuilds + 1);
+}
+
 // The view says what it shows: the image's name, one legend entry per
 // visible layer in its Fig. 5 colour, and scales that follow the zoom.
 TEST_F(PolarViewTest, TheLegendNamesTheImageItsVisibleLayersAndTheScale) {
