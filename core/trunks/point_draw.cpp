@@ -2,7 +2,29 @@
 
 #include <algorithm>
 
+#include "framework/simd_clones.h"
+
 namespace orchard::trunks {
+
+// Finite: one comparison instead of three isfinite calls (a NaN or infinite
+// coordinate makes the sum NaN or infinite, and then s - s is NaN).
+// The coordinates read as floats (finite?) and as their bits (the hash):
+// through a may_alias type, which is how the bits of a float may be read in
+// place without memcpy per coordinate (that kept the loop scalar).
+ORCHARD_AVX2_CLONES
+void drawPoints(const Eigen::Vector3f* points, std::size_t n, std::uint32_t seedMix, std::uint32_t* draw,
+                std::uint8_t* ok) {
+  using Bits = std::uint32_t __attribute__((may_alias));
+  const float* xyz = n ? points[0].data() : nullptr;
+  const Bits* bits = reinterpret_cast<const Bits*>(xyz);
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    const float s = xyz[3 * i] + xyz[3 * i + 1] + xyz[3 * i + 2];
+    ok[i] = s - s == 0.0f ? 1 : 0;
+    draw[i] = mixBits((bits[3 * i] * 0x9e3779b1u) ^ (bits[3 * i + 1] * 0x85ebca77u) ^ (bits[3 * i + 2] * 0xc2b2ae3du) ^
+                      seedMix);
+  }
+}
 
 DrawCut smallestDraws(const std::uint32_t* draw, const std::uint8_t* eligible, std::size_t n, std::size_t want,
                       const std::uint32_t* counted) {

@@ -38,6 +38,11 @@ inline std::uint32_t pointDraw(const Eigen::Vector3f& q, std::uint32_t seedMix) 
   return mixBits((x * 0x9e3779b1u) ^ (y * 0x85ebca77u) ^ (z * 0xc2b2ae3du) ^ seedMix);
 }
 
+// pointDraw of n points into draw[], and whether each is finite into ok[]
+// (1 or 0), in a loop the compiler vectorises (cloned for AVX2).
+void drawPoints(const Eigen::Vector3f* points, std::size_t n, std::uint32_t seedMix, std::uint32_t* draw,
+                std::uint8_t* ok);
+
 // Where the `want` smallest draws end: keep a point whose draw is below
 // `last`, and `ties` of those equal to it (the same point twice, or a 2^-32
 // coincidence), in any order. eligible[i] == 0 excludes point i (nullptr: all

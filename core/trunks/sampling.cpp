@@ -23,12 +23,6 @@ const ParamBindings<SamplingParams>& SamplingParams::bindings() {
 }
 
 namespace {
-// One comparison instead of three isfinite calls: a NaN or infinite coordinate
-// makes the sum NaN or infinite, and then s - s is NaN.
-inline bool finite(const Eigen::Vector3f& p) {
-  const float s = p.x() + p.y() + p.z();
-  return s - s == 0.0f;
-}
 // A part's histogram costs 256 KB to clear and to sum: worth it from about
 // this many points a part.
 constexpr std::size_t kPointsPerPart = 200000;
@@ -62,12 +56,17 @@ std::vector<Eigen::Vector3f> randomSample(const PointCloud& cloud, const Samplin
     const std::uint32_t mix = seedMix;
     const PartRange r = partRange(n, part, parts);
     std::size_t valid = 0;
-    for (std::size_t i = r.begin; i < r.end; ++i) {
-      if ((i & 0x3FFFF) == 0) cancel.check();
-      okOf[i] = finite(at[i]);
-      drawOf[i] = pointDraw(at[i], mix);
-      histogram[drawOf[i] >> 16] += okOf[i];
-      valid += okOf[i];
+    // Blocks that stay in L1: the draws in one vectorised loop, then the
+    // histogram (a scatter, which would keep the first loop scalar).
+    constexpr std::size_t kBlock = 4096;
+    for (std::size_t b = r.begin; b < r.end; b += kBlock) {
+      cancel.check();
+      const std::size_t e = std::min(r.end, b + kBlock);
+      drawPoints(at + b, e - b, mix, drawOf + b, okOf + b);
+      for (std::size_t i = b; i < e; ++i) {
+        histogram[drawOf[i] >> 16] += okOf[i];
+        valid += okOf[i];
+      }
     }
     validIn[static_cast<std::size_t>(part)] = valid;
   });

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "framework/memory_policy.h"
+#include "framework/worker_threads.h"
 #include "stereo/matchers/stereo_matcher.h"
 #include "stereo/stereo_scenes.h"
 #include "stereo/trunk_segmentation.h"
@@ -74,7 +75,7 @@ void matchOnSegment(benchmark::State& state, const std::string& id, const std::v
   const MatchInput in{l, r, p.leftMask, p.rightMask, 0, 64};
   for (auto _ : state) benchmark::DoNotOptimize(matchLeft(m, in, params).data);
   state.SetLabel(id + variant + " on the segment (" + std::to_string(cv::countNonZero(p.leftMask)) +
-                 " px), 64 disparities, " + std::to_string(cv::getNumThreads()) + " threads");
+                 " px), 64 disparities, " + std::to_string(orchard::workerThreads()) + " threads");
 }
 
 void matchFull(benchmark::State& state, const std::string& id) {
@@ -120,8 +121,12 @@ BENCHMARK(BM_OpenCvSgbmIsccPair)->Unit(benchmark::kMillisecond);
 // statics of other files, not ready during this file's static initialisation.
 int main(int argc, char** argv) {
   orchard::keepFreedMemoryForReuse();  // as the programs do (bench_main.cpp)
-  // ORCHARD_BENCH_THREADS=N: OpenCV's thread count (parallel matchers).
-  if (const char* n = std::getenv("ORCHARD_BENCH_THREADS")) cv::setNumThreads(std::atoi(n));
+  // ORCHARD_BENCH_THREADS=N: the worker threads of the parallel matchers
+  // (framework/worker_threads.h) and OpenCV's own; default: one per core.
+  if (const char* n = std::getenv("ORCHARD_BENCH_THREADS")) {
+    orchard::setWorkerThreads(std::atoi(n));
+    cv::setNumThreads(orchard::workerThreads());
+  }
   for (const std::string& id : matcherIds()) {
     benchmark::RegisterBenchmark(("BM_Segment/" + id).c_str(), [id](benchmark::State& s) { matchOnSegment(s, id); })
         ->Unit(benchmark::kMillisecond);

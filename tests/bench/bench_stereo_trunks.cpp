@@ -1,8 +1,8 @@
 // The stereo-trunks chain (issue 15) on a rendered 1280x720 ZED pair: the
 // whole chain per matcher from scratch, each stage's median time as a
 // counter, and a T_O change (the cache re-runs the last stage only). The
-// matchers run on OpenCV's threads (cv::getNumThreads()); the trunk stages
-// on one.
+// matchers and the trunk stages run on one worker thread, or on
+// ORCHARD_BENCH_THREADS=N (bench_main.cpp).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
