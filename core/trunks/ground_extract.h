@@ -8,6 +8,7 @@
 
 #include "framework/cancel.h"
 #include "framework/cloud.h"
+#include "framework/overwrite_vector.h"
 #include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "trunks/ground_plane.h"
@@ -26,8 +27,9 @@ struct GroundExtractParams {
 // vectorise). Range and bearing are computed once, here: stages 4 and 6 need
 // nothing else.
 struct PolarPoints {
-  std::vector<float> range;    // horizontal distance from the ground-frame origin, m
-  std::vector<float> bearing;  // degrees, positive to the left (atan2(y, x))
+  // Sized, then written whole by one pass (framework/overwrite_vector.h).
+  OverwriteVector<float> range;    // horizontal distance from the ground-frame origin, m
+  OverwriteVector<float> bearing;  // degrees, positive to the left (atan2(y, x))
   std::size_t size() const { return range.size(); }
   void resize(std::size_t n) {
     range.resize(n);
@@ -57,10 +59,10 @@ struct FieldOfView {
 
 struct ExtractedGround {
   FieldOfView fov;
-  std::vector<std::uint32_t> indices;  // XYZ_P as indices into the input cloud (colouring by stage)
+  OverwriteVector<std::uint32_t> indices;  // XYZ_P as indices into the input cloud (colouring by stage)
   PolarPoints polar;                   // XYZ_P in polar ground coordinates
   PolarPoints samplePolar;             // XYZ_S in polar ground coordinates...
-  std::vector<float> sampleHeight;     // ...and height above the plane, m
+  OverwriteVector<float> sampleHeight; // ...and height above the plane, m
 };
 
 ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::Vector3f>& sample,

@@ -156,7 +156,8 @@ TEST(RenderCloudView, HeightAndStageColouringsDiffer) {
   EXPECT_GT(differingFraction(byHeight, byRgb), 0.2);
   PointCloud grey = *scene().frame.cloud;
   grey.rgb.clear();
-  view->setCloud(grey, scene().frame.groundFromInput, scene().frame.ground.indices);
+  const auto& ground = scene().frame.ground.indices;
+  view->setCloud(grey, scene().frame.groundFromInput, std::vector<std::uint32_t>(ground.begin(), ground.end()));
   EXPECT_FALSE(view->cloudHasRgb());
   EXPECT_LT(differingFraction(byHeight, view->grabImage()), 0.01);
   byStage.save("render_cloud_view_stage.png");

@@ -13,7 +13,7 @@ std::shared_ptr<const TrunkFrameSnapshot> TrunkFrameSnapshot::of(const orchard::
   s->cloud = f.cloud;  // immutable input, shared
   s->plane = f.plane;
   s->groundFromInput = f.groundFromInput;
-  s->groundIndices = f.ground.indices;
+  s->groundIndices.assign(f.ground.indices.begin(), f.ground.indices.end());
   s->polar.reserve(f.polar.size());
   for (const auto& im : f.polar) {
     orchard::trunks::PolarImage copy = im;

@@ -14,7 +14,8 @@ void showTrunkFrame(CloudView& view, const trunks::TrunkFrame& frame) {
     view.clear();
     return;
   }
-  view.setCloud(*frame.cloud, frame.groundFromInput, frame.ground.indices);
+  view.setCloud(*frame.cloud, frame.groundFromInput,
+                std::vector<std::uint32_t>(frame.ground.indices.begin(), frame.ground.indices.end()));
   view.setDetections(trunkMarks(frame.selection.detections));
 }
 
