@@ -42,10 +42,6 @@ void BM_TrunkPipelineWhole(benchmark::State& state) { runWhole(state, bench::zed
 BENCHMARK(BM_TrunkPipelineWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 void BM_TrunkPipelineWhole_ZedOrganized(benchmark::State& state) { runWhole(state, bench::zedCloudOrganized()); }
 BENCHMARK(BM_TrunkPipelineWhole_ZedOrganized)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-void BM_TrunkPipelineWhole_ZedOrganized_2Threads(benchmark::State& state) {
-  runWhole(state, bench::zedCloudOrganized(), 2);
-}
-BENCHMARK(BM_TrunkPipelineWhole_ZedOrganized_2Threads)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 // Re-run after a change of one parameter owned by the given stage: the cost of
 // a slider move (stages upstream come from the cache).
@@ -138,6 +134,13 @@ void BM_PlainPclStages1to3(benchmark::State& state) { plainPcl(state, bench::zed
 BENCHMARK(BM_PlainPclStages1to3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 void BM_PlainPclStages1to3_ZedOrganized(benchmark::State& state) { plainPcl(state, bench::zedCloudOrganized()); }
 BENCHMARK(BM_PlainPclStages1to3_ZedOrganized)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Two worker threads, registered last: the benchmarks after it in one run
+// were slower by up to a third (OpenCV's TBB workers stay awake a while).
+void BM_TrunkPipelineWhole_ZedOrganized_2Threads(benchmark::State& state) {
+  runWhole(state, bench::zedCloudOrganized(), 2);
+}
+BENCHMARK(BM_TrunkPipelineWhole_ZedOrganized_2Threads)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 // The figure: plain PCL's stages 1-3 over our whole pipeline (>= 15x).
 const bool kRatios = bench::ratio("BM_PlainPclStages1to3", "BM_TrunkPipelineWhole",
