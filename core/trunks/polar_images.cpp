@@ -33,8 +33,32 @@ const ParamBindings<PolarParams>& PolarParams::bindings() {
       .add(&PolarParams::fovWall, ParamSpec::boolean("fov_wall", "Wall off the field of view", true,
                          "Treat the bearings outside the sensor's view at each range as shape, so "
                          "that shadows near the side of the view are not open to the border (paper: "
-                         "off)."));
+                         "off)."))
+      .add(&PolarParams::sensorReach, ParamSpec::boolean("sensor_reach", "End at the sensor's reach", true,
+                         "Where the cloud's ground ends before max_range (a sensor's range limit: "
+                         "10 m for a D435, 5.5 m for an Azure Kinect), end the polar images there, so "
+                         "that the shadows reaching the limit open to the top, where the coins drop "
+                         "(paper: off, the images always reach max_range)."));
   return bindings;
+}
+
+double groundReach(const PolarPoints& ground, double maxRange, double muCoarse) {
+  const std::size_t bands = static_cast<std::size_t>(std::ceil(maxRange / muCoarse - 1e-9));
+  if (bands == 0) return maxRange;
+  std::vector<std::size_t> count(bands, 0);
+  const float rmax = static_cast<float>(maxRange), inv = static_cast<float>(1.0 / muCoarse);
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < ground.size(); ++k) {
+    const float r = ground.range[k];
+    if (!(r < rmax) || r < 0) continue;
+    ++count[std::min(bands - 1, static_cast<std::size_t>(r * inv))];
+    ++total;
+  }
+  const std::size_t enough = std::max<std::size_t>(3, total / 10000);
+  std::size_t last = bands;
+  while (last > 0 && count[last - 1] < enough) --last;
+  if (last == 0) return maxRange;  // too few points to say
+  return std::min(maxRange, static_cast<double>(last) * muCoarse);
 }
 
 void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg) {
@@ -144,7 +168,8 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
   // The bearing span is that of the ground in view, aligned to theta_1 so that
   // every level's pixel boundaries fall on the coarse ones.
   float bmin = std::numeric_limits<float>::max(), bmax = -bmin;
-  const float rmax = static_cast<float>(p.maxRange);
+  const double maxRange = p.sensorReach ? groundReach(ground, p.maxRange, p.muCoarse) : p.maxRange;
+  const float rmax = static_cast<float>(maxRange);
   for (std::size_t k = 0; k < ground.size(); ++k) {
     if (!(ground.range[k] < rmax)) continue;
     const float b = ground.bearing[k];
@@ -165,7 +190,7 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
     PolarGeometry& g = im.geometry;
     levelResolution(p, i, g.mu, g.thetaDeg);
     g.bearingMaxDeg = top;
-    g.rows = static_cast<int>(std::ceil(p.maxRange / g.mu - 1e-9));
+    g.rows = static_cast<int>(std::ceil(maxRange / g.mu - 1e-9));
     g.cols = static_cast<int>(std::ceil((top - bottom) / g.thetaDeg - 1e-9));
     if (static_cast<double>(g.rows) * g.cols > 64e6)
       throw Error("polar images: level " + std::to_string(i + 1) + " would have " +

@@ -21,9 +21,20 @@ struct PolarParams {
   double holeAngle = 0.003;     // rad
   double lateralFillDeg = 0.15; // deg
   bool fovWall = true;          // outside the sensor's field of view is shape, not shadow
+  bool sensorReach = true;      // the images end where the cloud's ground ends, if before maxRange
   static const ParamBindings<PolarParams>& bindings();  // its parameters, each key once
   static const ParamSpecList& specs() { return bindings().specs(); }
 };
+
+// Where the ground points end, rounded up to mu_1 (at most maxRange): the far
+// edge of the farthest mu_1 band holding at least 1 in 10,000 of them (and 3).
+// A sensor's range limit cuts the ground sharply (the D435's 10 m, the Azure
+// Kinect's 5.46 m); beyond it nothing was measured, and images reaching on
+// to maxRange showed that band as one empty area open to every shadow near
+// the limit, so coins entered it at the top and wandered. Ending the images
+// there drops the coins at the limit, into the shadows that reach it. Counts
+// per band: the same whatever the points' order.
+double groundReach(const PolarPoints& ground, double maxRange, double muCoarse);
 
 // Resolution of level i (0-based) of n: geometric steps from coarse to fine.
 // The paper uses N = 2, so only (mu_1, theta_1) and (mu_N, theta_N) are given.

@@ -47,6 +47,8 @@ std::vector<StageDef<TrunkFrame>> stages() {
                  f.polar = buildPolarImages(f.ground.polar, f.plane.d, PolarParams::bindings().read(c.params), c.cancel,
                                             &f.ground.fov, &f.sampling);
                  c.report.count("filled pixels", f.polar.back().filledPixels);
+                 const PolarGeometry& g = f.polar.back().geometry;
+                 c.report.count("image range m", g.rows * g.mu);  // max_range, or the sensor's reach
                }});
   s.push_back({"concavity", "5: Concavity detection", ConcavityParams::specs(), [](StageContext& c, TrunkFrame& f) {
                  f.concavity = detectConcavities(f.polar, ConcavityParams::bindings().read(c.params), c.cancel);
