@@ -7,7 +7,6 @@
 #include <QGraphicsScene>
 #include <QGraphicsSimpleTextItem>
 #include <QPainter>
-#include <QStyleOptionGraphicsItem>
 #include <QPainterPath>
 #include <QKeyEvent>
 #include <QWheelEvent>
@@ -17,110 +16,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "trunks/annotation_tool.h"
+#include "trunks/polar_view_items.h"
 
 namespace orchard::gui {
 namespace {
 
-using orchard::trunks::CoinEvent;
+using namespace polar_items;
 using orchard::trunks::CoinStep;
-using orchard::trunks::CoinTrajectory;
 using orchard::trunks::PolarGeometry;
-
-// Fig. 5 of the paper: the colour code is the core's (trunks/trunk_types.h).
-QColor qcolor(orchard::trunks::Rgb c) { return QColor(c.r, c.g, c.b); }
-
-const QColor kGreen = qcolor(orchard::trunks::kAcceptedColour), kRed = qcolor(orchard::trunks::kRejectedColour),
-             kYellow = qcolor(orchard::trunks::kCoarseCandidateColour), kTruth = PolarView::kTruthColour, kTruthHidden(0, 40, 120),
-             kRange = PolarView::kRangeLineColour;
-
-PolarView::Layer layerOf(CoinEvent e) { return static_cast<PolarView::Layer>(static_cast<int>(e)); }
-
-QColor colourOf(CoinEvent e) { return qcolor(orchard::trunks::coinEventColour(e)); }
-
-// "start (r,c) → drop ×5 → entrance (r,c) → explore ×14 → stuck (r,c), 7.3 m, 12.1°":
-// runs of one event are collapsed, so long trajectories stay readable.
-QString describeCoin(int index, const CoinTrajectory& coin, const PolarGeometry& g) {
-  QStringList parts;
-  for (std::size_t i = 0; i < coin.steps.size();) {
-    std::size_t j = i;
-    while (j < coin.steps.size() && coin.steps[j].event == coin.steps[i].event) ++j;
-    const CoinStep& s = coin.steps[j - 1];
-    const QString name = QString::fromLatin1(orchard::trunks::coinEventName(s.event));
-    parts << (j - i > 1 ? QStringLiteral("%1 ×%2").arg(name).arg(j - i)
-                        : QStringLiteral("%1 (%2,%3)").arg(name).arg(s.row).arg(s.col));
-    i = j;
-  }
-  QString text = QStringLiteral("Coin %1: %2").arg(index).arg(parts.join(QStringLiteral(" → ")));
-  if (!coin.steps.empty()) {
-    const CoinStep& last = coin.steps.back();
-    text += QStringLiteral("\nends at %1 m, %2°")
-                .arg(g.rangeCentre(last.row), 0, 'f', 2)
-                .arg(g.bearingCentreDeg(last.col), 0, 'f', 1);
-  }
-  return text;
-}
-
-// One coin's trajectory: its pixels in their event colours over a faint line
-// through the pixel centres. Event layers are read at paint time, so toggling
-// a layer repaints instead of rebuilding thousands of items.
-class CoinItem : public QGraphicsItem {
- public:
-  CoinItem(const CoinTrajectory& coin, const std::array<bool, PolarView::LayerCount>& layers)
-      : steps_(coin.steps), layers_(layers) {
-    QRectF box;
-    for (const CoinStep& s : steps_) {
-      const QRectF px(s.col, s.row, 1, 1);
-      box = box.united(px);
-      shape_.addRect(px);
-    }
-    box_ = box.adjusted(-0.5, -0.5, 0.5, 0.5);
-    setAcceptedMouseButtons(Qt::NoButton);  // clicks go to the candidate square below
-    setAcceptHoverEvents(true);
-  }
-  QRectF boundingRect() const override { return box_; }
-  QPainterPath shape() const override { return shape_; }  // hover hits the pixels only
-  void paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) override {
-    if (steps_.size() > 1) {
-      QPolygonF line;
-      for (const CoinStep& s : steps_) line << QPointF(s.col + 0.5, s.row + 0.5);
-      p->setPen(cosmeticPen(QColor(255, 255, 255, 70), 1));
-      p->drawPolyline(line);
-    }
-    p->setPen(Qt::NoPen);
-    for (const CoinStep& s : steps_)
-      if (layers_[static_cast<std::size_t>(layerOf(s.event))])
-        p->fillRect(QRectF(s.col, s.row, 1, 1), colourOf(s.event));
-  }
-
- private:
-  std::vector<CoinStep> steps_;
-  const std::array<bool, PolarView::LayerCount>& layers_;  // the view's, outlives the item
-  QRectF box_;
-  QPainterPath shape_;
-};
-
-// A K_O x K_O candidate square; selectable, drawn thicker when selected
-// instead of Qt's dashed selection box (which hides the accept colour).
-class DetectionItem : public QGraphicsRectItem {
- public:
-  DetectionItem(int index, const QRectF& r, const QColor& c) : QGraphicsRectItem(r), index_(index), colour_(c) {
-    setPen(cosmeticPen(c, 1.5));
-    setFlag(ItemIsSelectable);
-    setData(0, index);
-  }
-  int index() const { return index_; }
-  void paint(QPainter* p, const QStyleOptionGraphicsItem* o, QWidget* w) override {
-    QStyleOptionGraphicsItem plain(*o);
-    plain.state &= ~QStyle::State_Selected;
-    setPen(cosmeticPen(isSelected() ? colour_.lighter(150) : colour_, isSelected() ? 4 : 1.5));
-    if (isSelected()) p->fillRect(rect(), QColor(colour_.red(), colour_.green(), colour_.blue(), 50));
-    QGraphicsRectItem::paint(p, &plain, w);
-  }
-
- private:
-  int index_;
-  QColor colour_;
-};
 
 QImage toQImage(const cv::Mat& m) {
   if (m.type() == CV_8UC1)
