@@ -331,7 +331,14 @@ class Builder {
 void validateCamera(const VirtualCamera& c) {
   checkRange("camera.width", c.width, 2, 8192);
   checkRange("camera.height", c.height, 2, 8192);
-  checkRange("camera.hfovDeg", c.hfovDeg, 10, 170);
+  // A pinhole's view must stay well short of 180 degrees; a spinning LiDAR's
+  // may make a full turn.
+  checkRange("camera.hfovDeg", c.hfovDeg, 10, c.spinning ? 360 : 170);
+  if (c.spinning) {
+    checkRange("camera.beamLowDeg", c.beamLowDeg, -89, 89);
+    checkRange("camera.beamHighDeg", c.beamHighDeg, c.beamLowDeg + 0.1, 89);
+  }
+  checkRange("camera.noiseFloor", c.noiseFloor, 0, 1);
   checkRange("camera.maxRange", c.maxRange, 0.5, 200);
   checkRange("camera.noiseCoeff", c.noiseCoeff, 0, 1);
   checkRange("camera.dropoutNear", c.dropoutNear, 0, 1);
@@ -354,6 +361,7 @@ void validateSceneOptions(const OrchardSceneOptions& o) {
   checkRange("cameraYawDeg", o.cameraYawDeg, -360, 360);
   checkRange("cameraLateral", o.cameraLateral, -100, 100);
   checkRange("minVisiblePixels", o.minVisiblePixels, 1, 1e9);
+  checkRange("minVisibleReturns", o.minVisibleReturns, 1, 1e9);
   const OrchardLayout& l = o.layout;
   checkRange("layout.rowWidth", l.rowWidth, 0.5, 50);
   checkRange("layout.treeSpacing", l.treeSpacing, 0.3, 50);

@@ -33,7 +33,7 @@ SyntheticFrame renderOrchard(const OrchardSceneOptions& options) {
   const OrchardWorld world = buildOrchardWorld(options);
   const VirtualCamera& cam = options.camera;
   const CameraRig& rig = world.rig;
-  const Pinhole pin = Pinhole::of(cam);
+  const SensorRays rays = SensorRays::of(cam);
   const int W = cam.width, H = cam.height;
   const std::size_t npix = static_cast<std::size_t>(W) * H;
 
@@ -48,11 +48,14 @@ SyntheticFrame renderOrchard(const OrchardSceneOptions& options) {
   const std::uint64_t colorSeed = Rng::stream(options.seed, kColorStream).next();
   const std::uint32_t soil = 0x82694B;
   TraceScratch scratch;
+  // A full turn has no side border: its first and last columns are neighbours.
+  const bool fullTurn = cam.spinning && cam.hfovDeg >= 360 - 1e-9;
+  const int minHits = cam.spinning ? options.minVisibleReturns : options.minVisiblePixels;
 
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * W + u;
-      const Eigen::Vector3d db = pin.rayBody(u, v);
+      const Eigen::Vector3d db = rays.rayBody(u, v);
       img.dir[i] = db.cast<float>();
       const Ray ray{rig.centre, rig.bodyToWorld * db};
       const Hit hit = world.scene.trace(ray, world.reach, Rng::stream(traceSeed, i).next(), scratch);
@@ -67,7 +70,7 @@ SyntheticFrame renderOrchard(const OrchardSceneOptions& options) {
         const Primitive& p = world.scene.prims[hit.prim];
         const Eigen::Vector3d q = ray.origin + hit.t * ray.dir;
         if ((q - rig.foot).dot(n) < world.trees[p.tree].canopyBottom) ++trunkHits[p.tree];
-        if (u < 2 || u >= W - 2) trunkAtEdge[p.tree] = true;
+        if ((u < 2 || u >= W - 2) && !fullTurn) trunkAtEdge[p.tree] = true;
       }
     }
   }
@@ -100,7 +103,7 @@ SyntheticFrame renderOrchard(const OrchardSceneOptions& options) {
     // A trunk cut by the image's side border is not asked for: its shadow is
     // cut too, so no view-based detector (or annotator of this frame) can
     // place it; it is neither a miss nor, if detected, a false positive.
-    tt.visible = std::hypot(g.x(), g.y()) <= cam.maxRange && trunkHits[t] >= options.minVisiblePixels &&
+    tt.visible = std::hypot(g.x(), g.y()) <= cam.maxRange && trunkHits[t] >= minHits &&
                  !trunkAtEdge[t];
     frame.truth.trunks.push_back(tt);
     frame.trunkPixels.push_back(trunkHits[t]);

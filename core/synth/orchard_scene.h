@@ -36,11 +36,20 @@ struct OrchardLayout {
 OrchardLayout orchardLayout(const std::string& name);  // throws Error for unknown names
 std::vector<std::string> orchardLayoutNames();
 
-// A pinhole camera that returns one 3D point per pixel (organized cloud).
+// A range sensor that returns one 3D point per pixel (organized cloud): a
+// pinhole camera, or a spinning LiDAR whose rows are its beams and whose
+// columns are its azimuth steps.
 struct VirtualCamera {
   int width = 1280;
   int height = 720;
-  double hfovDeg = 90;       // horizontal field of view
+  double hfovDeg = 90;       // horizontal field of view (a spinning LiDAR: up to 360)
+  // A spinning LiDAR instead of a pinhole: `height` beams spread evenly from
+  // beamHighDeg (row 0) down to beamLowDeg, and `width` azimuth steps over
+  // hfovDeg centred on straight ahead, column 0 at the left end (behind the
+  // sensor for a full turn), as a camera's column 0 is its left edge.
+  bool spinning = false;
+  double beamLowDeg = -15, beamHighDeg = 15;
+  double noiseFloor = 0;     // m; a range-independent depth sigma (a LiDAR's), added in quadrature
   double maxRange = 20;      // m; farther hits give no point
   double noiseCoeff = 0.004; // depth sigma = noiseCoeff * range^2 (m), along the ray
   double dropoutNear = 0.01; // probability a pixel has no point at range 0...
@@ -70,7 +79,10 @@ struct OrchardSceneOptions {
   // Adds rows on both sides and trees ahead/behind so that trees fill the field
   // of view out to maxRange whatever the yaw (rows/treesPerRow are then minimums).
   bool extendRows = true;
-  int minVisiblePixels = 25;  // trunk pixels (below the canopy) for truth "visible"
+  int minVisiblePixels = 25;  // trunk pixels (below the canopy) for truth "visible"...
+  // ...or, for a spinning LiDAR, returns: its 0.2 x 2 degree cells are ~80 times
+  // a 720p camera pixel, and 4 returns (two beams, two steps) place a trunk.
+  int minVisibleReturns = 4;
 };
 
 // What each pixel's ray hit (SyntheticFrame::labels), also for dropped pixels.

@@ -62,6 +62,9 @@ ReobservedFrame reobserveFrame(const PointCloud& world, const std::optional<Fram
   t.rejected.clear();  // rejection marks were of detections in another frame
   const double yaw = pose.yawDeg * kPi / 180, c = std::cos(yaw), s = std::sin(yaw);
   const double halfFov = camera.hfovDeg / 2 * kPi / 180;
+  // A spinning LiDAR's full turn has no border to cut a shadow.
+  const bool fullTurn = camera.spinning && camera.hfovDeg >= 360 - 1e-9;
+  const int seenNeeded = camera.spinning ? kSeenReturns : kSeenPoints;
   const Eigen::Isometry3d toWorld = sensorToWorld(pose, camera.opticalFrame);
   std::vector<Eigen::Vector3d> seenWorld;
   for (const auto& p : out.cloud.points)
@@ -76,7 +79,8 @@ ReobservedFrame reobserveFrame(const PointCloud& world, const std::optional<Fram
     const double range = std::hypot(g.x, g.y), bearing = std::atan2(g.y, g.x);
     const double radius = std::max(w.diameter, 0.1) / 2;
     const double halfWidth = std::asin(std::min(1.0, radius / std::max(range, radius)));
-    if (g.x <= 0 || range > camera.maxRange || std::abs(bearing) - halfWidth > halfFov) continue;  // not in the view
+    if ((!fullTurn && g.x <= 0) || range > camera.maxRange || std::abs(bearing) - halfWidth > halfFov)
+      continue;  // not in the view
     // Seen: re-observed points on the bare trunk (up to 2 m above its foot).
     const double foot = ground.distanceOutside(w.x, w.y) > kGroundReach ? -1e9 : ground.groundAt(w.x, w.y);
     const double reach = radius + 0.05;
@@ -84,8 +88,8 @@ ReobservedFrame reobserveFrame(const PointCloud& world, const std::optional<Fram
     seen.near(w.x, w.y, reach, [&](const Eigen::Vector3d& q) {
       hits += std::hypot(q.x() - w.x, q.y() - w.y) <= reach && q.z() > foot + 0.1 && q.z() < foot + 2.0;
     });
-    const bool cut = std::abs(bearing) + halfWidth > halfFov;  // its shadow is cut by the border too
-    g.visible = w.visible && hits >= kSeenPoints && !cut;
+    const bool cut = !fullTurn && std::abs(bearing) + halfWidth > halfFov;  // its shadow is cut by the border too
+    g.visible = w.visible && hits >= seenNeeded && !cut;
     t.trunks.push_back(g);
   }
   out.truth = std::move(t);

@@ -31,12 +31,15 @@ struct ReobservedFrame {
 
 // Trunks of `worldTruth` outside the view (behind, beyond the range, out of
 // the field of view) are left out; those in the view but hidden (fewer than
-// kSeenPoints re-observed points on their bare part) or cut by the image's
+// kSeenPoints re-observed points on their bare part, kSeenReturns for a
+// spinning LiDAR) or cut by the image's
 // side border are kept as not visible -- neither a miss nor, when detected,
 // a false positive, as for the synthetic orchards.
 ReobservedFrame reobserveFrame(const PointCloud& world, const std::optional<FrameTruth>& worldTruth,
                                const SensorPose& pose, const VirtualCamera& camera, std::uint64_t seed);
 
 inline constexpr int kSeenPoints = 25;
+// A spinning LiDAR's: its cells are ~80 times a 720p pixel (OrchardSceneOptions::minVisibleReturns).
+inline constexpr int kSeenReturns = 4;
 
 }  // namespace orchard

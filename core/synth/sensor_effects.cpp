@@ -41,6 +41,31 @@ Eigen::Vector3d Pinhole::rayBody(int u, int v) const {
   return Eigen::Vector3d(1, -xo, -yo).normalized();
 }
 
+SensorRays SensorRays::of(const VirtualCamera& c) {
+  SensorRays r;
+  r.width = c.width;
+  r.height = c.height;
+  r.spinning = c.spinning;
+  if (!c.spinning) {
+    r.pinhole = Pinhole::of(c);
+    return r;
+  }
+  r.azimuthStepDeg = c.hfovDeg / c.width;
+  r.azimuthTopDeg = 0.5 * c.hfovDeg;
+  r.beamTopDeg = c.beamHighDeg;
+  r.beamStepDeg = c.height > 1 ? (c.beamHighDeg - c.beamLowDeg) / (c.height - 1) : 0;
+  return r;
+}
+
+Eigen::Vector3d SensorRays::rayBody(int u, int v) const {
+  if (!spinning) return pinhole.rayBody(u, v);
+  const double az = (azimuthTopDeg - (u + 0.5) * azimuthStepDeg) * kPi / 180;
+  const double el = (beamTopDeg - v * beamStepDeg) * kPi / 180;
+  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+}
+
+double SensorRays::rowAngle() const { return spinning ? beamStepDeg * kPi / 180 : 1.0 / pinhole.fy; }
+
 Eigen::Matrix3d opticalToBodyRotation() {
   Eigen::Matrix3d m;
   // body x = optical z, body y = -optical x, body z = -optical y
@@ -64,8 +89,9 @@ void applyStereoEffects(RangeImage& img, const VirtualCamera& cam, std::uint64_t
   const std::uint64_t dropSeed = Rng::stream(seed, kDropStream).next();
 
   // Flying pixels: stereo matching windows straddling a depth jump return a
-  // depth in between. Decided on the clean ranges so they do not cascade.
-  const double pixelAngle = 1.0 / Pinhole::of(cam).fx;
+  // depth in between (a LiDAR's beam footprint straddling one, a mixed
+  // return). Decided on the clean ranges so they do not cascade.
+  const double pixelAngle = SensorRays::of(cam).rowAngle();
   if (cam.flyingPixels > 0) {
     for (int v = 0; v < H; ++v) {
       for (int u = 0; u < W; ++u) {
@@ -110,9 +136,10 @@ void applyStereoEffects(RangeImage& img, const VirtualCamera& cam, std::uint64_t
         continue;
       }
       double m = r;
-      if (cam.noiseCoeff > 0) {
+      if (cam.noiseCoeff > 0 || cam.noiseFloor > 0) {
         Rng noise = Rng::stream(noiseSeed, i);
-        m += cam.noiseCoeff * r * r * (white * noise.normal() + smooth * field.at(u, v));
+        const double sigma = std::hypot(cam.noiseFloor, cam.noiseCoeff * r * r);
+        m += sigma * (white * noise.normal() + smooth * field.at(u, v));
       }
       out[i] = (m > cam.maxRange || m < 0.05) ? kNaN : static_cast<float>(m);
     }

@@ -22,6 +22,20 @@ struct Pinhole {
   Eigen::Vector3d rayBody(int u, int v) const;
 };
 
+// The rays of a virtual sensor, pinhole or spinning (VirtualCamera::spinning).
+struct SensorRays {
+  Pinhole pinhole;       // for a pinhole camera
+  bool spinning = false;
+  double azimuthTopDeg = 0, azimuthStepDeg = 0;  // column u's azimuth: top - (u + 0.5) step
+  double beamTopDeg = 0, beamStepDeg = 0;        // row v's elevation: top - v step
+  int width = 0, height = 0;
+  static SensorRays of(const VirtualCamera& camera);
+  // Unit ray of pixel (u, v), in the sensor body frame.
+  Eigen::Vector3d rayBody(int u, int v) const;
+  // The angle between vertically neighbouring rays (rad).
+  double rowAngle() const;
+};
+
 // Body (x forward, y left, z up) <-> optical (x right, y down, z forward).
 inline Eigen::Vector3f bodyToOptical(const Eigen::Vector3f& b) { return {-b.y(), -b.z(), b.x()}; }
 inline Eigen::Vector3d bodyToOptical(const Eigen::Vector3d& b) { return {-b.y(), -b.z(), b.x()}; }

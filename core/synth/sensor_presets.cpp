@@ -37,6 +37,26 @@ std::vector<SensorPreset> makePresets() {
   kinect.dropoutBlobs = 0;
   kinect.correlatedNoise = 0;
   out.push_back({"azure-kinect-nfov", "Azure Kinect NFOV (time of flight, 640×576, 75°)", kinect});
+  // A 16-beam spinning LiDAR (Velodyne VLP-16 / Puck): beams every 2 degrees
+  // from -15 to +15, 0.2 degree azimuth steps at 10 Hz, 100 m range, +-3 cm
+  // typical accuracy (sigma 0.015 m, flat with range), a few lost returns on
+  // dark or grazing surfaces, mixed returns at depth jumps; no stereo holes.
+  VirtualCamera vlp;
+  vlp.spinning = true;
+  vlp.width = 1800;
+  vlp.height = 16;
+  vlp.hfovDeg = 360;
+  vlp.beamLowDeg = -15;
+  vlp.beamHighDeg = 15;
+  vlp.maxRange = 100;
+  vlp.noiseCoeff = 0;
+  vlp.noiseFloor = 0.015;
+  vlp.dropoutNear = 0.01;
+  vlp.dropoutFar = 0.1;
+  vlp.dropoutBlobs = 0;
+  vlp.flyingPixels = 0.1;
+  vlp.correlatedNoise = 0;
+  out.push_back({"vlp16", "Velodyne VLP-16 (spinning LiDAR, 16 beams ±15°, 360° at 0.2°)", vlp});
   out.push_back({"ideal", "Ideal range camera (no noise, 1280×720, 90°)", withoutArtefacts({})});
   return out;
 }
@@ -45,6 +65,7 @@ std::vector<SensorPreset> makePresets() {
 
 VirtualCamera withoutArtefacts(VirtualCamera c) {
   c.noiseCoeff = 0;
+  c.noiseFloor = 0;
   c.dropoutNear = c.dropoutFar = 0;
   c.dropoutBlobs = 0;
   c.flyingPixels = 0;

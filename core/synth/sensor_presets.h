@@ -1,9 +1,8 @@
 #pragma once
 // The cameras researchers carry, as virtual sensors: image size, field of
 // view, range and a noise model close to each one's data sheet. They drive
-// `orchardlab-cli sensor reobserve --sensor ID` and the GUI's "view it as a
-// sensor". (A spinning LiDAR is not a pinhole camera; VirtualCamera cannot
-// model it, so none is offered here.)
+// `orchardlab-cli synth orchard --sensor ID`, `sensor reobserve --sensor ID`
+// and the GUI's "view it as a sensor".
 #include <string>
 #include <vector>
 
@@ -12,7 +11,7 @@
 namespace orchard {
 
 struct SensorPreset {
-  std::string id;     // "zed", "d435", "azure-kinect-nfov", "ideal"
+  std::string id;     // "zed", "d435", "azure-kinect-nfov", "vlp16", "ideal"
   std::string label;  // for menus: "Stereolabs ZED (1280×720, 90°)"
   VirtualCamera camera;
 };

@@ -3,9 +3,11 @@
 // (the trunk pipeline with its defaults, as a user would run it).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <vector>
 
 #include "forestry/stem_map.h"
 #include "io/cloud_io.h"
@@ -44,28 +46,26 @@ TEST(RealDataStemMap, ThePinePlotsStemsAreFoundWithPlausibleDiameters) {
   EXPECT_GE(map.stems.size() * 10, static_cast<std::size_t>(map.sections) * 7) << "most sections are stems";
 }
 
-// Ten poses at the plot's edges and inside it, heights 1.0-1.6 m, pitches
-// 5-15 degrees, each facing into the plot: the Table II figures over all.
-TEST(RealDataStemMap, ReObservationsOfThePlotCarryItsTreeMapAndAreScored) {
-  ORCHARD_REQUIRE_DATA(dir, "treels-tls-pine");
-  const PointCloud scan = loadCloud(dir + "/pine_plot.pcd");
-  const FrameTruth map = forestry::stemMapTruth(forestry::mapStems(scan), "pine_plot.pcd");
-  struct Pose {
-    double x, y, yaw, height, pitch;
-  };
-  const Pose poses[] = {{-1, 5, 0, 1.2, 10},   {11, 5, 180, 1.5, 10}, {5, -1, 90, 1.0, 5},  {5, 11, -90, 1.2, 15},
-                        {-1, -1, 45, 1.5, 10}, {11, 11, -135, 1.2, 5}, {2, 5, 0, 1.0, 10},  {5, 2, 90, 1.5, 15},
-                        {8, 5, 180, 1.2, 10},  {5, 5, 30, 1.6, 10}};
-  VirtualCamera cam = sensorPreset("zed").camera;
+namespace {
+
+struct Pose {
+  double x, y, yaw, height, pitch;
+};
+
+// Each pose's re-observation run through the trunk pipeline with its
+// defaults and scored against the carried map; a line per pose, the total.
+TrunkEvaluation scoreReobservations(const PointCloud& scan, const FrameTruth& map, const std::vector<Pose>& poses,
+                                    const VirtualCamera& cam, int minVisible) {
   TrunkEvaluation total;
   for (const Pose& p : poses) {
     SensorPose pose{p.x, p.y, groundHeightAt(scan, std::clamp(p.x, 0.5, 9.5), std::clamp(p.y, 0.5, 9.5)) + p.height, p.yaw,
                     p.pitch};
     const ReobservedFrame f = reobserveFrame(scan, map, pose, cam, 1);
-    ASSERT_TRUE(f.truth);
+    EXPECT_TRUE(f.truth);
+    if (!f.truth) continue;
     int visible = 0;
     for (const auto& t : f.truth->trunks) visible += t.visible;
-    EXPECT_GE(visible, 2) << "pose " << p.x << ", " << p.y << " looks into the plot";
+    EXPECT_GE(visible, minVisible) << "pose " << p.x << ", " << p.y << " looks into the plot";
     trunks::TrunkFrame frame;
     frame.setCloud(std::make_shared<const PointCloud>(f.cloud));
     trunks::trunkPipeline().run(trunks::trunkPipeline().defaultParams(), frame);
@@ -77,6 +77,22 @@ TEST(RealDataStemMap, ReObservationsOfThePlotCarryItsTreeMapAndAreScored) {
     std::cout << "\n";
     total.accumulate(e);
   }
+  return total;
+}
+
+}  // namespace
+
+// Ten poses at the plot's edges and inside it, heights 1.0-1.6 m, pitches
+// 5-15 degrees, each facing into the plot: the Table II figures over all.
+TEST(RealDataStemMap, ReObservationsOfThePlotCarryItsTreeMapAndAreScored) {
+  ORCHARD_REQUIRE_DATA(dir, "treels-tls-pine");
+  const PointCloud scan = loadCloud(dir + "/pine_plot.pcd");
+  const FrameTruth map = forestry::stemMapTruth(forestry::mapStems(scan), "pine_plot.pcd");
+  const std::vector<Pose> poses = {{-1, 5, 0, 1.2, 10},   {11, 5, 180, 1.5, 10}, {5, -1, 90, 1.0, 5},
+                                   {5, 11, -90, 1.2, 15}, {-1, -1, 45, 1.5, 10}, {11, 11, -135, 1.2, 5},
+                                   {2, 5, 0, 1.0, 10},    {5, 2, 90, 1.5, 15},   {8, 5, 180, 1.2, 10},
+                                   {5, 5, 30, 1.6, 10}};
+  const TrunkEvaluation total = scoreReobservations(scan, map, poses, sensorPreset("zed").camera, 2);
   std::cout << evaluationMarkdown(total, "Pine plot, 10 re-observations (ZED model), derived tree map");
   // What is asserted is the carried map: the views see the plot's trees
   // near the sensor (23 visible at 0-5 m and 49 at 5-10 m today). The
@@ -86,4 +102,33 @@ TEST(RealDataStemMap, ReObservationsOfThePlotCarryItsTreeMapAndAreScored) {
   ASSERT_GE(total.bands.size(), 3u);
   EXPECT_GE(total.bands[0].truths, 15) << "the views see trees near the sensor";
   EXPECT_GE(total.bands[1].truths, 30);
+}
+
+// A VLP-16 carried level through the plot and round its edges: a full turn,
+// so the trees behind it are in its map too. Its lowest beam (-15 degrees)
+// meets the ground 4-6 m out from 1.2-1.6 m, so it has no ground shadow to
+// see nearer trunks by: the figures are printed beside the camera's, and what
+// is asserted is the view and the carried map.
+TEST(RealDataStemMap, ASpinningLidarSeesThePlotAllRound) {
+  ORCHARD_REQUIRE_DATA(dir, "treels-tls-pine");
+  const PointCloud scan = loadCloud(dir + "/pine_plot.pcd");
+  const FrameTruth map = forestry::stemMapTruth(forestry::mapStems(scan), "pine_plot.pcd");
+  const VirtualCamera cam = sensorPreset("vlp16").camera;
+  const std::vector<Pose> poses = {{5, 5, 0, 1.2, 0},  {2, 5, 90, 1.5, 0},   {8, 5, 0, 1.2, 0},  {5, 2, 0, 1.0, 0},
+                                   {5, 8, 45, 1.6, 0}, {-1, 5, 0, 1.2, 0},   {11, 5, 0, 1.5, 0}, {5, -1, 0, 1.2, 0},
+                                   {5, 11, 0, 1.2, 0}, {-1, -1, 0, 1.5, 0}};
+  const TrunkEvaluation total = scoreReobservations(scan, map, poses, cam, 3);
+  std::cout << evaluationMarkdown(total, "Pine plot, 10 re-observations (VLP-16 model, level), derived tree map");
+
+  // From the plot's centre every tree of the map is in the view, behind the
+  // sensor too; its cloud is the sensor's 16 x 1800 grid.
+  SensorPose centre{5, 5, groundHeightAt(scan, 5, 5) + 1.2, 0, 0};
+  const ReobservedFrame f = reobserveFrame(scan, map, centre, cam, 1);
+  EXPECT_EQ(f.cloud.width, 1800u);
+  EXPECT_EQ(f.cloud.height, 16u);
+  ASSERT_TRUE(f.truth);
+  EXPECT_EQ(f.truth->trunks.size(), map.trunks.size());
+  int behind = 0;
+  for (const auto& t : f.truth->trunks) behind += t.visible && t.x < 0;
+  EXPECT_GE(behind, 2);
 }
