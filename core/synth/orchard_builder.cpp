@@ -241,11 +241,18 @@ class Builder {
     }
   }
 
-  // A position in front of the camera (within 0.9 of the field of view), half
-  // of the time moved onto a tree line: clutter in the rows and in the lane.
-  Eigen::Vector2d placeInView(Rng& rng, double dmin, double dmax) {
-    const double d = rng.uniform(dmin, std::max(dmin, dmax));
-    const double b = rng.uniform(-0.45, 0.45) * o_.camera.hfovDeg * kDeg;
+  // A position in front of the camera, half of the time moved onto a tree
+  // line: clutter in the rows and in the lane. The region is the same for
+  // every sensor (0.9 of the ZED's 90 degree view, out to dmaxFraction of its
+  // 20 m), so that the clutter is as dense on the ground whatever sees it.
+  // Scaled to each sensor's own view, a short-range camera (an Azure Kinect's
+  // 5.5 m) had the six grass patches and three obstacles of a 20 m view
+  // crammed into 3 m of it: a bin 2 m ahead hid most of its ground in every
+  // frame.
+  static constexpr double kClutterFovDeg = 90, kClutterRange = 20;
+  Eigen::Vector2d placeInView(Rng& rng, double dmin, double dmaxFraction) {
+    const double d = rng.uniform(dmin, std::max(dmin, dmaxFraction * kClutterRange));
+    const double b = rng.uniform(-0.45, 0.45) * kClutterFovDeg * kDeg;
     const Eigen::Vector3d p =
         w_.rig.foot + w_.rig.groundToWorld * Eigen::Vector3d(d * std::cos(b), d * std::sin(b), 0);
     Eigen::Vector2d xy = p.head<2>();
@@ -265,7 +272,7 @@ class Builder {
     const Terrain& t = w_.scene.terrain;
     for (int i = 0; i < o_.grassPatches; ++i) {
       const double radius = rng.uniform(0.5, 1.5), height = rng.uniform(0.2, 0.5);
-      const Eigen::Vector2d xy = placeInView(rng, radius + 1.0, 0.7 * o_.camera.maxRange);
+      const Eigen::Vector2d xy = placeInView(rng, radius + 1.0, 0.7);
       const double z = t.height(xy.x(), xy.y());
       // The column starts below the local ground (slope over the radius plus
       // bumps) so the grass always grows out of the terrain.
@@ -297,7 +304,7 @@ class Builder {
       bool ok = false;
       Eigen::Vector2d xy;
       for (int attempt = 0; attempt < 30 && !ok; ++attempt) {
-        xy = placeInView(rng, 2.0, 0.6 * o_.camera.maxRange);
+        xy = placeInView(rng, 2.0, 0.6);
         ok = true;
         for (const TreeInfo& tr : w_.trees)
           if ((tr.base.head<2>() - xy).norm() < foot + tr.diameter / 2 + 0.4) ok = false;
