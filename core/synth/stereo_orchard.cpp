@@ -217,6 +217,8 @@ StereoRig StereoRig::homeBuilt() {
 }
 
 StereoOrchardFrame renderStereoOrchard(const OrchardSceneOptions& options, const StereoRig& rig) {
+  if (options.camera.spinning)
+    throw ParamError("stereo: a spinning LiDAR records no stereo images; choose a camera sensor (zed, d435, ...)");
   if (!(rig.baseline > 0.01 && rig.baseline < 2)) throw ParamError("baseline: " + std::to_string(rig.baseline) + " m is outside 0.01-2 m");
   StereoOrchardFrame out;
   out.scene = renderOrchard(options);

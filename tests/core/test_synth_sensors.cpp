@@ -68,5 +68,9 @@ TEST(SynthSensors, AnUnknownSensorOrATinyImageIsRefusedNamingTheKey) {
   r = cli("synth orchard --width 8 --out " + tmp("tiny.pcd"));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("width: 8 px"), std::string::npos) << r.output;
+  // A LiDAR has no stereo pair to write.
+  r = cli("synth orchard --sensor vlp16 --out " + tmp("lidar.pcd") + " --stereo " + tmp("lidar_pair"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("spinning LiDAR"), std::string::npos) << r.output;
 }
 #endif
