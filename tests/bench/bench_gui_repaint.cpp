@@ -8,6 +8,8 @@
 //     --benchmark_filter=Repaint --benchmark_repetitions=5   (one line)
 // The runner's debounce (120 ms, so that a slider drag runs once) is set to 0:
 // the figure is the work after the last change, not the wait for a drag to end.
+// cloud_image_kept:0 is the baseline in the same run: the 3D view draws the
+// whole cloud on every paint, as it did before it kept the cloud's image.
 #include <benchmark/benchmark.h>
 
 #include <QApplication>
@@ -23,6 +25,7 @@
 #include "bench_scene.h"
 #include "common/cloud_view.h"
 #include "common/param_model.h"
+#include "common/vtk_gl_widget.h"
 #include "trunks/detection_table.h"
 #include "trunks/polar_view.h"
 #include "trunks/trunk_workbench.h"
@@ -130,6 +133,10 @@ void BM_TOChangeToLastViewRepainted(benchmark::State& state) {
     state.SkipWithError("the first run or the window did not come");
     return;
   }
+  // Argument 0: the 3D view draws the whole cloud on every paint, as before
+  // its image was kept (common/vtk_layer_cache.h): the baseline.
+  if (state.range(0) == 0)
+    if (auto* vtkGl = wb.cloudView()->findChild<orchard::gui::VtkGlWidget*>()) vtkGl->setLayers(nullptr, {});
   PaintWatch watch;
   watch.watch(wb.polarView()->viewport());
   auto* gl = wb.cloudView()->findChild<QOpenGLWidget*>();
@@ -167,6 +174,12 @@ void BM_TOChangeToLastViewRepainted(benchmark::State& state) {
   state.counters["gl"] = gl ? 1 : 0;  // 0: no GL context (offscreen), the 3D view not rendered
   state.SetLabel(QApplication::platformName().toStdString());
 }
-BENCHMARK(BM_TOChangeToLastViewRepainted)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+BENCHMARK(BM_TOChangeToLastViewRepainted)
+    ->ArgName("cloud_image_kept")
+    ->Arg(1)
+    ->Arg(0)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(20);
 
 }  // namespace

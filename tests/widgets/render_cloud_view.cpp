@@ -236,6 +236,60 @@ TEST(RenderCloudView, DetectionsHighlightAndPickByClick) {
   EXPECT_EQ(picked.count(), 1);
 }
 
+// A threshold change only changes the markers: the cloud's image is reused
+// (VtkLayerCache), and what shows is what a full paint draws.
+TEST(RenderCloudView, AMarkerChangeReusesTheCloudsImageAndLooksAsAFullPaint) {
+  auto view = shownView();
+  const auto& frame = scene().frame;
+  PointCloud nearGround;
+  for (std::uint32_t i : frame.ground.indices) nearGround.points.push_back(frame.cloud->points[i]);
+  nearGround.setUnorganized();
+  view->setCloud(nearGround, frame.groundFromInput);
+  std::vector<gui::CylinderMark> marks = orchard::gui::trunkMarks(frame.selection.detections);
+  view->setDetections(marks);
+  view->setColorMode(CloudView::ColorMode::Stage);  // brown and grey: no marker colour
+  view->setCameraPreset(CloudView::CameraPreset::Top);
+  auto* gl = view->findChild<gui::VtkGlWidget*>();
+  ASSERT_NE(gl, nullptr);
+  const QImage accepted = view->grabImage();
+  const auto reddish = [](QRgb c) { return qRed(c) > 170 && qRed(c) > qGreen(c) + 90 && qRed(c) > qBlue(c) + 90; };
+  ASSERT_GT(countPixels(accepted, greenish), 20u);
+  QApplication::processEvents();
+  const int base = gl->layers().basePasses(), reused = gl->layers().reusedPasses();
+
+  // Every detection rejected (T_O raised past them): the cloud is not drawn
+  // again, the cylinders turn red.
+  for (auto& m : marks) m.accepted = false;
+  view->setDetections(marks);
+  const QImage rejected = view->grabImage();
+  EXPECT_EQ(gl->layers().basePasses(), base) << "the cloud was drawn again for a marker change";
+  EXPECT_GT(gl->layers().reusedPasses(), reused);
+  EXPECT_EQ(countPixels(rejected, greenish), 0u) << "an old marker stayed in the kept image";
+  EXPECT_GT(countPixels(rejected, reddish), 20u);
+  EXPECT_GT(differingFraction(accepted, rejected), 0.0);
+
+  // The same scene drawn in full is the same image.
+  gl->invalidateBase();
+  const QImage full = view->grabImage();
+  EXPECT_GT(gl->layers().basePasses(), base);
+  EXPECT_EQ(differingFraction(rejected, full), 0.0);
+  EXPECT_LT(differingFraction(accepted, full), 0.05) << "the cloud is the same";
+
+  // A camera move, a colour change and a point size draw the cloud again.
+  int before = gl->layers().basePasses();
+  view->setCameraPreset(CloudView::CameraPreset::Side);
+  view->grabImage();
+  EXPECT_GT(gl->layers().basePasses(), before);
+  before = gl->layers().basePasses();
+  view->setColorMode(CloudView::ColorMode::Height);
+  view->grabImage();
+  EXPECT_GT(gl->layers().basePasses(), before);
+  before = gl->layers().basePasses();
+  view->setPointSize(4);
+  view->grabImage();
+  EXPECT_GT(gl->layers().basePasses(), before);
+}
+
 TEST(RenderCloudView, MouseDragRotatesTheCamera) {
   auto view = shownView();
   showTrunkFrame(*view, scene().frame);

@@ -10,6 +10,7 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
+#include <vtkPropCollection.h>
 #include <vtkTransform.h>
 
 #include "common/cloud_view_impl.h"
@@ -41,10 +42,39 @@ CloudView::CloudView(QWidget* parent) : QWidget(parent), d_(std::make_unique<Imp
       d_->renderer, vtkSmartPointer<vtkRenderWindow>(d_->gl->renderWindow()), "OrchardLab cloud view", false);
   d_->viz->setShowFPS(false);
   d_->viz->setBackgroundColor(0.09, 0.10, 0.12);
+  // The cloud is the base layer, kept as an image while the camera stays;
+  // the markers (detections, truth, spheres) are the overlays, so a
+  // threshold change repaints them without drawing the cloud again.
+  d_->gl->setLayers(d_->renderer, [this](bool base, bool overlays) { showLayers(base, overlays); });
   connect(d_->gl, &VtkGlWidget::clicked, this, &CloudView::onClicked);
   // Queued: the failure is reported from inside the GL widget's paint.
   connect(d_->gl, &VtkGlWidget::glUnavailable, this, &CloudView::showPlaceholder, Qt::QueuedConnection);
   updatePlaceholderText();
+}
+
+// One layer's props, or (both true) every prop as it was: props the
+// visualizer hides itself (its FPS text) stay hidden.
+void CloudView::showLayers(bool base, bool overlays) {
+  vtkPropCollection* props = d_->renderer->GetViewProps();
+  if (base && overlays) {
+    for (const auto& [prop, visible] : d_->shownProps) prop->SetVisibility(visible);
+    d_->shownProps.clear();
+    return;
+  }
+  vtkProp* cloud = nullptr;
+  const auto it = d_->viz->getCloudActorMap()->find(kCloudId);
+  if (it != d_->viz->getCloudActorMap()->end()) cloud = it->second.actor;
+  // The first pass of a paint records the props; the others see the same
+  // ones in the same order (nothing is added or removed during a paint).
+  const bool first = d_->shownProps.empty();
+  std::size_t k = 0;
+  props->InitTraversal();
+  while (vtkProp* p = props->GetNextProp()) {
+    if (first) d_->shownProps.emplace_back(p, p->GetVisibility() != 0);
+    const bool visible = k < d_->shownProps.size() && d_->shownProps[k].first == p && d_->shownProps[k].second;
+    p->SetVisibility(visible && (p == cloud ? base : overlays));
+    ++k;
+  }
 }
 
 CloudView::~CloudView() {
@@ -126,6 +156,7 @@ void CloudView::beginFrame() {
 
 void CloudView::rebuildCloud() {
   if (!d_->viz) return;
+  d_->gl->invalidateBase();
   if (d_->points.empty()) {
     if (d_->cloudAdded) d_->viz->removePointCloud(kCloudId);
     d_->cloudAdded = false;
@@ -284,6 +315,7 @@ void CloudView::setColorMode(ColorMode mode) {
 
 void CloudView::setPointSize(double pixels) {
   d_->pointSize = std::clamp(pixels, 1.0, 20.0);
+  if (d_->gl) d_->gl->invalidateBase();
   if (d_->viz && d_->cloudAdded)
     d_->viz->setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE, d_->pointSize, kCloudId);
   requestRender();

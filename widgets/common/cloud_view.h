@@ -120,6 +120,7 @@ class CloudView : public QWidget {
   int cloudsSet_ = 0;
 
   void showPlaceholder(const QString& why);
+  void showLayers(bool base, bool overlays);
   void onClicked(QPoint pos);
   void rebuildCloud();
   void rebuildColors();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include <vtkProp.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
@@ -67,6 +68,8 @@ struct CloudView::Impl {
   vtkSmartPointer<vtkRenderer> renderer;
   std::unique_ptr<pcl::visualization::PCLVisualizer> viz;
   bool cloudAdded = false;
+  // During a paint's layer passes: every prop and whether it was visible.
+  std::vector<std::pair<vtkProp*, bool>> shownProps;
 
   // The drawn data, kept so colour modes and presets need no new frame.
   std::vector<Eigen::Vector3f> points;  // finite points, ground frame

@@ -30,6 +30,7 @@ struct VtkGlWidget::Vtk {
   vtkNew<vtkGenericRenderWindowInteractor> interactor;
   vtkNew<vtkInteractorStyleTrackballCamera> style;
   vtkNew<vtkCallbackCommand> makeCurrent, isCurrent, frame, renderRequest;
+  VtkLayerCache layers;
   bool inPaint = false;
 };
 
@@ -180,9 +181,16 @@ VtkGlWidget::~VtkGlWidget() {
 vtkGenericOpenGLRenderWindow* VtkGlWidget::renderWindow() const { return vtk_->window; }
 vtkGenericRenderWindowInteractor* VtkGlWidget::interactor() const { return vtk_->interactor; }
 
+void VtkGlWidget::setLayers(vtkRenderer* renderer, VtkLayerCache::ShowLayers show) {
+  vtk_->layers.setLayers(renderer, std::move(show));
+}
+void VtkGlWidget::invalidateBase() { vtk_->layers.invalidate(); }
+const VtkLayerCache& VtkGlWidget::layers() const { return vtk_->layers; }
+
 void VtkGlWidget::releaseGraphics() {
   if (!glOk_) return;
   makeCurrent();
+  vtk_->layers.release(vtk_->window);
   vtk_->window->Finalize();  // releases the renderers' and the window's GL objects
   doneCurrent();
   vtk_->window->SetReadyForRendering(false);
@@ -238,7 +246,7 @@ void VtkGlWidget::paintGL() {
   // current state, render, and put Qt's state back afterwards.
   state->Reset();
   state->Push();
-  win->Render();
+  vtk_->layers.render(win);
   state->Pop();
 
   // A render may have made another context current (e.g. a progress event

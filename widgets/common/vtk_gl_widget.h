@@ -17,6 +17,8 @@
 #include <QSurfaceFormat>
 #include <memory>
 
+#include "common/vtk_layer_cache.h"
+
 class vtkGenericOpenGLRenderWindow;
 class vtkGenericRenderWindowInteractor;
 class vtkRenderer;
@@ -43,6 +45,14 @@ class VtkGlWidget : public QOpenGLWidget {
 
   bool glAvailable() const { return glOk_; }
   const QString& glError() const { return glError_; }
+
+  // Draws `renderer`'s scene in two layers (common/vtk_layer_cache.h): a
+  // base whose image is kept while the camera, the size and the base stay,
+  // and overlays drawn over it on every paint. Call invalidateBase() when
+  // the base's props change.
+  void setLayers(vtkRenderer* renderer, VtkLayerCache::ShowLayers show);
+  void invalidateBase();
+  const VtkLayerCache& layers() const;
 
   // Renders now (if the context exists) and returns the widget's image.
   QImage grabImage();
