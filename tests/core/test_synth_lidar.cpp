@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "framework/errors.h"
@@ -98,22 +99,21 @@ TEST(SynthLidar, AFullTurnSeesTheTreesBehindIt) {
 }
 
 TEST(SynthLidar, OnlyASpinningSensorMayTurnFully) {
+  // The scene's options are refused by one error naming the key.
+  const auto refusedNaming = [](const OrchardSceneOptions& o, const std::string& key) {
+    try {
+      renderOrchard(o);
+    } catch (const Error& e) {
+      return std::string(e.what()).find(key) != std::string::npos;
+    }
+    return false;
+  };
   OrchardSceneOptions o = lidarScene(1);
   o.camera.spinning = false;
-  try {
-    renderOrchard(o);
-    FAIL() << "a 360 degree pinhole was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("camera.hfovDeg"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refusedNaming(o, "camera.hfovDeg")) << "a 360 degree pinhole";
   o.camera.spinning = true;
   o.camera.beamHighDeg = -20;  // below the lowest beam
-  try {
-    renderOrchard(o);
-    FAIL() << "beams upside down were accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("camera.beamHighDeg"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refusedNaming(o, "camera.beamHighDeg")) << "beams upside down";
 }
 
 // Re-observing the LiDAR's own orchard (ideal, dense enough: the rendered

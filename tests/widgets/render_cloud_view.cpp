@@ -116,6 +116,16 @@ std::unique_ptr<CloudView> shownView() {
   return view;
 }
 
+// Only the stage-3 points (within T_p of the ground), as the polar images
+// see the scene: from above, canopies would hide the cylinders under them.
+void showNearGround(CloudView& view) {
+  const auto& frame = scene().frame;
+  PointCloud nearGround;
+  for (std::uint32_t i : frame.ground.indices) nearGround.points.push_back(frame.cloud->points[i]);
+  nearGround.setUnorganized();
+  view.setCloud(nearGround, frame.groundFromInput);
+}
+
 }  // namespace
 
 TEST(RenderCloudView, PipelineFindsTrunksInTheTestScene) {
@@ -191,13 +201,8 @@ TEST(RenderCloudView, PointSizeChangesCoverage) {
 
 TEST(RenderCloudView, DetectionsHighlightAndPickByClick) {
   auto view = shownView();
-  // Only the stage-3 points (within T_p of the ground), as the polar images
-  // see the scene: from above, canopies would hide the cylinders under them.
   const auto& frame = scene().frame;
-  PointCloud nearGround;
-  for (std::uint32_t i : frame.ground.indices) nearGround.points.push_back(frame.cloud->points[i]);
-  nearGround.setUnorganized();
-  view->setCloud(nearGround, frame.groundFromInput);
+  showNearGround(*view);
   view->setDetections(orchard::gui::trunkMarks(frame.selection.detections));
   // Stage colours (brown, grey) contain neither green nor yellow.
   view->setColorMode(CloudView::ColorMode::Stage);
@@ -241,10 +246,7 @@ TEST(RenderCloudView, DetectionsHighlightAndPickByClick) {
 TEST(RenderCloudView, AMarkerChangeReusesTheCloudsImageAndLooksAsAFullPaint) {
   auto view = shownView();
   const auto& frame = scene().frame;
-  PointCloud nearGround;
-  for (std::uint32_t i : frame.ground.indices) nearGround.points.push_back(frame.cloud->points[i]);
-  nearGround.setUnorganized();
-  view->setCloud(nearGround, frame.groundFromInput);
+  showNearGround(*view);
   std::vector<gui::CylinderMark> marks = orchard::gui::trunkMarks(frame.selection.detections);
   view->setDetections(marks);
   view->setColorMode(CloudView::ColorMode::Stage);  // brown and grey: no marker colour
