@@ -51,10 +51,8 @@ void VtkLayerCache::render(vtkGenericOpenGLRenderWindow* win) {
   const int w = win->GetSize()[0], h = win->GetSize()[1];
   vtkCamera* camera = renderer_->GetActiveCamera();
   vtkOpenGLState* state = win->GetState();
-  const bool reuse = valid_ && gl_ && w == width_ && h == height_ && camera->GetMTime() == cameraTime_;
+  const bool reuse = valid_ && gl_ && gl_->width == w && gl_->height == h && camera->GetMTime() == cameraTime_;
   if (!reuse) {
-    show_(true, false);
-    win->Render();
     if (!gl_) {
       gl_ = std::make_unique<Gl>();
       gl_->image->SetContext(win);
@@ -62,14 +60,24 @@ void VtkLayerCache::render(vtkGenericOpenGLRenderWindow* win) {
     if (gl_->width != w || gl_->height != h) {
       gl_->image->ReleaseGraphicsResources(win);
       gl_->image->SetContext(win);
-      gl_->image->PopulateFramebuffer(w, h, true, 1, VTK_UNSIGNED_CHAR, false, 0, 0);
+      gl_->width = gl_->height = 0;
+      state->PushFramebufferBindings();
+      const bool made = gl_->image->PopulateFramebuffer(w, h, true, 1, VTK_UNSIGNED_CHAR, false, 0, 0);
+      state->PopFramebufferBindings();
+      if (!made) {
+        // No framebuffer for the image (a driver's limit): paint as one
+        // plain render, as without layers.
+        show_(true, true);
+        win->Render();
+        return;
+      }
       gl_->width = w;
       gl_->height = h;
     }
+    show_(true, false);
+    win->Render();
     copyColour(state, win->GetRenderFramebuffer()->GetFBOIndex(), gl_->image->GetFBOIndex(), w, h);
     valid_ = true;
-    width_ = w;
-    height_ = h;
     cameraTime_ = camera->GetMTime();
     ++basePasses_;
   } else {

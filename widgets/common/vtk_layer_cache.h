@@ -49,7 +49,6 @@ class VtkLayerCache {
   vtkRenderer* renderer_ = nullptr;
   ShowLayers show_;
   bool valid_ = false;
-  int width_ = 0, height_ = 0;
   unsigned long cameraTime_ = 0;
   int basePasses_ = 0, reusedPasses_ = 0;
 };
