@@ -10,6 +10,7 @@
 #include "framework/atomic_file.h"
 #include "framework/errors.h"
 #include "framework/input_limits.h"
+#include "framework/xml_shape.h"
 
 namespace orchard {
 
@@ -94,7 +95,10 @@ CalibNode fromFileNode(const cv::FileNode& n, const std::string& path, int depth
   return node;
 }
 
-CalibNode readXml(const std::string& path, const std::string& what) {
+CalibNode readXml(const std::string& path, const std::string& text, const std::string& what) {
+  // OpenCV's XML parser reads through a null pointer on some malformed
+  // text (one ending inside a tag): only well-formed XML reaches it.
+  requireXmlShape(text, path, kMaxXmlDepth);
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw IoError(path, "cannot open as " + what);
@@ -133,7 +137,7 @@ CalibNode readCalibrationFile(const std::string& path, const std::string& what) 
   }
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   const bool xml = first != std::string::npos && text.compare(first, 1, "<") == 0;
-  CalibNode root = xml ? readXml(path, what) : parseCalibrationYaml(path, text);
+  CalibNode root = xml ? readXml(path, text, what) : parseCalibrationYaml(path, text);
   if (root.kind != CalibNode::Kind::Map) throw IoError(path, "not " + what + ": the top level is no map of keys");
   return root;
 }
