@@ -82,9 +82,8 @@ struct SplatGrid {
 
   // The ray through grid position (x, y), scaled so that its depth is 1.
   Eigen::Vector3d ray(double x, double y) const {
-    if (!spinning) return {1, -(x - pin.cx) / pin.fx, -(y - pin.cy) / pin.fy};
-    const double az = (azTopDeg - x * azStepDeg) * kPi / 180, el = (elTopDeg - y * cellDeg) * kPi / 180;
-    return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+    if (!spinning) return pin.rayAt(x, y);
+    return azimuthElevationRay(azTopDeg - x * azStepDeg, elTopDeg - y * cellDeg);
   }
 
   // Grid column x as a stored column (wrapped on a full turn), or -1 off the grid.

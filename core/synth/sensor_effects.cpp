@@ -36,9 +36,11 @@ Pinhole Pinhole::of(const VirtualCamera& c) {
   return p;
 }
 
-Eigen::Vector3d Pinhole::rayBody(int u, int v) const {
-  const double xo = (u + 0.5 - cx) / fx, yo = (v + 0.5 - cy) / fy;
-  return Eigen::Vector3d(1, -xo, -yo).normalized();
+Eigen::Vector3d Pinhole::rayBody(int u, int v) const { return rayAt(u + 0.5, v + 0.5).normalized(); }
+
+Eigen::Vector3d azimuthElevationRay(double azimuthDeg, double elevationDeg) {
+  const double az = azimuthDeg * kPi / 180, el = elevationDeg * kPi / 180;
+  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
 }
 
 SensorRays SensorRays::of(const VirtualCamera& c) {
@@ -59,9 +61,7 @@ SensorRays SensorRays::of(const VirtualCamera& c) {
 
 Eigen::Vector3d SensorRays::rayBody(int u, int v) const {
   if (!spinning) return pinhole.rayBody(u, v);
-  const double az = (azimuthTopDeg - (u + 0.5) * azimuthStepDeg) * kPi / 180;
-  const double el = (beamTopDeg - v * beamStepDeg) * kPi / 180;
-  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+  return azimuthElevationRay(azimuthTopDeg - (u + 0.5) * azimuthStepDeg, beamTopDeg - v * beamStepDeg);
 }
 
 double SensorRays::rowAngle() const { return spinning ? beamStepDeg * kPi / 180 : 1.0 / pinhole.fy; }

@@ -20,7 +20,14 @@ struct Pinhole {
   static Pinhole of(const VirtualCamera& camera);
   // Unit ray through the centre of pixel (u, v), in the sensor body frame.
   Eigen::Vector3d rayBody(int u, int v) const;
+  // The ray through image position (x, y) (pixel centres at +0.5), scaled so
+  // that its depth (body x) is 1.
+  Eigen::Vector3d rayAt(double x, double y) const { return {1, -(x - cx) / fx, -(y - cy) / fy}; }
 };
+
+// The unit ray at an azimuth (positive to the left of forward) and an
+// elevation, degrees, in the sensor body frame: a spinning LiDAR's.
+Eigen::Vector3d azimuthElevationRay(double azimuthDeg, double elevationDeg);
 
 // The rays of a virtual sensor, pinhole or spinning (VirtualCamera::spinning).
 struct SensorRays {
