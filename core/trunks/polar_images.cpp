@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <opencv2/core.hpp>
+#include <vector>
 
 #include "framework/errors.h"
+#include "framework/simd_clones.h"
 #include "framework/worker_threads.h"
 
 namespace orchard::trunks {
@@ -72,6 +76,28 @@ void levelResolution(const PolarParams& p, int i, double& mu, double& thetaDeg) 
   thetaDeg = p.thetaCoarse * std::pow(p.thetaFine / p.thetaCoarse, t);
 }
 
+namespace {
+
+// Row r of the radial hole filling, decided for every column at once
+// (vectorised): from[c] = the first row of the gap that row r's shape pixel
+// closes in column c (its previous shape row + 1), or -1; last[c] moves to r
+// where row r is shape. Returns whether any gap is closed.
+ORCHARD_AVX2_CLONES
+int gapsClosedAt(const std::uint8_t* row, int cols, int r, int maxGap, int* last, int* from) {
+  int any = 0;
+#pragma omp simd reduction(| : any)
+  for (int c = 0; c < cols; ++c) {
+    const int l = last[c], gap = r - l - 1, shape = row[c] != 0;
+    const int closes = shape & (l >= 0) & (gap > 0) & (gap <= maxGap);
+    from[c] = closes ? l + 1 : -1;
+    any |= closes;
+    last[c] = shape ? r : l;
+  }
+  return any;
+}
+
+}  // namespace
+
 int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams& p, const SamplingDensity* sampling) {
   int filled = 0;
   const bool adapt = sampling && sampling->known();
@@ -81,21 +107,25 @@ int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams&
   };
   if ((p.holeAngle > 0 || adapt) && h > 0) {
     // Row-major scan (cache friendly) keeping, per column, the last shape row.
-    std::vector<int> last(static_cast<std::size_t>(occ.cols), -1);
+    // Each row is decided in one branch-free pass (which columns close a
+    // short gap, from where), then filled: a branch per pixel on a ragged
+    // far field mispredicted about every other pixel.
+    const int cols = occ.cols;
+    std::vector<int> last(static_cast<std::size_t>(cols), -1), from(static_cast<std::size_t>(cols), -1);
+    int* const lastP = last.data();
+    int* const fromP = from.data();
     for (int r = 0; r < occ.rows; ++r) {
       const double range = g.rangeNearEdge(r);
       // Rows of a camera at height h meet the ground about r^2 * dphi / h apart.
       const double angle = std::max(p.holeAngle, spacingRad(range));
       const int maxGap = static_cast<int>(angle / h * range * range / g.mu + 1e-9);
       const std::uint8_t* row = occ.ptr<std::uint8_t>(r);
-      for (int c = 0; c < occ.cols; ++c) {
-        if (!row[c]) continue;
-        const int gap = r - last[c] - 1;
-        if (last[c] >= 0 && gap > 0 && gap <= maxGap) {
-          for (int q = last[c] + 1; q < r; ++q) occ.at<std::uint8_t>(q, c) = 1;
-          filled += gap;
-        }
-        last[c] = r;
+      const int any = gapsClosedAt(row, cols, r, maxGap, lastP, fromP);
+      if (!any) continue;
+      for (int c = 0; c < cols; ++c) {
+        if (fromP[c] < 0) continue;
+        for (int q = fromP[c]; q < r; ++q) occ.at<std::uint8_t>(q, c) = 1;
+        filled += r - fromP[c];
       }
     }
   }
@@ -107,15 +137,23 @@ int fillHoles(cv::Mat& occ, const PolarGeometry& g, double h, const PolarParams&
     for (int r = 0; r < occ.rows; ++r) {
       const int lateral = lateralAt(r);
       if (lateral <= 0) continue;
-      std::uint8_t* row = occ.ptr<std::uint8_t>(r);
-      int last = -1;
-      for (int c = 0; c < occ.cols; ++c) {
-        if (!row[c]) continue;
-        if (last >= 0 && c - last > 1 && c - last - 1 <= lateral) {
-          for (int q = last + 1; q < c; ++q) row[q] = 1;
-          filled += c - last - 1;
+      // Every run of empty pixels with shape on both sides, at most lateral
+      // long, is filled. The runs are found with memchr (pixels are 0 / 1),
+      // which skips long stretches of ground or shadow a word at a time.
+      std::uint8_t* const row = occ.ptr<std::uint8_t>(r);
+      std::uint8_t* const end = row + occ.cols;
+      auto* shape = static_cast<std::uint8_t*>(std::memchr(row, 1, static_cast<std::size_t>(occ.cols)));
+      while (shape) {
+        auto* empty = static_cast<std::uint8_t*>(std::memchr(shape, 0, static_cast<std::size_t>(end - shape)));
+        if (!empty) break;
+        auto* next = static_cast<std::uint8_t*>(std::memchr(empty, 1, static_cast<std::size_t>(end - empty)));
+        if (!next) break;  // open to the image's side
+        const int gap = static_cast<int>(next - empty);
+        if (gap <= lateral) {
+          std::memset(empty, 1, static_cast<std::size_t>(gap));
+          filled += gap;
         }
-        last = c;
+        shape = next;
       }
     }
   }
@@ -162,6 +200,76 @@ int wallOffFieldOfView(cv::Mat& occ, const PolarGeometry& g, const FieldOfView* 
   return set;
 }
 
+namespace {
+
+// The ground points' counts per pixel of g (saturating at 0xFFFF). Over the
+// worker threads, each part counts into its own image and the images are
+// added: the same counts whatever the split.
+cv::Mat binGround(const PolarPoints& ground, const PolarGeometry& g, float rmax, const CancelToken& cancel) {
+  const int rows = g.rows, cols = g.cols;
+  const float invMu = static_cast<float>(1.0 / g.mu);
+  const float invTheta = static_cast<float>(1.0 / g.thetaDeg);
+  const float topF = static_cast<float>(g.bearingMaxDeg);
+  const float* ranges = ground.range.data();
+  const float* bearings = ground.bearing.data();
+  const auto count = [&](std::size_t from, std::size_t to, std::uint16_t* counts) {
+    for (std::size_t k = from; k < to; ++k) {
+      if ((k & 0x3FFFF) == 0) cancel.check();
+      const float range = ranges[k];
+      if (!(range < rmax)) continue;
+      const int row = rows - 1 - static_cast<int>(range * invMu);
+      const int col = static_cast<int>((topF - bearings[k]) * invTheta);
+      if (static_cast<unsigned>(row) >= static_cast<unsigned>(rows) || static_cast<unsigned>(col) >= static_cast<unsigned>(cols))
+        continue;
+      std::uint16_t& c = counts[static_cast<std::size_t>(row) * cols + col];
+      c = static_cast<std::uint16_t>(c + (c != 0xFFFF));
+    }
+  };
+  // A part's image costs a pass over it to add: worth it from ~200,000 points.
+  const int parts = partsFor(ground.size(), 200000);
+  std::vector<cv::Mat> images(static_cast<std::size_t>(parts));
+  forEachPart(parts, [&](int part) {
+    const PartRange r = partRange(ground.size(), part, parts);
+    images[static_cast<std::size_t>(part)] = cv::Mat::zeros(rows, cols, CV_16U);  // continuous
+    count(r.begin, r.end, images[static_cast<std::size_t>(part)].ptr<std::uint16_t>());
+  });
+  for (int part = 1; part < parts; ++part) cv::add(images[0], images[static_cast<std::size_t>(part)], images[0]);  // saturates
+  return images[0];
+}
+
+// A coarser level's counts as sums of the finer level's blocks, when each of
+// its pixels is a whole block of the finer one's: the defaults' I_1 is 10 x 10
+// pixels of I_N (0.5 m / 0.05 m, 1 deg / 0.1 deg; the bearing span is aligned
+// to theta_1 and rows are counted from range 0 in both). This is what binning
+// the points into I_1 counts -- the same points fall in the same pixel --
+// without another pass over them. Empty when the levels do not nest.
+cv::Mat countsFromFiner(const cv::Mat& fine, const PolarGeometry& gf, const PolarGeometry& gc) {
+  const double kr = gc.mu / gf.mu, kt = gc.thetaDeg / gf.thetaDeg;
+  const int ir = static_cast<int>(std::lround(kr)), it = static_cast<int>(std::lround(kt));
+  if (ir < 1 || it < 1 || std::fabs(kr - ir) > 1e-6 * kr || std::fabs(kt - it) > 1e-6 * kt ||
+      gc.bearingMaxDeg != gf.bearingMaxDeg || (gf.rows + ir - 1) / ir != gc.rows || (gf.cols + it - 1) / it != gc.cols)
+    return {};
+  std::vector<std::uint32_t> sum(static_cast<std::size_t>(gc.rows) * gc.cols, 0);
+  for (int r = 0; r < gf.rows; ++r) {
+    // Row r of I_N lies (rows_N - 1 - r) rows above range 0; its block's row
+    // lies that many / ir above range 0 in the coarse image.
+    const int rc = gc.rows - 1 - (gf.rows - 1 - r) / ir;
+    const std::uint16_t* in = fine.ptr<std::uint16_t>(r);
+    std::uint32_t* out = sum.data() + static_cast<std::size_t>(rc) * gc.cols;
+    for (int cc = 0, c = 0; cc < gc.cols; ++cc) {
+      std::uint32_t block = 0;
+      for (const int end = std::min(gf.cols, c + it); c < end; ++c) block += in[c];
+      out[cc] += block;
+    }
+  }
+  cv::Mat coarse(gc.rows, gc.cols, CV_16U);
+  std::uint16_t* out = coarse.ptr<std::uint16_t>();
+  for (std::size_t i = 0; i < sum.size(); ++i) out[i] = static_cast<std::uint16_t>(std::min<std::uint32_t>(sum[i], 0xFFFF));
+  return coarse;
+}
+
+}  // namespace
+
 std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double sensorHeight,
                                          const PolarParams& p, const CancelToken& cancel,
                                          const FieldOfView* fov, const SamplingDensity* sampling) {
@@ -181,13 +289,8 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
   const double bottom = std::floor(bmin / p.thetaCoarse - 1e-9) * p.thetaCoarse;
 
   std::vector<PolarImage> images(static_cast<std::size_t>(p.levels));
-  // The levels are independent: one worker thread each (each level's pass
-  // over the points costs about the same).
-  const int parts = partsFor(static_cast<std::size_t>(p.levels), 1);
-  forEachPart(parts, [&](int part) {
-  for (int i = part; i < p.levels; i += parts) {
-    PolarImage& im = images[static_cast<std::size_t>(i)];
-    PolarGeometry& g = im.geometry;
+  for (int i = 0; i < p.levels; ++i) {
+    PolarGeometry& g = images[static_cast<std::size_t>(i)].geometry;
     levelResolution(p, i, g.mu, g.thetaDeg);
     g.bearingMaxDeg = top;
     g.rows = static_cast<int>(std::ceil(maxRange / g.mu - 1e-9));
@@ -196,30 +299,29 @@ std::vector<PolarImage> buildPolarImages(const PolarPoints& ground, double senso
       throw Error("polar images: level " + std::to_string(i + 1) + " would have " +
                   std::to_string(g.rows) + " x " + std::to_string(g.cols) +
                   " pixels; use coarser mu/theta or a smaller max_range");
-    im.counts = cv::Mat::zeros(g.rows, g.cols, CV_16U);
-    const float invMu = static_cast<float>(1.0 / g.mu);
-    const float invTheta = static_cast<float>(1.0 / g.thetaDeg);
-    const float topF = static_cast<float>(top);
-    std::uint16_t* counts = im.counts.ptr<std::uint16_t>();  // continuous: made by zeros()
-    const float* ranges = ground.range.data();
-    const float* bearings = ground.bearing.data();
-    const int rows = g.rows, cols = g.cols;
-    for (std::size_t k = 0; k < ground.size(); ++k) {
-      if ((k & 0x3FFFF) == 0) cancel.check();
-      const float range = ranges[k];
-      if (!(range < rmax)) continue;
-      const int row = rows - 1 - static_cast<int>(range * invMu);
-      const int col = static_cast<int>((topF - bearings[k]) * invTheta);
-      if (static_cast<unsigned>(row) >= static_cast<unsigned>(rows) || static_cast<unsigned>(col) >= static_cast<unsigned>(cols))
-        continue;
-      std::uint16_t& c = counts[static_cast<std::size_t>(row) * cols + col];
-      c = static_cast<std::uint16_t>(c + (c != 0xFFFF));
-    }
-    cv::Mat mask = im.counts > 0;  // 0/255
-    im.occupied = mask / 255;
-    im.filledPixels = fillHoles(im.occupied, g, sensorHeight, p, sampling);
-    if (p.fovWall) im.filledPixels += wallOffFieldOfView(im.occupied, g, fov);
   }
+  // The finest level from the points; each coarser one from it where the
+  // levels nest (N = 2 with the paper's resolutions), else from the points too.
+  const int finest = p.levels - 1;
+  PolarImage& fine = images[static_cast<std::size_t>(finest)];
+  fine.counts = binGround(ground, fine.geometry, rmax, cancel);
+  for (int i = 0; i < finest; ++i) {
+    PolarImage& im = images[static_cast<std::size_t>(i)];
+    im.counts = countsFromFiner(fine.counts, fine.geometry, im.geometry);
+    if (im.counts.empty()) im.counts = binGround(ground, im.geometry, rmax, cancel);
+  }
+  cancel.check();
+  // Hole filling and the view's wall: the levels are independent, one worker
+  // thread each.
+  const int parts = partsFor(static_cast<std::size_t>(p.levels), 1);
+  forEachPart(parts, [&](int part) {
+    for (int i = part; i < p.levels; i += parts) {
+      PolarImage& im = images[static_cast<std::size_t>(i)];
+      cv::Mat mask = im.counts > 0;  // 0/255
+      im.occupied = mask / 255;
+      im.filledPixels = fillHoles(im.occupied, im.geometry, sensorHeight, p, sampling);
+      if (p.fovWall) im.filledPixels += wallOffFieldOfView(im.occupied, im.geometry, fov);
+    }
   });
   return images;
 }

@@ -148,6 +148,55 @@ TEST(PolarImages, HoleFillingClosesEnclosedRadialGapsButNotOpenShadows) {
             1);
 }
 
+// Every level counts the points in its pixels, whether it was binned from the
+// points or summed from the finest level's blocks (levels that nest: N = 2;
+// N = 3 puts a level between whose pixels are no whole blocks). The points
+// include ones on pixel boundaries, beyond the range, and 70,000 in one pixel.
+TEST(PolarImages, EveryLevelCountsThePointsInItsPixels) {
+  PolarPoints ground;
+  std::uint32_t state = 12345;
+  const auto uniform = [&](float lo, float hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * static_cast<float>(state >> 8) / 16777216.f;
+  };
+  for (int i = 0; i < 200000; ++i) ground.push_back(uniform(0.f, 22.f), uniform(-44.5f, 44.5f));
+  for (int j = 1; j < 40; ++j)
+    for (int b = -44; b <= 44; b += 4) ground.push_back(0.5f * static_cast<float>(j), static_cast<float>(b));
+  for (int i = 0; i < 70000; ++i) ground.push_back(3.01f, 10.05f);  // over 0xFFFF in I_1 and I_N
+  for (int levels : {2, 3}) {
+    PolarParams p;
+    p.levels = levels;
+    p.holeAngle = 0;
+    p.lateralFillDeg = 0;
+    p.fovWall = false;
+    p.sensorReach = false;
+    p.maxRange = 19.75;  // I_1's top row is half a block of I_N's: rows count from range 0
+    const auto images = buildPolarImages(ground, 1.0, p);
+    ASSERT_EQ(images.size(), static_cast<std::size_t>(levels));
+    for (const PolarImage& im : images) {
+      const PolarGeometry& g = im.geometry;
+      std::vector<std::uint32_t> expected(static_cast<std::size_t>(g.rows) * g.cols, 0);
+      const float invMu = static_cast<float>(1.0 / g.mu), invTheta = static_cast<float>(1.0 / g.thetaDeg);
+      for (std::size_t k = 0; k < ground.size(); ++k) {
+        if (!(ground.range[k] < static_cast<float>(p.maxRange))) continue;
+        const int row = g.rows - 1 - static_cast<int>(ground.range[k] * invMu);
+        const int col = static_cast<int>((static_cast<float>(g.bearingMaxDeg) - ground.bearing[k]) * invTheta);
+        if (row < 0 || row >= g.rows || col < 0 || col >= g.cols) continue;
+        ++expected[static_cast<std::size_t>(row) * g.cols + col];
+      }
+      ASSERT_EQ(im.counts.rows, g.rows);
+      ASSERT_EQ(im.counts.cols, g.cols);
+      int differing = 0;
+      for (int r = 0; r < g.rows; ++r)
+        for (int c = 0; c < g.cols; ++c)
+          differing += im.counts.at<std::uint16_t>(r, c) !=
+                       std::min<std::uint32_t>(expected[static_cast<std::size_t>(r) * g.cols + c], 0xFFFF);
+      EXPECT_EQ(differing, 0) << levels << " levels, " << g.rows << " x " << g.cols;
+      EXPECT_EQ(im.counts.at<std::uint16_t>(g.rowOfRange(3.01), g.colOfBearing(10.05)), 0xFFFF);
+    }
+  }
+}
+
 TEST(PolarImages, KnownFieldOfViewWallsOffBearingsOutsideTheView) {
   PolarGeometry g;
   g.mu = 0.5;
