@@ -212,17 +212,30 @@ cv::Mat binGround(const PolarPoints& ground, const PolarGeometry& g, float rmax,
   const float topF = static_cast<float>(g.bearingMaxDeg);
   const float* ranges = ground.range.data();
   const float* bearings = ground.bearing.data();
+  // Pixel indices a block at a time (vectorised), then the counts; a point
+  // outside the image gets the index one past it, a sink pixel.
+  const std::size_t pixels = static_cast<std::size_t>(rows) * cols;
   const auto count = [&](std::size_t from, std::size_t to, std::uint16_t* counts) {
-    for (std::size_t k = from; k < to; ++k) {
-      if ((k & 0x3FFFF) == 0) cancel.check();
-      const float range = ranges[k];
-      if (!(range < rmax)) continue;
-      const int row = rows - 1 - static_cast<int>(range * invMu);
-      const int col = static_cast<int>((topF - bearings[k]) * invTheta);
-      if (static_cast<unsigned>(row) >= static_cast<unsigned>(rows) || static_cast<unsigned>(col) >= static_cast<unsigned>(cols))
-        continue;
-      std::uint16_t& c = counts[static_cast<std::size_t>(row) * cols + col];
-      c = static_cast<std::uint16_t>(c + (c != 0xFFFF));
+    constexpr std::size_t kBlock = 4096;
+    std::uint32_t at[kBlock];
+    for (std::size_t b = from; b < to; b += kBlock) {
+      cancel.check();
+      const std::size_t n = std::min(kBlock, to - b);
+      const float* rb = ranges + b;
+      const float* bb = bearings + b;
+#pragma omp simd
+      for (std::size_t k = 0; k < n; ++k) {
+        // Only a counted point's coordinates are converted (a NaN's would be undefined).
+        const bool counted = rb[k] < rmax;
+        const int row = rows - 1 - static_cast<int>(counted ? rb[k] * invMu : 0.f);
+        const int col = static_cast<int>(counted ? (topF - bb[k]) * invTheta : 0.f);
+        const bool inside = counted && row >= 0 && row < rows && col >= 0 && col < cols;
+        at[k] = inside ? static_cast<std::uint32_t>(row * cols + col) : static_cast<std::uint32_t>(pixels);
+      }
+      for (std::size_t k = 0; k < n; ++k) {
+        std::uint16_t& c = counts[at[k]];
+        c = static_cast<std::uint16_t>(c + (c != 0xFFFF));
+      }
     }
   };
   // A part's image costs a pass over it to add: worth it from ~200,000 points.
@@ -230,8 +243,10 @@ cv::Mat binGround(const PolarPoints& ground, const PolarGeometry& g, float rmax,
   std::vector<cv::Mat> images(static_cast<std::size_t>(parts));
   forEachPart(parts, [&](int part) {
     const PartRange r = partRange(ground.size(), part, parts);
-    images[static_cast<std::size_t>(part)] = cv::Mat::zeros(rows, cols, CV_16U);  // continuous
-    count(r.begin, r.end, images[static_cast<std::size_t>(part)].ptr<std::uint16_t>());
+    // One row more than the image: the sink pixel (and the rest of its row).
+    cv::Mat counts = cv::Mat::zeros(rows + 1, cols, CV_16U);  // continuous
+    count(r.begin, r.end, counts.ptr<std::uint16_t>());
+    images[static_cast<std::size_t>(part)] = counts.rowRange(0, rows);
   });
   for (int part = 1; part < parts; ++part) cv::add(images[0], images[static_cast<std::size_t>(part)], images[0]);  // saturates
   return images[0];
