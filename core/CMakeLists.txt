@@ -28,4 +28,11 @@ endif()
 set_target_properties(orchard_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # sqrt without errno lets the compiler vectorise the per-point loops.
 target_compile_options(orchard_core PRIVATE -fno-math-errno -fopenmp-simd)
+# The trunk pipeline's per-point passes select with conditionals (a point
+# ahead of the sensor, within the range); GCC if-converts -- and so
+# vectorises -- a conditional division or comparison only when floating-point
+# operations may not trap. No value changes: exceptions flags are never read.
+set_source_files_properties(trunks/ground_extract.cpp trunks/sampling.cpp
+                            trunks/sampling_density.cpp trunks/ground_plane.cpp
+                            PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 orchard_forbid_gui_links(orchard_core)
