@@ -147,11 +147,22 @@ SamplingDensity measureSamplingDensity(const ExtractedGround& ground, double sen
   const auto& range = ground.samplePolar.range;
   const auto& bearing = ground.samplePolar.bearing;
   const auto& height = ground.sampleHeight;
+  // height > minHeight in float: the largest float not above minHeight
+  // gives the same answer for every float height (a double compare per
+  // point kept the loop from vectorising).
+  float minH = static_cast<float>(minHeight);
+  if (static_cast<double>(minH) > minHeight) minH = std::nextafter(minH, -INFINITY);
   const auto counted = [&](std::size_t i) {
-    return height[i] > minHeight && range[i] > 0.1f && range[i] < kMaxRange;
+    return (height[i] > minH) & (range[i] > 0.1f) & (range[i] < kMaxRange);
   };
   std::size_t above = 0;
-  for (std::size_t i = 0; i < height.size(); ++i) above += counted(i);
+  {
+    const float* h = height.data();
+    const float* r = range.data();
+    const std::size_t n = height.size();
+#pragma omp simd reduction(+ : above)
+    for (std::size_t i = 0; i < n; ++i) above += (h[i] > minH) & (r[i] > 0.1f) & (r[i] < kMaxRange);
+  }
   if (above < 4 * kMinPerBin) return out;
   // A random subset of about kMaxSubset points, chosen by a hash of each
   // point's position quantised to 1 mm (point_draw.h): the same points
@@ -168,10 +179,12 @@ SamplingDensity measureSamplingDensity(const ExtractedGround& ground, double sen
   std::vector<std::vector<float>> binB(static_cast<std::size_t>(maxR / kBinM) + 1), binE(binB.size());
   std::size_t subset = 0;
   for (std::size_t i = 0; i < height.size(); ++i) {
-    if (!counted(i)) continue;
+    // The draw first: it keeps a few percent, so its branch is predictable;
+    // about half the sample is above the ground, so the other's is not.
     if (drawn) {
-      if ((*draws)[i] >= keepBelow) continue;
+      if ((*draws)[i] >= keepBelow || !counted(i)) continue;
     } else {
+      if (!counted(i)) continue;
       const Eigen::Vector3f q(std::round(range[i] * 1000.f), std::round(bearing[i] * 1000.f),
                               std::round(height[i] * 1000.f));
       if (pointDraw(q, 0x5bd1e995u) >= keepBelow) continue;
