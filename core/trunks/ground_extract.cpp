@@ -158,6 +158,7 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
                               const Eigen::Isometry3f& T, const GroundExtractParams& p,
                               const CancelToken& cancel) {
   ExtractedGround out;
+  out.sensorHeight = T.translation().z();
   const Eigen::Matrix3f R = T.linear();
   const Eigen::Vector3f t = T.translation();
   const float tp = static_cast<float>(p.tP);

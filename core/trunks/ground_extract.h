@@ -63,6 +63,7 @@ struct ExtractedGround {
   PolarPoints polar;                   // XYZ_P in polar ground coordinates
   PolarPoints samplePolar;             // XYZ_S in polar ground coordinates...
   OverwriteVector<float> sampleHeight; // ...and height above the plane, m
+  float sensorHeight = 0;              // the sensor above the plane (over the ground frame's origin), m
 };
 
 ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::Vector3f>& sample,

@@ -42,6 +42,10 @@ const ParamBindings<SelectionParams>& SelectionParams::bindings() {
       .add(&SelectionParams::refineWindow, ParamSpec::real("refine_window", "Trunk search depth", 3, 0.1, 10, 0.1, "m",
                       "Trunks are searched from 1 m before the concavity bottom to this far behind "
                       "it (tall grass can hide a trunk's foot)."))
+      .add(&SelectionParams::rise, ParamSpec::real("trunk_rise", "Rise above the trunk zone", 0.6, 0, 5, 0.05, "m",
+                      "A trunk goes on above the trunk zone: points within 0.5 m of it from 0.15 m above "
+                      "the zone to this much higher must weigh at least a quarter of its zone points "
+                      "(shrubs and stumps end below). 0 = off (paper)."))
       .use(&SelectionParams::tP, GroundExtractParams::bindings(), &GroundExtractParams::tP);
   return bindings;
 }
@@ -158,14 +162,77 @@ ZonePoints bandPoints(const ExtractedGround& ground, const SamplingDensity& samp
   return z;
 }
 
+// What stage 6 looks for trunks in: the trunk zone's points; the points of
+// the band above it (trunk_rise), bucketed by column of I_N; and per column
+// the steepest slope (height above the sensor over range) the view saw there,
+// which says how high it sees at each range.
+struct TrunkEvidence {
+  ZonePoints zone, above;
+  std::vector<std::uint32_t> aboveStart, aboveOrder;  // above's points, column by column
+  std::vector<float> topSlope;                        // per column of I_N
+  float sensorHeight = 0;
+};
+
+constexpr double kRiseRadius = 0.5;   // m around the trunk's centre
+constexpr double kRiseGap = 0.15;     // m: the band starts this far above the trunk zone
+constexpr float kMinRiseShare = 0.25f;
+// A leafy crown hides the stem above the zone behind its own front, up to a
+// crown's radius nearer the sensor: what stands over the trunk is looked for
+// in that depth along its line of sight.
+constexpr double kCrownDepth = 2.0;  // m
+// The band is taken as hidden when what lies on its lines of sight weighs as
+// much as the trunk's zone points: about an eighth of the band's window over
+// a 0.25 m trunk (1 m wide, 0.6 m tall), a crown's edge or a stem in front.
+constexpr float kHiddenShare = 1.0f;
+
+// The weight of the points standing above a located trunk (within
+// kRiseRadius, in the band over the zone) over its own zone weight; -1 when
+// not asked: trunk_rise 0, or the band's middle above what the view sees over
+// the trunk (a camera pitched down, near by).
+float riseShareOf(const TrunkDetection& t, float zoneWeight, const TrunkEvidence& ev, const PolarGeometry& g,
+                  const SelectionParams& p) {
+  if (p.rise <= 0 || ev.topSlope.empty() || !(zoneWeight > 0)) return -1;
+  const double halfDeg = std::atan2(kRiseRadius, std::max(t.range, kRiseRadius)) * 180 / M_PI;
+  const int c0 = std::clamp(g.colOfBearing(t.bearingDeg + halfDeg), 0, g.cols - 1);
+  const int c1 = std::clamp(g.colOfBearing(t.bearingDeg - halfDeg), 0, g.cols - 1);
+  const double middle = p.trunkZoneHigh + kRiseGap + 0.5 * p.rise;
+  const float need = static_cast<float>((middle - ev.sensorHeight) / std::max(0.3, t.range - kRiseRadius));
+  float seen = -INFINITY;
+  for (int c = c0; c <= c1; ++c) seen = std::max(seen, ev.topSlope[static_cast<std::size_t>(c)]);
+  if (seen < need) return -1;
+  // The band's lines of sight over the trunk: what lies on them nearer than a
+  // crown's depth hides the band (along a row in leaf, the near crowns hide
+  // the far ones, under which the trunks still show).
+  const double depth = std::max(0.3, t.range - kRiseRadius);
+  const double slopeLo = (p.trunkZoneHigh + kRiseGap - ev.sensorHeight) / depth;
+  const double slopeHi = (p.trunkZoneHigh + kRiseGap + p.rise - ev.sensorHeight) / depth;
+  float weight = 0, hidden = 0;
+  for (int c = c0; c <= c1; ++c)
+    for (std::uint32_t k = ev.aboveStart[static_cast<std::size_t>(c)]; k < ev.aboveStart[static_cast<std::size_t>(c) + 1]; ++k) {
+      const std::uint32_t i = ev.aboveOrder[k];
+      const double r = ev.above.range[i], a = (ev.above.bearing[i] - t.bearingDeg) * M_PI / 180;
+      const double along = r * std::cos(a), across = r * std::sin(a);
+      if (along <= t.range - kCrownDepth) {
+        const double slope = (ev.above.height[i] - ev.sensorHeight) / r;
+        if (slope >= slopeLo && slope <= slopeHi) hidden += ev.above.weight[i];
+      } else if (std::fabs(across) < kRiseRadius && along < t.range + kRiseRadius) {
+        weight += ev.above.weight[i];
+      }
+    }
+  if (hidden > kHiddenShare * zoneWeight) return -1;
+  return weight / zoneWeight;
+}
+
 // Trunk-like clusters of a band's points in a search region: points binned in
 // 0.25 deg x 0.2 m cells, cells with 2+ points joined 8-connectedly; each
 // cluster of 20+ points gives a trunk estimate (see trunksInShadow). Points
 // count for their weights; where the cloud samples more coarsely than
 // 0.25 deg / 2.2 (the reference camera's sample) the bins widen with it, so a
 // trunk's points stay connected.
-std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const ZonePoints& zone, double seedLo,
-                                             double seedHi, double rLo, double rHi, const PolarGeometry& g) {
+std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const TrunkEvidence& ev, double seedLo,
+                                             double seedHi, double rLo, double rHi, const PolarGeometry& g,
+                                             const SelectionParams& p) {
+  const ZonePoints& zone = ev.zone;
   constexpr double kBinM = 0.2;
   const double spacing = zone.sampling && zone.sampling->known()
                              ? zone.sampling->sampleSpacingDeg(std::max(rLo, 0.5))  // nearest: the coarsest
@@ -256,6 +323,7 @@ std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const Z
     const double spreadDeg = (percentile(bs, 0.9) - percentile(bs, 0.1)) / 0.8;
     t.diameter = front * spreadDeg * M_PI / 180;
     setPosition(t, front + (M_PI / 4) * t.diameter / 2, centre, g);
+    t.riseShare = riseShareOf(t, total, ev, g, p);
     out.push_back(t);
   }
   out.erase(std::remove_if(out.begin(), out.end(), [](const TrunkDetection& d) { return d.coins < 0; }), out.end());
@@ -271,7 +339,7 @@ std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const Z
 // unchanged when the band holds no cluster: with no bare trunk below a canopy
 // it is not a tree (crates, rocks, grass).
 std::vector<TrunkDetection> trunksInShadow(const TrunkDetection& d, int colLeft, int colRight,
-                                           const PolarImage& finest, const ZonePoints& zone,
+                                           const PolarImage& finest, const TrunkEvidence& ev,
                                            const SelectionParams& p) {
   const PolarGeometry& g = finest.geometry;
   // Bearing band: the columns where the bottom's coins stuck (a wide, flat
@@ -283,13 +351,13 @@ std::vector<TrunkDetection> trunksInShadow(const TrunkDetection& d, int colLeft,
   const double rBottom = g.rangeNearEdge(d.row);
   const double ahead = 0.3 + 0.05 * rBottom;
   const double bLo = g.bearingCentreDeg(colRight) - widen, bHi = g.bearingCentreDeg(colLeft) + widen;
-  auto found = clustersInRegion(d, zone, bLo, bHi, rBottom - ahead, rBottom + p.refineWindow, g);
+  auto found = clustersInRegion(d, ev, bLo, bHi, rBottom - ahead, rBottom + p.refineWindow, g, p);
   if (found.empty()) found.push_back(d);  // no bare trunk: kept for display, never accepted
   return found;
 }
 
 std::vector<TrunkDetection> candidatesFromGroup(const Group& grp, const std::vector<CoinStep>& finals,
-                                                const PolarImage& finest, const ZonePoints& zone,
+                                                const PolarImage& finest, const TrunkEvidence& ev,
                                                 const SelectionParams& p) {
   // The bottom is the deepest (nearest) stuck row; its column the median of
   // the coins stuck there or one row above (a flat bottom holds several).
@@ -306,7 +374,7 @@ std::vector<TrunkDetection> candidatesFromGroup(const Group& grp, const std::vec
     left = std::min<int>(left, finals[m].col);
     right = std::max<int>(right, finals[m].col);
   }
-  if (p.position == TrunkPosition::TrunkCentre) return trunksInShadow(d, left, right, finest, zone, p);
+  if (p.position == TrunkPosition::TrunkCentre) return trunksInShadow(d, left, right, finest, ev, p);
   return {d};
 }
 
@@ -323,7 +391,8 @@ void scoreAndMerge(Selection& out, const PolarGeometry& g, const SelectionParams
     d.score = d.rawScore * std::pow(std::max(d.range, 0.1) / p.referenceRange, p.rangeExponent);
     d.accepted = d.score > p.tO;
     if (p.position == TrunkPosition::TrunkCentre)
-      d.accepted = d.accepted && d.trunkPoints > 0 && d.diameter >= p.minDiameter && d.diameter <= p.maxDiameter;
+      d.accepted = d.accepted && d.trunkPoints > 0 && d.diameter >= p.minDiameter && d.diameter <= p.maxDiameter &&
+                   (d.riseShare < 0 || d.riseShare >= kMinRiseShare);
   }
   if (p.position != TrunkPosition::TrunkCentre) return;
   // Accepted candidates win over rejected ones (a stripe of flying pixels next
@@ -359,6 +428,11 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
   // variation over a row is below 1 %), not per point.
   std::vector<float> rowWeight(static_cast<std::size_t>(g.rows));
   for (int r = 0; r < g.rows; ++r) rowWeight[static_cast<std::size_t>(r)] = sampling.weight(g.rangeCentre(r));
+  TrunkEvidence ev;
+  const bool located = p.position == TrunkPosition::TrunkCentre;
+  const bool rise = located && p.rise > 0;
+  if (rise) ev.topSlope.assign(static_cast<std::size_t>(g.cols), -INFINITY);
+  ev.sensorHeight = ground.sensorHeight;
   for (std::size_t i = 0; i < ground.samplePolar.size(); ++i) {
     if ((i & 0x3FFFF) == 0) cancel.check();
     if (aboveOnly && !(ground.sampleHeight[i] > minHeight)) continue;
@@ -368,11 +442,29 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
     const int col = static_cast<int>((top - ground.samplePolar.bearing[i]) * invTheta);
     if (row < 0 || col < 0 || col >= g.cols) continue;
     out.density.at<float>(row, col) += rowWeight[static_cast<std::size_t>(row)];
+    if (rise && range > 0.3f) {
+      float& s = ev.topSlope[static_cast<std::size_t>(col)];
+      s = std::max(s, (ground.sampleHeight[i] - ev.sensorHeight) / range);
+    }
   }
 
-  // The trunk zone: above tall grass, below the canopy.
-  const ZonePoints zone =
-      p.position == TrunkPosition::TrunkCentre ? bandPoints(ground, sampling, p.trunkZoneLow, p.trunkZoneHigh) : ZonePoints{};
+  // The trunk zone: above tall grass, below the canopy; and the band above it.
+  if (located) ev.zone = bandPoints(ground, sampling, p.trunkZoneLow, p.trunkZoneHigh);
+  if (rise) {
+    ev.above = bandPoints(ground, sampling, p.trunkZoneHigh + kRiseGap, p.trunkZoneHigh + kRiseGap + p.rise);
+    // Counting sort by column (a point outside the image's columns is left out).
+    ev.aboveStart.assign(static_cast<std::size_t>(g.cols) + 1, 0);
+    std::vector<int> colOf(ev.above.range.size());
+    for (std::size_t i = 0; i < colOf.size(); ++i) {
+      colOf[i] = static_cast<int>((top - ev.above.bearing[i]) * invTheta);
+      if (colOf[i] >= 0 && colOf[i] < g.cols) ++ev.aboveStart[static_cast<std::size_t>(colOf[i]) + 1];
+    }
+    for (std::size_t c = 1; c < ev.aboveStart.size(); ++c) ev.aboveStart[c] += ev.aboveStart[c - 1];
+    ev.aboveOrder.resize(ev.aboveStart.back());
+    std::vector<std::uint32_t> fill(ev.aboveStart.begin(), ev.aboveStart.end() - 1);
+    for (std::size_t i = 0; i < colOf.size(); ++i)
+      if (colOf[i] >= 0 && colOf[i] < g.cols) ev.aboveOrder[fill[static_cast<std::size_t>(colOf[i])]++] = static_cast<std::uint32_t>(i);
+  }
   // Each group's trunks are found on their own (each scans the zone's
   // points): over the worker threads, then concatenated in group order.
   const std::vector<Group> groups = groupFinals(finals, g, p.mergeDistance);
@@ -382,7 +474,7 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
     const PartRange r = partRange(groups.size(), part, parts);
     for (std::size_t k = r.begin; k < r.end; ++k) {
       cancel.check();
-      found[k] = candidatesFromGroup(groups[k], finals, finest, zone, p);
+      found[k] = candidatesFromGroup(groups[k], finals, finest, ev, p);
     }
   });
   for (auto& f : found) out.detections.insert(out.detections.end(), f.begin(), f.end());

@@ -13,6 +13,14 @@
 // range of those points, its centre (pi/4) * radius behind that (mean depth of
 // a half cylinder), its diameter from their bearing spread. Candidates that end
 // up on the same trunk are merged.
+//
+// A located trunk must also go on above the trunk zone (our addition): a
+// tree's stem continues into its crown, so something (the stem, scaffold
+// branches, leaves) stands within 0.5 m of it from 0.15 m above the zone to
+// trunk_rise higher. Shrubs, regrowth and stumps that fill the zone end below
+// it -- on the TreeLS pine plot they were every false positive within 5 m.
+// Asked only where the view sees that band at the trunk's range (a camera
+// pitched down may not see it near by).
 #include <vector>
 
 #include "framework/cancel.h"
@@ -40,6 +48,7 @@ struct SelectionParams {
   double tP = 0.25;              // from stage 3: AboveGround counts points higher than this
   double trunkZoneLow = 0.55, trunkZoneHigh = 0.85;  // m: heights where a trunk is bare
   double refineWindow = 3;       // m: trunks searched up to this far behind the bottom
+  double rise = 0.6;             // m: the band above the trunk zone that must hold something (0: off)
   static const ParamBindings<SelectionParams>& bindings();  // its parameters, each key once
   static const ParamSpecList& specs() { return bindings().specs(); }
 };

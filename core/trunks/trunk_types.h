@@ -89,6 +89,10 @@ struct TrunkDetection {
   int row = 0, col = 0;   // pixel of the concavity bottom in I_N
   int coins = 0;          // stuck coins merged into this detection
   int trunkPoints = 0;    // trunk-zone points that located it (0: none, or paper mode)
+  // What stands above the trunk zone over the trunk (trunk_rise), as a share
+  // of the trunk's own zone points; -1: not asked (paper mode, trunk_rise 0,
+  // or that band above what the view sees there).
+  float riseShare = -1;
 };
 
 }  // namespace orchard::trunks

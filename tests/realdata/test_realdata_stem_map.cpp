@@ -94,14 +94,17 @@ TEST(RealDataStemMap, ReObservationsOfThePlotCarryItsTreeMapAndAreScored) {
                                    {5, 5, 30, 1.6, 10}};
   const TrunkEvaluation total = scoreReobservations(scan, map, poses, sensorPreset("zed").camera, 2);
   std::cout << evaluationMarkdown(total, "Pine plot, 10 re-observations (ZED model), derived tree map");
-  // What is asserted is the carried map: the views see the plot's trees
-  // near the sensor (23 visible at 0-5 m and 49 at 5-10 m today). The
-  // detector's figures are printed, not asserted: on these views (13,000
-  // points of a 114,000-point scan, far sparser than a camera's pixels) it
-  // finds no tree yet, which is the subject.
+  // The carried map: the views see the plot's trees near the sensor (23
+  // visible at 0-5 m and 50 at 5-10 m today). The detector's recall is
+  // printed, not asserted: these views hold 8,000-19,000 points of a
+  // 114,000-point scan, far sparser than a camera's pixels. Its precision is
+  // (0.80 and 0.83 today): the shrubs and regrowth under 1.2 m that fill the
+  // trunk zone were every false positive within 5 m (0.55 without trunk_rise).
   ASSERT_GE(total.bands.size(), 3u);
   EXPECT_GE(total.bands[0].truths, 15) << "the views see trees near the sensor";
   EXPECT_GE(total.bands[1].truths, 30);
+  EXPECT_GE(total.bands[0].precision(), 0.75);
+  EXPECT_GE(total.bands[1].precision(), 0.75);
 }
 
 // A VLP-16 carried level through the plot and round its edges: a full turn,

@@ -295,3 +295,57 @@ TEST(TreeSelection, ObjectEndingInsideTheTrunkZoneIsNoTrunk) {
   ASSERT_NE(near(trunk, -10), nullptr);
   EXPECT_TRUE(near(trunk, -10)->accepted);
 }
+
+// A shrub 1 m tall fills the trunk zone (0.55-0.85 m) like a trunk but ends
+// below the band over it (1.0-1.6 m): it is no tree where the view sees that
+// band (a taller tree behind it at the same bearing shows it does), and it
+// is, as before, with trunk_rise 0 or where the view does not reach so high.
+TEST(TreeSelection, AShrubFillingTheTrunkZoneIsNoTreeWhereTheViewSeesAboveIt) {
+  SelectionParams sp;
+  sp.tO = 10;
+  ExtractedGround seen = shadowWithObject(12, 5.0, 5.2, 1.0);
+  for (double bb = 11; bb <= 13; bb += 0.06)
+    for (double z = 0.3; z < 3.0; z += 0.02) {  // a tree's stem 9 m out, behind the shrub
+      seen.samplePolar.push_back(9.f, static_cast<float>(bb));
+      seen.sampleHeight.push_back(static_cast<float>(z));
+    }
+  const Selection s = runStages(seen, sp);
+  const TrunkDetection* shrub = near(s, 12);
+  ASSERT_NE(shrub, nullptr);
+  EXPECT_NEAR(shrub->range, 5.2, 0.3);
+  EXPECT_GE(shrub->riseShare, 0.f) << "the band over the shrub is in view";
+  EXPECT_LT(shrub->riseShare, 0.25f);
+  EXPECT_FALSE(shrub->accepted);
+
+  SelectionParams off = sp;
+  off.rise = 0;
+  const TrunkDetection* asBefore = near(runStages(seen, off), 12);
+  ASSERT_NE(asBefore, nullptr);
+  EXPECT_FLOAT_EQ(asBefore->riseShare, -1.f);
+  EXPECT_TRUE(asBefore->accepted);
+
+  // Nothing seen above 1 m at that bearing: the band is not asked for.
+  const TrunkDetection* unseen = near(runStages(shadowWithObject(12, 5.0, 5.2, 1.0), sp), 12);
+  ASSERT_NE(unseen, nullptr);
+  EXPECT_FLOAT_EQ(unseen->riseShare, -1.f);
+  EXPECT_TRUE(unseen->accepted);
+
+  // A trunk of the same scene rises through the band.
+  const TrunkDetection* trunk = near(runStages(shadowWithObject(12, 5.0, 5.2, 2.0), sp), 12);
+  ASSERT_NE(trunk, nullptr);
+  EXPECT_GE(trunk->riseShare, 1.f);
+  EXPECT_TRUE(trunk->accepted);
+
+  // A trunk 1 m tall under a leafy crown: the crown's front, 1.5 m nearer the
+  // sensor, hides the stem above the zone and stands over it.
+  ExtractedGround crowned = shadowWithObject(12, 5.0, 5.2, 1.0);
+  for (double bb = 0; bb <= 24; bb += 0.06)
+    for (double z = 1.0; z < 2.4; z += 0.02) {
+      crowned.samplePolar.push_back(3.7f, static_cast<float>(bb));
+      crowned.sampleHeight.push_back(static_cast<float>(z));
+    }
+  const TrunkDetection* underCrown = near(runStages(crowned, sp), 12);
+  ASSERT_NE(underCrown, nullptr);
+  EXPECT_GE(underCrown->riseShare, 0.25f);
+  EXPECT_TRUE(underCrown->accepted);
+}
