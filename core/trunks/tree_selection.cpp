@@ -145,19 +145,31 @@ struct ZonePoints {
   const SamplingDensity* sampling = nullptr;
 };
 
-ZonePoints bandPoints(const ExtractedGround& ground, const SamplingDensity& sampling, double lo, double hi) {
+// The points of XYZ_S in the trunk zone [lo, hi] and, when above is given,
+// in a band over it [aboveLo, aboveHi] (aboveLo >= hi), in one pass.
+ZonePoints bandPoints(const ExtractedGround& ground, const SamplingDensity& sampling, double lo, double hi,
+                      ZonePoints* above = nullptr, double aboveLo = 0, double aboveHi = 0) {
   ZonePoints z;
   z.sampling = &sampling;
   z.low = static_cast<float>(lo);
   z.high = static_cast<float>(hi);
-  for (std::size_t i = 0; i < ground.sampleHeight.size(); ++i) {
-    const float h = ground.sampleHeight[i];
-    if (h > lo && h < hi) {
-      z.range.push_back(ground.samplePolar.range[i]);
-      z.bearing.push_back(ground.samplePolar.bearing[i]);
-      z.height.push_back(h);
-      z.weight.push_back(sampling.weight(ground.samplePolar.range[i]));
-    }
+  if (above) {
+    above->sampling = &sampling;
+    above->low = static_cast<float>(aboveLo);
+    above->high = static_cast<float>(aboveHi);
+  }
+  const auto add = [&](ZonePoints& to, std::size_t i, float h) {
+    to.range.push_back(ground.samplePolar.range[i]);
+    to.bearing.push_back(ground.samplePolar.bearing[i]);
+    to.height.push_back(h);
+    to.weight.push_back(sampling.weight(ground.samplePolar.range[i]));
+  };
+  const float* height = ground.sampleHeight.data();
+  const std::size_t n = ground.sampleHeight.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float h = height[i];
+    if (h > lo && h < hi) add(z, i, h);
+    else if (above && h > aboveLo && h < aboveHi) add(*above, i, h);
   }
   return z;
 }
@@ -210,10 +222,12 @@ float riseShareOf(const TrunkDetection& t, float zoneWeight, const TrunkEvidence
   for (int c = c0; c <= c1; ++c)
     for (std::uint32_t k = ev.aboveStart[static_cast<std::size_t>(c)]; k < ev.aboveStart[static_cast<std::size_t>(c) + 1]; ++k) {
       const std::uint32_t i = ev.aboveOrder[k];
-      const double r = ev.above.range[i], a = (ev.above.bearing[i] - t.bearingDeg) * M_PI / 180;
-      const double along = r * std::cos(a), across = r * std::sin(a);
+      // Along and across the trunk's line of sight; the window is at most
+      // +-atan(0.5 m / 0.5 m) wide, where these series err by under 1e-3 of r.
+      const double r = ev.above.range[i], a = (ev.above.bearing[i] - t.bearingDeg) * (M_PI / 180), a2 = a * a;
+      const double along = r * (1 - a2 / 2 + a2 * a2 / 24), across = r * a * (1 - a2 / 6 + a2 * a2 / 120);
       if (along <= t.range - kCrownDepth) {
-        const double slope = (ev.above.height[i] - ev.sensorHeight) / r;
+        const double slope = (ev.above.height[i] - ev.sensorHeight) / ev.above.range[i];
         if (slope >= slopeLo && slope <= slopeHi) hidden += ev.above.weight[i];
       } else if (std::fabs(across) < kRiseRadius && along < t.range + kRiseRadius) {
         weight += ev.above.weight[i];
@@ -442,16 +456,18 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
     const int col = static_cast<int>((top - ground.samplePolar.bearing[i]) * invTheta);
     if (row < 0 || col < 0 || col >= g.cols) continue;
     out.density.at<float>(row, col) += rowWeight[static_cast<std::size_t>(row)];
-    if (rise && range > 0.3f) {
+    if (rise && range > 0.3f) {  // compared before dividing: a new steepest point is rare
       float& s = ev.topSlope[static_cast<std::size_t>(col)];
-      s = std::max(s, (ground.sampleHeight[i] - ev.sensorHeight) / range);
+      const float up = ground.sampleHeight[i] - ev.sensorHeight;
+      if (up > s * range) s = up / range;
     }
   }
 
   // The trunk zone: above tall grass, below the canopy; and the band above it.
-  if (located) ev.zone = bandPoints(ground, sampling, p.trunkZoneLow, p.trunkZoneHigh);
+  if (located)
+    ev.zone = bandPoints(ground, sampling, p.trunkZoneLow, p.trunkZoneHigh, rise ? &ev.above : nullptr,
+                         p.trunkZoneHigh + kRiseGap, p.trunkZoneHigh + kRiseGap + p.rise);
   if (rise) {
-    ev.above = bandPoints(ground, sampling, p.trunkZoneHigh + kRiseGap, p.trunkZoneHigh + kRiseGap + p.rise);
     // Counting sort by column (a point outside the image's columns is left out).
     ev.aboveStart.assign(static_cast<std::size_t>(g.cols) + 1, 0);
     std::vector<int> colOf(ev.above.range.size());
