@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "framework/worker_threads.h"
+#include "trunks/trunk_rise.h"
 
 namespace orchard::trunks {
 
@@ -138,13 +139,6 @@ TrunkDetection bottomCandidate(int bottom, int col, const PolarImage& finest, co
   return d;
 }
 
-// Points of XYZ_S in one height band, gathered once per run.
-struct ZonePoints {
-  std::vector<float> range, bearing, height, weight;
-  float low = 0, high = 0;  // the band
-  const SamplingDensity* sampling = nullptr;
-};
-
 // The points of XYZ_S in the trunk zone [lo, hi] and, when above is given,
 // in a band over it [aboveLo, aboveHi] (aboveLo >= hi), in one pass.
 ZonePoints bandPoints(const ExtractedGround& ground, const SamplingDensity& sampling, double lo, double hi,
@@ -174,68 +168,12 @@ ZonePoints bandPoints(const ExtractedGround& ground, const SamplingDensity& samp
   return z;
 }
 
-// What stage 6 looks for trunks in: the trunk zone's points; the points of
-// the band above it (trunk_rise), bucketed by column of I_N; and per column
-// the steepest slope (height above the sensor over range) the view saw there,
-// which says how high it sees at each range.
+// What stage 6 looks for trunks in: the trunk zone's points, and what
+// stands above it (trunk_rise.h).
 struct TrunkEvidence {
-  ZonePoints zone, above;
-  std::vector<std::uint32_t> aboveStart, aboveOrder;  // above's points, column by column
-  std::vector<float> topSlope;                        // per column of I_N
-  float sensorHeight = 0;
+  ZonePoints zone;
+  RiseEvidence rise;
 };
-
-constexpr double kRiseRadius = 0.5;   // m around the trunk's centre
-constexpr double kRiseGap = 0.15;     // m: the band starts this far above the trunk zone
-constexpr float kMinRiseShare = 0.25f;
-// A leafy crown hides the stem above the zone behind its own front, up to a
-// crown's radius nearer the sensor: what stands over the trunk is looked for
-// in that depth along its line of sight.
-constexpr double kCrownDepth = 2.0;  // m
-// The band is taken as hidden when what lies on its lines of sight weighs as
-// much as the trunk's zone points: about an eighth of the band's window over
-// a 0.25 m trunk (1 m wide, 0.6 m tall), a crown's edge or a stem in front.
-constexpr float kHiddenShare = 1.0f;
-
-// The weight of the points standing above a located trunk (within
-// kRiseRadius, in the band over the zone) over its own zone weight; -1 when
-// not asked: trunk_rise 0, or the band's middle above what the view sees over
-// the trunk (a camera pitched down, near by).
-float riseShareOf(const TrunkDetection& t, float zoneWeight, const TrunkEvidence& ev, const PolarGeometry& g,
-                  const SelectionParams& p) {
-  if (p.rise <= 0 || ev.topSlope.empty() || !(zoneWeight > 0)) return -1;
-  const double halfDeg = std::atan2(kRiseRadius, std::max(t.range, kRiseRadius)) * 180 / M_PI;
-  const int c0 = std::clamp(g.colOfBearing(t.bearingDeg + halfDeg), 0, g.cols - 1);
-  const int c1 = std::clamp(g.colOfBearing(t.bearingDeg - halfDeg), 0, g.cols - 1);
-  const double middle = p.trunkZoneHigh + kRiseGap + 0.5 * p.rise;
-  const float need = static_cast<float>((middle - ev.sensorHeight) / std::max(0.3, t.range - kRiseRadius));
-  float seen = -INFINITY;
-  for (int c = c0; c <= c1; ++c) seen = std::max(seen, ev.topSlope[static_cast<std::size_t>(c)]);
-  if (seen < need) return -1;
-  // The band's lines of sight over the trunk: what lies on them nearer than a
-  // crown's depth hides the band (along a row in leaf, the near crowns hide
-  // the far ones, under which the trunks still show).
-  const double depth = std::max(0.3, t.range - kRiseRadius);
-  const double slopeLo = (p.trunkZoneHigh + kRiseGap - ev.sensorHeight) / depth;
-  const double slopeHi = (p.trunkZoneHigh + kRiseGap + p.rise - ev.sensorHeight) / depth;
-  float weight = 0, hidden = 0;
-  for (int c = c0; c <= c1; ++c)
-    for (std::uint32_t k = ev.aboveStart[static_cast<std::size_t>(c)]; k < ev.aboveStart[static_cast<std::size_t>(c) + 1]; ++k) {
-      const std::uint32_t i = ev.aboveOrder[k];
-      // Along and across the trunk's line of sight; the window is at most
-      // +-atan(0.5 m / 0.5 m) wide, where these series err by under 1e-3 of r.
-      const double r = ev.above.range[i], a = (ev.above.bearing[i] - t.bearingDeg) * (M_PI / 180), a2 = a * a;
-      const double along = r * (1 - a2 / 2 + a2 * a2 / 24), across = r * a * (1 - a2 / 6 + a2 * a2 / 120);
-      if (along <= t.range - kCrownDepth) {
-        const double slope = (ev.above.height[i] - ev.sensorHeight) / ev.above.range[i];
-        if (slope >= slopeLo && slope <= slopeHi) hidden += ev.above.weight[i];
-      } else if (std::fabs(across) < kRiseRadius && along < t.range + kRiseRadius) {
-        weight += ev.above.weight[i];
-      }
-    }
-  if (hidden > kHiddenShare * zoneWeight) return -1;
-  return weight / zoneWeight;
-}
 
 // Trunk-like clusters of a band's points in a search region: points binned in
 // 0.25 deg x 0.2 m cells, cells with 2+ points joined 8-connectedly; each
@@ -337,7 +275,7 @@ std::vector<TrunkDetection> clustersInRegion(const TrunkDetection& seed, const T
     const double spreadDeg = (percentile(bs, 0.9) - percentile(bs, 0.1)) / 0.8;
     t.diameter = front * spreadDeg * M_PI / 180;
     setPosition(t, front + (M_PI / 4) * t.diameter / 2, centre, g);
-    t.riseShare = riseShareOf(t, total, ev, g, p);
+    t.riseShare = riseShareOf(t, total, ev.rise, g, p);
     out.push_back(t);
   }
   out.erase(std::remove_if(out.begin(), out.end(), [](const TrunkDetection& d) { return d.coins < 0; }), out.end());
@@ -445,8 +383,7 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
   TrunkEvidence ev;
   const bool located = p.position == TrunkPosition::TrunkCentre;
   const bool rise = located && p.rise > 0;
-  if (rise) ev.topSlope.assign(static_cast<std::size_t>(g.cols), -INFINITY);
-  ev.sensorHeight = ground.sensorHeight;
+  if (rise) ev.rise.start(g, ground.sensorHeight);
   for (std::size_t i = 0; i < ground.samplePolar.size(); ++i) {
     if ((i & 0x3FFFF) == 0) cancel.check();
     if (aboveOnly && !(ground.sampleHeight[i] > minHeight)) continue;
@@ -456,31 +393,14 @@ Selection selectTrees(const std::vector<CoinStep>& finals, const PolarImage& fin
     const int col = static_cast<int>((top - ground.samplePolar.bearing[i]) * invTheta);
     if (row < 0 || col < 0 || col >= g.cols) continue;
     out.density.at<float>(row, col) += rowWeight[static_cast<std::size_t>(row)];
-    if (rise && range > 0.3f) {  // compared before dividing: a new steepest point is rare
-      float& s = ev.topSlope[static_cast<std::size_t>(col)];
-      const float up = ground.sampleHeight[i] - ev.sensorHeight;
-      if (up > s * range) s = up / range;
-    }
+    if (rise) ev.rise.see(col, ground.sampleHeight[i], range);
   }
 
   // The trunk zone: above tall grass, below the canopy; and the band above it.
   if (located)
-    ev.zone = bandPoints(ground, sampling, p.trunkZoneLow, p.trunkZoneHigh, rise ? &ev.above : nullptr,
+    ev.zone = bandPoints(ground, sampling, p.trunkZoneLow, p.trunkZoneHigh, rise ? &ev.rise.above : nullptr,
                          p.trunkZoneHigh + kRiseGap, p.trunkZoneHigh + kRiseGap + p.rise);
-  if (rise) {
-    // Counting sort by column (a point outside the image's columns is left out).
-    ev.aboveStart.assign(static_cast<std::size_t>(g.cols) + 1, 0);
-    std::vector<int> colOf(ev.above.range.size());
-    for (std::size_t i = 0; i < colOf.size(); ++i) {
-      colOf[i] = static_cast<int>((top - ev.above.bearing[i]) * invTheta);
-      if (colOf[i] >= 0 && colOf[i] < g.cols) ++ev.aboveStart[static_cast<std::size_t>(colOf[i]) + 1];
-    }
-    for (std::size_t c = 1; c < ev.aboveStart.size(); ++c) ev.aboveStart[c] += ev.aboveStart[c - 1];
-    ev.aboveOrder.resize(ev.aboveStart.back());
-    std::vector<std::uint32_t> fill(ev.aboveStart.begin(), ev.aboveStart.end() - 1);
-    for (std::size_t i = 0; i < colOf.size(); ++i)
-      if (colOf[i] >= 0 && colOf[i] < g.cols) ev.aboveOrder[fill[static_cast<std::size_t>(colOf[i])]++] = static_cast<std::uint32_t>(i);
-  }
+  if (rise) ev.rise.bucket(g);
   // Each group's trunks are found on their own (each scans the zone's
   // points): over the worker threads, then concatenated in group order.
   const std::vector<Group> groups = groupFinals(finals, g, p.mergeDistance);
