@@ -319,19 +319,22 @@ TEST(TreeSelection, AShrubFillingTheTrunkZoneIsNoTreeWhereTheViewSeesAboveIt) {
 
   SelectionParams off = sp;
   off.rise = 0;
-  const TrunkDetection* asBefore = near(runStages(seen, off), 12);
+  const Selection before = runStages(seen, off);
+  const TrunkDetection* asBefore = near(before, 12);
   ASSERT_NE(asBefore, nullptr);
   EXPECT_FLOAT_EQ(asBefore->riseShare, -1.f);
   EXPECT_TRUE(asBefore->accepted);
 
   // Nothing seen above 1 m at that bearing: the band is not asked for.
-  const TrunkDetection* unseen = near(runStages(shadowWithObject(12, 5.0, 5.2, 1.0), sp), 12);
+  const Selection alone = runStages(shadowWithObject(12, 5.0, 5.2, 1.0), sp);
+  const TrunkDetection* unseen = near(alone, 12);
   ASSERT_NE(unseen, nullptr);
   EXPECT_FLOAT_EQ(unseen->riseShare, -1.f);
   EXPECT_TRUE(unseen->accepted);
 
   // A trunk of the same scene rises through the band.
-  const TrunkDetection* trunk = near(runStages(shadowWithObject(12, 5.0, 5.2, 2.0), sp), 12);
+  const Selection tall = runStages(shadowWithObject(12, 5.0, 5.2, 2.0), sp);
+  const TrunkDetection* trunk = near(tall, 12);
   ASSERT_NE(trunk, nullptr);
   EXPECT_GE(trunk->riseShare, 1.f);
   EXPECT_TRUE(trunk->accepted);
@@ -344,7 +347,8 @@ TEST(TreeSelection, AShrubFillingTheTrunkZoneIsNoTreeWhereTheViewSeesAboveIt) {
       crowned.samplePolar.push_back(3.7f, static_cast<float>(bb));
       crowned.sampleHeight.push_back(static_cast<float>(z));
     }
-  const TrunkDetection* underCrown = near(runStages(crowned, sp), 12);
+  const Selection crownedSelection = runStages(crowned, sp);
+  const TrunkDetection* underCrown = near(crownedSelection, 12);
   ASSERT_NE(underCrown, nullptr);
   EXPECT_GE(underCrown->riseShare, 0.25f);
   EXPECT_TRUE(underCrown->accepted);
