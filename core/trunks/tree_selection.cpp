@@ -341,10 +341,14 @@ void scoreAndMerge(Selection& out, const PolarGeometry& g, const SelectionParams
       for (int c = std::max(0, d.col - half); c <= std::min(g.cols - 1, d.col + half); ++c)
         d.rawScore += out.density.at<float>(r, c);
     d.score = d.rawScore * std::pow(std::max(d.range, 0.1) / p.referenceRange, p.rangeExponent);
-    d.accepted = d.score > p.tO;
-    if (p.position == TrunkPosition::TrunkCentre)
-      d.accepted = d.accepted && d.trunkPoints > 0 && d.diameter >= p.minDiameter && d.diameter <= p.maxDiameter &&
-                   (d.riseShare < 0 || d.riseShare >= kMinRiseShare);
+    d.rejectedBy = d.score > p.tO ? 0 : kRejectedScore;
+    if (p.position == TrunkPosition::TrunkCentre) {
+      if (d.trunkPoints <= 0) d.rejectedBy |= kRejectedNoTrunk;
+      if (!(d.diameter >= p.minDiameter)) d.rejectedBy |= kRejectedThin;  // a NaN diameter too
+      if (d.diameter > p.maxDiameter) d.rejectedBy |= kRejectedThick;
+      if (d.riseShare >= 0 && d.riseShare < kMinRiseShare) d.rejectedBy |= kRejectedNothingAbove;
+    }
+    d.accepted = d.rejectedBy == 0;
   }
   if (p.position != TrunkPosition::TrunkCentre) return;
   // Accepted candidates win over rejected ones (a stripe of flying pixels next

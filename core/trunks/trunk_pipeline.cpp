@@ -7,6 +7,7 @@
 #include "trunks/concavity.h"
 #include "trunks/ground_plane.h"
 #include "trunks/polar_images.h"
+#include "trunks/rejection.h"
 #include "trunks/sampling.h"
 
 namespace orchard::trunks {
@@ -80,7 +81,8 @@ nlohmann::json trunkResultsJson(const TrunkFrame& f, const RunReport& report) {
   for (const auto& d : f.selection.detections)
     dets.push_back({{"x", d.x}, {"y", d.y}, {"range", d.range}, {"bearing_deg", d.bearingDeg},
                     {"diameter", d.diameter}, {"score", d.score}, {"raw_score", d.rawScore},
-                    {"accepted", d.accepted}, {"coins", d.coins}, {"trunk_points", d.trunkPoints}, {"rise_share", d.riseShare}, {"row", d.row}, {"col", d.col}});
+                    {"accepted", d.accepted}, {"rejected_by", rejectionKeys(d.rejectedBy)}, {"coins", d.coins},
+                    {"trunk_points", d.trunkPoints}, {"rise_share", d.riseShare}, {"row", d.row}, {"col", d.col}});
   const auto& n = f.plane.normal;
   nlohmann::json out = {{"detections", dets},
                         {"ground_plane", {{"normal", {n.x(), n.y(), n.z()}}, {"d", f.plane.d}, {"rms", f.plane.rms}}}};

@@ -93,6 +93,19 @@ struct TrunkDetection {
   // of the trunk's own zone points; -1: not asked (paper mode, trunk_rise 0,
   // or that band above what the view sees there).
   float riseShare = -1;
+  // The tests of stage 6 it failed, a Rejection bit each (0: accepted), so
+  // that a user tuning a threshold sees which one turned a trunk down.
+  std::uint8_t rejectedBy = 0;
+};
+
+// Stage 6's tests, as bits of TrunkDetection::rejectedBy; rejection.h names
+// them for the results file and the views.
+enum Rejection : std::uint8_t {
+  kRejectedScore = 1,         // S_O at or below T_O (t_o)
+  kRejectedNoTrunk = 2,       // no trunk-zone cluster in its shadow
+  kRejectedThin = 4,          // diameter below min_diameter
+  kRejectedThick = 8,         // diameter above max_diameter
+  kRejectedNothingAbove = 16  // trunk_rise: too little stands over the trunk zone
 };
 
 }  // namespace orchard::trunks

@@ -5,12 +5,13 @@
 #include <cmath>
 
 #include "common/detection_status.h"
+#include "trunks/rejection_text.h"
 
 namespace orchard::gui {
 
 DetectionTable::DetectionTable(QWidget* parent) : QTableWidget(parent) {
-  setColumnCount(7);
-  setHorizontalHeaderLabels({"status", "range m", "bearing deg", "x m", "y m", "diameter m", "S_O"});
+  setColumnCount(kColumns);
+  setHorizontalHeaderLabels({"status", "range m", "bearing deg", "x m", "y m", "diameter m", "S_O", "rejected by"});
   setSelectionBehavior(QAbstractItemView::SelectRows);
   setSelectionMode(QAbstractItemView::SingleSelection);
   setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -80,8 +81,13 @@ void DetectionTable::fill(const std::vector<int>& status, const std::vector<int>
   };
   for (int i = 0; i < detectionCount(); ++i) {
     const auto& d = detections_[static_cast<std::size_t>(i)];
-    put(i, static_cast<DetectionStatus>(status[static_cast<std::size_t>(i)]),
-        {d.range, d.bearingDeg, d.x, d.y, d.diameter, d.score});
+    const auto s = static_cast<DetectionStatus>(status[static_cast<std::size_t>(i)]);
+    put(i, s, {d.range, d.bearingDeg, d.x, d.y, d.diameter, d.score});
+    const QString why = rejectionDetail(d);  // which of stage 6's tests turned it down
+    auto* item = new QTableWidgetItem(why);
+    item->setForeground(statusColour(s));
+    item->setToolTip(why.isEmpty() ? statusHelp(s) : why);
+    setItem(i, kRejectedByColumn, item);
   }
   for (std::size_t k = 0; k < missedRows.size(); ++k) {
     const auto& t = truth->trunks[static_cast<std::size_t>(missedRows[k])];

@@ -1,6 +1,6 @@
 #pragma once
 // The detections of the shown run as a table (status, range, bearing, x, y,
-// diameter, S_O); one of the three linked views of a detection with the
+// diameter, S_O, the tests a rejected one failed); one of the three linked views of a detection with the
 // polar and 3D views. Once the frame is scored, each accepted detection's
 // status says whether it matched the ground truth or is a false positive,
 // and the truths nothing matched follow as "missed truth" rows; a filter
@@ -22,6 +22,8 @@ class DetectionTable : public QTableWidget {
 
  public:
   static constexpr int kStatusColumn = 0;
+  static constexpr int kRejectedByColumn = 7;  // which of stage 6's tests failed
+  static constexpr int kColumns = 8;
 
   explicit DetectionTable(QWidget* parent = nullptr);
   // Status accepted / rejected until the frame is scored (setScore).

@@ -17,6 +17,7 @@
 
 #include "trunks/annotation_tool.h"
 #include "trunks/polar_view_items.h"
+#include "trunks/rejection_text.h"
 
 namespace orchard::gui {
 namespace {
@@ -217,7 +218,7 @@ void PolarView::addCandidates(bool coarse) {
     auto* item = new DetectionItem(static_cast<int>(i), QRectF(d.col - half, d.row - half, kO, kO),
                                    d.accepted ? kGreen : kRed);
     item->setToolTip(QStringLiteral("Detection %1 (%2)\nrange %3 m, bearing %4°, diameter %5 m\n"
-                                    "S_O %6 (raw %7), %8 coins")
+                                    "S_O %6 (raw %7), %8 coins%9")
                          .arg(i)
                          .arg(d.accepted ? QStringLiteral("accepted") : QStringLiteral("rejected"))
                          .arg(d.range, 0, 'f', 2)
@@ -225,7 +226,8 @@ void PolarView::addCandidates(bool coarse) {
                          .arg(d.diameter, 0, 'f', 2)
                          .arg(d.score, 0, 'f', 0)
                          .arg(d.rawScore, 0, 'f', 0)
-                         .arg(d.coins));
+                         .arg(d.coins)
+                         .arg(rejectionLine(d)));
     item->setZValue(3);  // under the coins, which ignore clicks, so a click lands here
     scene_->addItem(item);
     detections_.push_back(item);

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "trunks/annotation_tool.h"
+#include "trunks/rejection_text.h"
 
 namespace orchard::gui {
 namespace {
@@ -135,7 +136,8 @@ void TopDownView::addDetections() {
                          .arg(d.y, 0, 'f', 2)
                          .arg(d.diameter, 0, 'f', 2)
                          .arg(d.score, 0, 'f', 0)
-                         .arg(d.accepted ? tr(" (accepted)") : tr(" (rejected)")));
+                         .arg(d.accepted ? tr(" (accepted)") : tr(" (rejected)"))
+                         .append(rejectionLine(d)));
     item->setZValue(2);
   }
 }

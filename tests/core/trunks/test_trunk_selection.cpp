@@ -6,6 +6,7 @@
 
 #include "trunks/concavity.h"
 #include "trunks/polar_images.h"
+#include "trunks/rejection.h"
 #include "trunks/tree_selection.h"
 
 using namespace orchard::trunks;
@@ -316,6 +317,8 @@ TEST(TreeSelection, AShrubFillingTheTrunkZoneIsNoTreeWhereTheViewSeesAboveIt) {
   EXPECT_GE(shrub->riseShare, 0.f) << "the band over the shrub is in view";
   EXPECT_LT(shrub->riseShare, 0.25f);
   EXPECT_FALSE(shrub->accepted);
+  EXPECT_EQ(shrub->rejectedBy, kRejectedNothingAbove) << rejectionText(shrub->rejectedBy);
+  EXPECT_EQ(rejectionKeys(shrub->rejectedBy), std::vector<std::string>{"nothing_above"});
 
   SelectionParams off = sp;
   off.rise = 0;
@@ -324,6 +327,8 @@ TEST(TreeSelection, AShrubFillingTheTrunkZoneIsNoTreeWhereTheViewSeesAboveIt) {
   ASSERT_NE(asBefore, nullptr);
   EXPECT_FLOAT_EQ(asBefore->riseShare, -1.f);
   EXPECT_TRUE(asBefore->accepted);
+  EXPECT_EQ(asBefore->rejectedBy, 0);
+  EXPECT_EQ(rejectionText(asBefore->rejectedBy), "");
 
   // Nothing seen above 1 m at that bearing: the band is not asked for.
   const Selection alone = runStages(shadowWithObject(12, 5.0, 5.2, 1.0), sp);
@@ -352,4 +357,32 @@ TEST(TreeSelection, AShrubFillingTheTrunkZoneIsNoTreeWhereTheViewSeesAboveIt) {
   ASSERT_NE(underCrown, nullptr);
   EXPECT_GE(underCrown->riseShare, 0.25f);
   EXPECT_TRUE(underCrown->accepted);
+}
+
+// A rejected candidate says which tests it failed, each one; an accepted one
+// failed none. T_O above every score turns the trunk down by its score alone;
+// a maximum diameter below the trunk's adds that test.
+TEST(TreeSelection, ARejectedCandidateNamesEveryTestItFailed) {
+  SelectionParams sp;
+  sp.tO = 10;
+  const ExtractedGround scene = shadowWithObject(12, 5.0, 5.2, 2.0);
+  const Selection found = runStages(scene, sp);
+  ASSERT_NE(near(found, 12), nullptr);
+  for (const auto& d : found.detections) EXPECT_EQ(d.accepted, d.rejectedBy == 0);
+  EXPECT_EQ(near(found, 12)->rejectedBy, 0);
+
+  sp.tO = 1e6;
+  const Selection scored = runStages(scene, sp);
+  const TrunkDetection* low = near(scored, 12);
+  ASSERT_NE(low, nullptr);
+  EXPECT_FALSE(low->accepted);
+  EXPECT_EQ(low->rejectedBy, kRejectedScore);
+  EXPECT_NE(rejectionText(low->rejectedBy).find("T_O"), std::string::npos);
+
+  sp.maxDiameter = 0.05;
+  const Selection both = runStages(scene, sp);
+  const TrunkDetection* thick = near(both, 12);
+  ASSERT_NE(thick, nullptr);
+  EXPECT_EQ(thick->rejectedBy, kRejectedScore | kRejectedThick);
+  EXPECT_EQ(rejectionKeys(thick->rejectedBy), (std::vector<std::string>{"score", "too_thick"}));
 }

@@ -15,6 +15,7 @@
 #include "common/detection_status.h"
 #include "trunks/annotation_tool.h"
 #include "trunks/detection_table.h"
+#include "trunks/rejection.h"
 #include "trunks/trunk_batch.h"
 #include "trunks/trunk_eval.h"
 #include "trunks/trunk_workbench.h"
@@ -66,6 +67,15 @@ TEST(DetectionStatus, TheTrunkTableMarksMatchesFalsePositivesAndMissesAsTheEvalu
   EXPECT_EQ(n[DetectionStatus::Rejected], rejected);
   EXPECT_EQ(n[DetectionStatus::Accepted], 0) << "a scored frame leaves no accepted row unscored";
   EXPECT_EQ(table->rowCount(), static_cast<int>(dets.size() + e.missed.size()));
+  // A rejected row names the tests it failed; an accepted one is blank there.
+  ASSERT_GE(rejected, 1) << "the demo frame has a rejected candidate";
+  for (std::size_t i = 0; i < dets.size(); ++i) {
+    const QTableWidgetItem* why = table->item(static_cast<int>(i), DetectionTable::kRejectedByColumn);
+    ASSERT_NE(why, nullptr);
+    EXPECT_EQ(why->text().isEmpty(), dets[i].accepted) << "row " << i << ": " << why->text().toStdString();
+    EXPECT_EQ(why->text().toStdString().substr(0, trunks::rejectionText(dets[i].rejectedBy).size()),
+              trunks::rejectionText(dets[i].rejectedBy));
+  }
   // The rows below the detections are the misses, with the truth's place.
   const int missedRow = static_cast<int>(dets.size());
   const auto missedAt = [&](int row) { return table->item(row, 1)->data(Qt::UserRole).toInt(); };
