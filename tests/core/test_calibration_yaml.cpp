@@ -14,17 +14,14 @@
 #include "framework/errors.h"
 #include "rgbd/rgbd_io.h"
 #include "stereo/stereo_calibration.h"
+#include "test_temp.h"
 
 using namespace orchard;
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch() {
-  const fs::path d = fs::temp_directory_path() / ("orchard_calib_yaml_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch() { return orchard::testing::scratchDir("orchard_calib_yaml"); }
 
 std::string writeText(const std::string& name, const std::string& text) {
   const fs::path p = scratch() / name;

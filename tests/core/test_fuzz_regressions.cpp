@@ -24,6 +24,7 @@
 #include "io/cloud_io.h"
 #include "rgbd/rgbd_io.h"
 #include "stereo/stereo_calibration.h"
+#include "test_temp.h"
 
 using namespace orchard;
 namespace fs = std::filesystem;
@@ -41,7 +42,7 @@ std::string regression(const std::string& target, const std::string& name) {
 
 // The reproducer under the file name the reader expects, in a fresh folder.
 std::string asFile(const std::string& bytes, const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("orchard_fuzz_regr_" + std::to_string(::getpid()));
+  const fs::path dir = orchard::testing::scratchDir("orchard_fuzz_regr");
   fs::create_directories(dir);
   const fs::path p = dir / name;
   std::ofstream(p, std::ios::binary) << bytes;

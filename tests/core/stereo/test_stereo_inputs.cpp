@@ -13,6 +13,7 @@
 #include "stereo/stereo_calibration.h"
 #include "stereo/stereo_files.h"
 #include "stereo/stereo_input.h"
+#include "test_temp.h"
 
 namespace fs = std::filesystem;
 using namespace orchard;
@@ -21,7 +22,7 @@ using namespace orchard::stereo;
 namespace {
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("orchard_stereo_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = orchard::testing::scratchDir("orchard_stereo_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

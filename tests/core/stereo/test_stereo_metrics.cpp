@@ -18,6 +18,7 @@
 #include "io/disparity_io.h"
 #include "stereo/disparity_metrics.h"
 #include "stereo/image_quality.h"
+#include "test_temp.h"
 
 using namespace orchard;
 using namespace orchard::stereo;
@@ -28,11 +29,7 @@ namespace {
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 std::string tempPath(const std::string& name) {
-  static const fs::path dir = [] {
-    fs::path d = fs::path(::testing::TempDir()) / ("orchard_stereo_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = orchard::testing::scratchDir("orchard_stereo");
   return (dir / name).string();
 }
 
