@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "framework/errors.h"
 #include "framework/simd_clones.h"
@@ -34,6 +35,11 @@ const ParamBindings<GroundPlaneParams>& GroundPlaneParams::bindings() {
       .add(&GroundPlaneParams::refit, ParamSpec::boolean("ransac_refit", "Least-squares refit", true,
                          "Refit the RANSAC plane by least squares on its inliers (the paper's "
                          "'least square regression using a RANSAC algorithm')."))
+      .add(&GroundPlaneParams::lowest, ParamSpec::boolean("ground_lowest", "Ground is the lowest surface", true,
+                         "A hypothesis loses a point of support for each point more than twice the inlier "
+                         "distance below it: nothing stands under the ground. Against planes through near "
+                         "ground and the tops of grass or low crowns beyond it, which tilted the ground by "
+                         "4-5 degrees. Off: the paper (support alone)."))
       .use(&GroundPlaneParams::seed, SamplingParams::bindings(), &SamplingParams::seed);
   return bindings;
 }
@@ -157,7 +163,7 @@ void drawSubsets(const std::vector<Eigen::Vector3f>& sample, const std::vector<s
                  std::size_t poolSize, std::size_t refitSize, std::vector<Eigen::Vector3f>& pool,
                  std::vector<Eigen::Vector3f>& refit) {
   const std::size_t n = sample.size();
-  const double span = double(*std::max_element(draw.begin(), draw.end())) + 1;
+  const double span = double(largestDraw(draw.data(), draw.size())) + 1;
   const auto below = [&](std::size_t count) {
     return static_cast<std::uint64_t>(std::min(1.0, static_cast<double>(count) / n) * span);
   };
@@ -202,6 +208,8 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
   const Eigen::Vector3f up = upAxis(p.frame);
   const float cosTilt = static_cast<float>(std::cos(p.maxTiltDeg * M_PI / 180.0));
   const float thr = static_cast<float>(p.threshold);
+  // Clearly below a hypothesis (ground_lowest): beyond the noise of its inliers.
+  const float under = -2 * thr;
   // The hypotheses first, in the random stream's order (a degenerate or
   // tilted one still uses its three picks), then scored over the worker
   // threads; the first best in hypothesis order wins, as in one loop.
@@ -218,10 +226,12 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
     if (len < 1e-6f) continue;
     nn /= len;
     if (std::fabs(nn.dot(up)) < cosTilt) continue;
+    if (nn.dot(up) < 0) nn = -nn;  // up: what lies below it is told apart
     hypotheses.push_back({nn, -nn.dot(a)});
   }
   struct Best {
-    int score = -1;
+    int score = std::numeric_limits<int>::min();  // support, less what is below (ground_lowest)
+    int support = -1;                               // inliers
     std::size_t at = 0;
   };
   const int parts = partsFor(hypotheses.size() * subset.size(), 200000);
@@ -233,18 +243,23 @@ GroundPlane fitGroundPlane(const std::vector<Eigen::Vector3f>& sample, const Gro
       if ((h & 31) == 0) cancel.check();
       const Eigen::Vector3f nn = hypotheses[h].n;
       const float dd = hypotheses[h].d;
-      int score = 0;
-      for (const auto& q : subset) score += std::fabs(nn.dot(q) + dd) < thr;
-      if (score > best.score) best = {score, h};
+      int support = 0, below = 0;
+      for (const auto& q : subset) {
+        const float dist = nn.dot(q) + dd;
+        support += std::fabs(dist) < thr;
+        below += dist < under;
+      }
+      const int score = p.lowest ? support - below : support;
+      if (score > best.score) best = {score, support, h};
     }
   });
   Best best;
   for (const Best& b : bestOf)
     if (b.score > best.score) best = b;
-  const int bestScore = best.score;
-  Eigen::Vector3f bestN = bestScore >= 0 ? hypotheses[best.at].n : Eigen::Vector3f(0, 0, 0);
-  float bestD = bestScore >= 0 ? hypotheses[best.at].d : 0.f;
-  if (bestScore < 3)
+  const bool found = best.support >= 0;
+  Eigen::Vector3f bestN = found ? hypotheses[best.at].n : Eigen::Vector3f(0, 0, 0);
+  float bestD = found ? hypotheses[best.at].d : 0.f;
+  if (best.support < 3)
     throw Error("ground plane: no plane within " + std::to_string(static_cast<int>(p.maxTiltDeg)) +
                 " deg of the sensor's up axis has support; is input_frame right?");
 

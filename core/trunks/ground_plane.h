@@ -22,6 +22,7 @@ struct GroundPlaneParams {
   int scorePoints = 4000;    // hypotheses are scored on this many points of XYZ_S
   double maxTiltDeg = 40;    // max angle between the plane normal and the sensor's up axis
   bool refit = true;         // least-squares refit on all inliers of XYZ_S
+  bool lowest = true;        // a hypothesis loses support for the points clearly below it (false: the paper)
   std::uint64_t seed = 1;
   static const ParamBindings<GroundPlaneParams>& bindings();  // its parameters, each key once
   static const ParamSpecList& specs() { return bindings().specs(); }

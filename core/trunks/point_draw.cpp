@@ -26,6 +26,14 @@ void drawPoints(const Eigen::Vector3f* points, std::size_t n, std::uint32_t seed
   }
 }
 
+ORCHARD_AVX2_CLONES
+std::uint32_t largestDraw(const std::uint32_t* draw, std::size_t n) {
+  std::uint32_t m = 0;
+#pragma omp simd reduction(max : m)
+  for (std::size_t i = 0; i < n; ++i) m = std::max(m, draw[i]);
+  return m;
+}
+
 DrawCut smallestDraws(const std::uint32_t* draw, const std::uint8_t* eligible, std::size_t n, std::size_t want,
                       const std::uint32_t* counted) {
   std::vector<std::uint32_t> own;

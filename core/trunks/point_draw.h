@@ -43,6 +43,11 @@ inline std::uint32_t pointDraw(const Eigen::Vector3f& q, std::uint32_t seedMix) 
 void drawPoints(const Eigen::Vector3f* points, std::size_t n, std::uint32_t seedMix, std::uint32_t* draw,
                 std::uint8_t* ok);
 
+// The largest of n draws (0 when n == 0), in a loop cloned for AVX2. A
+// sample's draws are spread evenly below it, so a threshold of
+// (largest + 1) * k / n takes about k of them.
+std::uint32_t largestDraw(const std::uint32_t* draw, std::size_t n);
+
 // Where the `want` smallest draws end: keep a point whose draw is below
 // `last`, and `ties` of those equal to it (the same point twice, or a 2^-32
 // coincidence), in any order. eligible[i] == 0 excludes point i (nullptr: all

@@ -156,3 +156,29 @@ TEST(GroundExtract, KeepsPointsWithinTpAndComputesPolarCoordinates) {
   EXPECT_NEAR(g.samplePolar.bearing[0], 0, 1e-4);
   EXPECT_NEAR(g.sampleHeight[2], 0.4, 1e-6);
 }
+
+// Near ground, then grass tops beyond it on a sheet rising 0.1 m a metre,
+// with the ground showing between them: the tilted sheet through the near
+// ground has the most support, but the far ground lies under it.
+TEST(GroundPlane, TheGroundIsTheLowestSurfaceNotTheGrassTopsBeyondIt) {
+  Rng rng(11);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 3000; ++i)
+    pts.emplace_back(static_cast<float>(rng.uniform(0.5, 1.5)), static_cast<float>(rng.uniform(-2, 2)), 0.f);
+  for (int i = 0; i < 3000; ++i)
+    pts.emplace_back(static_cast<float>(rng.uniform(2, 6)), static_cast<float>(rng.uniform(-3, 3)), 0.f);
+  for (int i = 0; i < 4000; ++i) {
+    const double x = rng.uniform(2, 6);
+    pts.emplace_back(static_cast<float>(x), static_cast<float>(rng.uniform(-3, 3)), static_cast<float>(0.1 * (x - 1)));
+  }
+  for (auto& p : pts) p.z() += static_cast<float>(0.01 * rng.normal()) - 1.2f;  // sensor 1.2 m up
+  GroundPlaneParams p;
+  p.scorePoints = 10000;
+  const auto tiltDeg = [](const GroundPlane& g) { return std::acos(std::min(1.f, g.normal.z())) * 180 / M_PI; };
+  const GroundPlane lowest = fitGroundPlane(pts, p);
+  EXPECT_LT(tiltDeg(lowest), 0.5);
+  EXPECT_NEAR(lowest.d, 1.2, 0.03);
+  p.lowest = false;
+  const GroundPlane most = fitGroundPlane(pts, p);
+  EXPECT_GT(tiltDeg(most), 3.0) << "support alone takes the grass tops (the paper's reading)";
+}
