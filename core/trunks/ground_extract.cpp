@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <type_traits>
 
 #include "framework/simd_clones.h"
 #include "framework/worker_threads.h"
@@ -15,6 +16,12 @@ const ParamBindings<GroundExtractParams>& GroundExtractParams::bindings() {
       .add(&GroundExtractParams::tP, ParamSpec::real("t_p", "T_p - plane distance", 0.25, 0.01, 2, 0.01, "m",
                           "Points of the full cloud closer than this to the ground plane form XYZ_P, "
                           "the ground seen by the polar images (paper: 0.25 m)."))
+      .add(&GroundExtractParams::followTerrain,
+           ParamSpec::boolean("terrain", "Follow the terrain", true,
+                              "Keep the points within T_p of a smooth surface fitted to the ground (a quadratic "
+                              "in x, y from the plane's points within T_p), not only of the plane: a slope or a "
+                              "hill still has its shadows. Heights above ground stay measured from the plane. "
+                              "Off: the paper (the ground is the plane)."))
       .use(&GroundExtractParams::frame, GroundPlaneParams::bindings(), &GroundPlaneParams::frame)
       .add(&GroundExtractParams::measureSampling,
            ParamSpec::boolean("sampling_model", "Adapt to the cloud's sampling", true,
@@ -156,9 +163,11 @@ void FieldOfView::limitsAt(float range, float& bearingLeft, float& bearingRight)
 
 ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::Vector3f>& sample,
                               const Eigen::Isometry3f& T, const GroundExtractParams& p,
-                              const CancelToken& cancel) {
+                              const CancelToken& cancel, const std::vector<std::uint32_t>* draws) {
   ExtractedGround out;
   out.sensorHeight = T.translation().z();
+  if (p.followTerrain) out.terrain = fitTerrain(sample, draws, T, static_cast<float>(p.tP));
+  cancel.check();
   const Eigen::Matrix3f R = T.linear();
   const Eigen::Vector3f t = T.translation();
   const float tp = static_cast<float>(p.tP);
@@ -195,16 +204,26 @@ ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::
     const float r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2), tz = t.z();
     const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
     const float tx = t.x(), ty = t.y();
-    std::size_t k = r.begin;
-    for (std::size_t i = r.begin; i < r.end; ++i) {
-      if ((i & 0x3FFFF) == 0) cancel.check();
-      const float* q = xyz + 3 * i;
-      const float z = r20 * q[0] + r21 * q[1] + r22 * q[2] + tz;
-      idx[k] = static_cast<std::uint32_t>(i);
-      xo[k] = r00 * q[0] + r01 * q[1] + r02 * q[2] + tx;
-      yo[k] = r10 * q[0] + r11 * q[1] + r12 * q[2] + ty;
-      k += std::fabs(z) <= tp;  // false for NaN
-    }
+    const Terrain terrain = out.terrain;
+    // The plane's loop has no surface to evaluate (the terrain is flat on
+    // most clouds: terrain.h's gate).
+    const auto pass = [&](auto followsTerrain) {
+      std::size_t k = r.begin;
+      for (std::size_t i = r.begin; i < r.end; ++i) {
+        if ((i & 0x3FFFF) == 0) cancel.check();
+        const float* q = xyz + 3 * i;
+        const float x = r00 * q[0] + r01 * q[1] + r02 * q[2] + tx;
+        const float y = r10 * q[0] + r11 * q[1] + r12 * q[2] + ty;
+        float z = r20 * q[0] + r21 * q[1] + r22 * q[2] + tz;
+        if constexpr (decltype(followsTerrain)::value) z -= terrain.at(x, y);
+        idx[k] = static_cast<std::uint32_t>(i);
+        xo[k] = x;
+        yo[k] = y;
+        k += std::fabs(z) <= tp;  // false for NaN
+      }
+      return k;
+    };
+    const std::size_t k = terrain.fitPoints > 0 ? pass(std::true_type{}) : pass(std::false_type{});
     keptIn[static_cast<std::size_t>(part)] = k - r.begin;
   });
   std::size_t k = 0;

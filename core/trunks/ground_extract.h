@@ -1,6 +1,7 @@
 #pragma once
 // Stage 3: XYZ_P = every point of the full cloud within T_p of the ground
-// plane, expressed in the ground frame (ground at z = 0). The sample XYZ_S is
+// plane (or of the terrain fitted from it, terrain.h), expressed in the
+// ground frame (the plane at z = 0). The sample XYZ_S is
 // moved to the ground frame too, for the density map of stage 6.
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -12,12 +13,14 @@
 #include "framework/param_bindings.h"
 #include "framework/params.h"
 #include "trunks/ground_plane.h"
+#include "trunks/terrain.h"
 
 namespace orchard::trunks {
 
 struct GroundExtractParams {
   double tP = 0.25;  // T_p, m
   bool measureSampling = true;  // see sampling_density.h; false = the paper (counts are counts)
+  bool followTerrain = true;    // see terrain.h; false = the paper (the ground is the plane)
   InputFrame frame = InputFrame::Body;  // stage 2's: which axis is forward, for the view of an unorganized cloud
   static const ParamBindings<GroundExtractParams>& bindings();  // its parameters, each key once
   static const ParamSpecList& specs() { return bindings().specs(); }
@@ -64,11 +67,13 @@ struct ExtractedGround {
   PolarPoints samplePolar;             // XYZ_S in polar ground coordinates...
   OverwriteVector<float> sampleHeight; // ...and height above the plane, m
   float sensorHeight = 0;              // the sensor above the plane (over the ground frame's origin), m
+  Terrain terrain;                     // the surface XYZ_P is within T_p of (flat: the plane)
 };
 
+// draws: the sample's (randomSample), which choose the terrain's fit points.
 ExtractedGround extractGround(const PointCloud& cloud, const std::vector<Eigen::Vector3f>& sample,
                               const Eigen::Isometry3f& groundFromInput, const GroundExtractParams& p,
-                              const CancelToken& cancel = {});
+                              const CancelToken& cancel = {}, const std::vector<std::uint32_t>* draws = nullptr);
 
 // x, y (ground frame) -> range, bearing in degrees; vectorised.
 void toPolar(const float* x, const float* y, std::size_t n, float* range, float* bearing);

@@ -33,8 +33,10 @@ std::vector<StageDef<TrunkFrame>> stages() {
   s.push_back({"extract", "3: Extract plane and rotate", GroundExtractParams::specs(),
                [](StageContext& c, TrunkFrame& f) {
                  const GroundExtractParams p = GroundExtractParams::bindings().read(c.params);
-                 f.ground = extractGround(*f.cloud, f.sample, f.groundFromInput, p, c.cancel);
+                 f.ground = extractGround(*f.cloud, f.sample, f.groundFromInput, p, c.cancel, &f.sampleDraw);
                  c.report.count("ground points", static_cast<double>(f.ground.indices.size()));
+                 if (f.ground.terrain.fitPoints > 0)
+                   c.report.count("terrain span m", f.ground.terrain.hi - f.ground.terrain.lo);
                  f.sampling = p.measureSampling
                                   ? measureSamplingDensity(f.ground, f.plane.d, p.tP,
                                                            static_cast<double>(f.sample.size()) /

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "forestry/stem_map.h"
+#include "framework/rng.h"
 #include "io/cloud_io.h"
 #include "realdata.h"
 #include "synth/reobserve_frame.h"
@@ -95,16 +96,45 @@ TEST(RealDataStemMap, ReObservationsOfThePlotCarryItsTreeMapAndAreScored) {
   const TrunkEvaluation total = scoreReobservations(scan, map, poses, sensorPreset("zed").camera, 2);
   std::cout << evaluationMarkdown(total, "Pine plot, 10 re-observations (ZED model), derived tree map");
   // The carried map: the views see the plot's trees near the sensor (23
-  // visible at 0-5 m and 50 at 5-10 m today). The detector's recall is
-  // printed, not asserted: these views hold 8,000-19,000 points of a
-  // 114,000-point scan, far sparser than a camera's pixels. Its precision is
-  // (0.80 and 0.83 today): the shrubs and regrowth under 1.2 m that fill the
-  // trunk zone were every false positive within 5 m (0.55 without trunk_rise).
+  // visible at 0-5 m and 50 at 5-10 m today). These views hold 8,000-19,000
+  // points of a 114,000-point scan, far sparser than a camera's pixels.
+  // Precision 0.82 and 0.75 today: the shrubs and regrowth under 1.2 m that
+  // fill the trunk zone were every false positive within 5 m (0.55 without
+  // trunk_rise). Recall within 5 m 0.61: the ground bends, and following it
+  // (terrain.h) brought back the trunks nearer and farther than the plane's
+  // ring (0.52 on the plane).
   ASSERT_GE(total.bands.size(), 3u);
   EXPECT_GE(total.bands[0].truths, 15) << "the views see trees near the sensor";
   EXPECT_GE(total.bands[1].truths, 30);
   EXPECT_GE(total.bands[0].precision(), 0.75);
-  EXPECT_GE(total.bands[1].precision(), 0.75);
+  EXPECT_GE(total.bands[1].precision(), 0.70);
+  EXPECT_GE(total.bands[0].recall(), 0.55);
+}
+
+// Thirty poses drawn at random (seeded, never tuned on): anywhere in and
+// round the plot, facing its centre give or take 40 degrees, 0.9-1.7 m up,
+// pitched 3-16 degrees down. The same figures as the ten, on views the
+// defaults were not chosen by (0.74 / 0.41 within 5 m and 0.76 / 0.32 at
+// 5-10 m today; 0.70 / 0.36 and 0.79 / 0.32 with the ground a plane).
+TEST(RealDataStemMap, ThirtyRandomPosesNeverTunedOn) {
+  ORCHARD_REQUIRE_DATA(dir, "treels-tls-pine");
+  const PointCloud scan = loadCloud(dir + "/pine_plot.pcd");
+  const FrameTruth map = forestry::stemMapTruth(forestry::mapStems(scan), "pine_plot.pcd");
+  std::vector<Pose> poses;
+  Rng rng(2026);
+  for (int k = 0; k < 30; ++k) {
+    const double x = rng.uniform(-1, 11), y = rng.uniform(-1, 11);
+    const double yaw = std::atan2(5 - y, 5 - x) * 180 / M_PI + rng.uniform(-40, 40);
+    const double height = rng.uniform(0.9, 1.7);
+    poses.push_back({x, y, yaw, height, rng.uniform(3, 16)});
+  }
+  const TrunkEvaluation total = scoreReobservations(scan, map, poses, sensorPreset("zed").camera, 0);
+  std::cout << evaluationMarkdown(total, "Pine plot, 30 random re-observations (ZED model), derived tree map");
+  ASSERT_GE(total.bands.size(), 3u);
+  EXPECT_GE(total.bands[0].truths, 40);
+  EXPECT_GE(total.bands[0].precision(), 0.70);
+  EXPECT_GE(total.bands[1].precision(), 0.70);
+  EXPECT_GE(total.bands[0].recall(), 0.35);
 }
 
 // A VLP-16 carried level through the plot and round its edges: a full turn,
