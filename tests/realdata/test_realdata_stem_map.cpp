@@ -81,6 +81,18 @@ TrunkEvaluation scoreReobservations(const PointCloud& scan, const FrameTruth& ma
   return total;
 }
 
+// Table II's figures over a set of views: enough trees seen near the sensor
+// (0-5 m, 5-10 m), and the floors of the precisions and the near recall.
+void expectFigures(const TrunkEvaluation& total, int nearTrees, int midTrees, double nearPrecision,
+                   double midPrecision, double nearRecall) {
+  ASSERT_GE(total.bands.size(), 3u);
+  EXPECT_GE(total.bands[0].truths, nearTrees) << "the views see trees near the sensor";
+  EXPECT_GE(total.bands[1].truths, midTrees);
+  EXPECT_GE(total.bands[0].precision(), nearPrecision);
+  EXPECT_GE(total.bands[1].precision(), midPrecision);
+  EXPECT_GE(total.bands[0].recall(), nearRecall);
+}
+
 }  // namespace
 
 // Ten poses at the plot's edges and inside it, heights 1.0-1.6 m, pitches
@@ -103,12 +115,7 @@ TEST(RealDataStemMap, ReObservationsOfThePlotCarryItsTreeMapAndAreScored) {
   // trunk_rise). Recall within 5 m 0.61: the ground bends, and following it
   // (terrain.h) brought back the trunks nearer and farther than the plane's
   // ring (0.52 on the plane).
-  ASSERT_GE(total.bands.size(), 3u);
-  EXPECT_GE(total.bands[0].truths, 15) << "the views see trees near the sensor";
-  EXPECT_GE(total.bands[1].truths, 30);
-  EXPECT_GE(total.bands[0].precision(), 0.75);
-  EXPECT_GE(total.bands[1].precision(), 0.70);
-  EXPECT_GE(total.bands[0].recall(), 0.55);
+  expectFigures(total, 15, 30, 0.75, 0.70, 0.55);
 }
 
 // Thirty poses drawn at random (seeded, never tuned on): anywhere in and
@@ -130,11 +137,7 @@ TEST(RealDataStemMap, ThirtyRandomPosesNeverTunedOn) {
   }
   const TrunkEvaluation total = scoreReobservations(scan, map, poses, sensorPreset("zed").camera, 0);
   std::cout << evaluationMarkdown(total, "Pine plot, 30 random re-observations (ZED model), derived tree map");
-  ASSERT_GE(total.bands.size(), 3u);
-  EXPECT_GE(total.bands[0].truths, 40);
-  EXPECT_GE(total.bands[0].precision(), 0.70);
-  EXPECT_GE(total.bands[1].precision(), 0.70);
-  EXPECT_GE(total.bands[0].recall(), 0.35);
+  expectFigures(total, 40, 100, 0.70, 0.70, 0.35);
 }
 
 // A VLP-16 carried level through the plot and round its edges: a full turn,
